@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(vsd VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Visible-surface determination: every classic hidden-surface algorithm")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VSD_BUILD_TESTS "Build the tests and oracles" ON)
+option(VSD_BUILD_BENCH "Build the benchmarks (needs OSMesa)" ON)
+option(VSD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(VSD_MESH_DIR "$ENV{HOME}/.cache/vsd/cgal/data/meshes" CACHE PATH
+    "Where `make deps` unpacked CGAL's meshes (used by tests and benchmarks)")
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+add_library(vsd_warnings INTERFACE)
+target_compile_options(vsd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion -Werror=return-type)
+if(VSD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+file(GLOB_RECURSE VSD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(vsd SHARED ${VSD_SOURCES})
+add_library(vsd::vsd ALIAS vsd)
+target_include_directories(vsd
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_SOURCE_DIR}/src /usr/include/stb)
+target_link_libraries(vsd PUBLIC glm::glm
+  PRIVATE vsd_warnings assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
+target_compile_definitions(vsd PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
+set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)
+add_executable(vsd_cli ${VSD_CLI_SOURCES})
+set_target_properties(vsd_cli PROPERTIES OUTPUT_NAME vsd)
+target_link_libraries(vsd_cli PRIVATE vsd vsd_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+install(TARGETS vsd EXPORT vsdTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS vsd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/vsd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vsdTargets NAMESPACE vsd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsd)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/vsdConfig.cmake.in ${CMAKE_BINARY_DIR}/vsdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsd)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/vsdConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/vsdConfig.cmake ${CMAKE_BINARY_DIR}/vsdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsd)
+
+if(VSD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VSD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,33 @@
+// Loading scenes; writing frames (PNG, NPY, statistics JSON).
+#pragma once
+
+#include <string>
+
+#include "vsd/frame.hpp"
+#include "vsd/scene.hpp"
+
+namespace vsd {
+
+// Loads a mesh file (.obj, .off, .ply, .stl, .gltf, .glb) as a one-object scene, or a scene JSON
+// (.json, see docs/scene-format.md). Face order and polygons stay as the file has them. Throws
+// vsd::Error naming the file, the element (line, face, vertex) and the reason.
+Scene load_scene(const std::string& path);
+
+// Loads one mesh file (no scene JSON). Materials the file declares are appended to `materials`.
+Mesh load_mesh(const std::string& path, std::vector<Material>& materials);
+
+// Checks a scene after construction: finite coordinates, indices in range, faces with >= 3 corners,
+// material indices in range. Throws vsd::Error naming the element.
+void validate(const Scene& scene);
+
+// The built-in default scene: interpenetrating and overlapping objects, a visibility cycle and, if
+// the CGAL meshes are installed (see `make deps`), a real mesh.
+Scene default_scene();
+
+// Writers: PNG (8-bit sRGB), NPY (ids <i4 (H, W); depth <f4 (H, W)), statistics JSON.
+void write_png(const std::string& path, const Frame& frame);
+void write_ids_npy(const std::string& path, const Frame& frame);
+void write_depth_npy(const std::string& path, const Frame& frame);
+void write_stats_json(const std::string& path, const Frame& frame, const std::string& algorithm);
+
+}  // namespace vsd

@@ -1,0 +1,80 @@
+// The scene: meshes of planar polygons, materials, objects (mesh instances and analytic spheres),
+// a directional light and a background colour.
+//
+// Face ids (binding, see docs/conventions.md): faces are numbered in load order — objects in the
+// order Scene::objects lists them, and within a mesh in the mesh's own face order (the file's
+// order). A polygon keeps one id however an algorithm splits or triangulates it. A sphere is one
+// face. The background is -1.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "vsd/camera.hpp"
+
+namespace vsd {
+
+struct Material {
+  std::string name = "default";
+  glm::vec3 base_color{0.8f, 0.8f, 0.8f};  // linear RGB in [0, 1]
+  float opacity = 1.0f;
+};
+
+// A polygon mesh: face f has the vertex indices indices[face_offsets[f] .. face_offsets[f + 1]).
+// Faces are planar polygons with three or more corners, kept exactly as the file gave them.
+struct Mesh {
+  std::string name;  // the file it came from, or a generated name
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  std::vector<uint32_t> face_offsets{0};
+  std::vector<uint32_t> face_material;  // per face: index into Scene::materials
+  size_t degenerate_faces = 0;          // faces with (near) zero area, counted at load; still kept
+
+  size_t face_count() const { return face_offsets.size() - 1; }
+  size_t face_size(size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }
+  // Appends one polygon; returns its index within the mesh.
+  uint32_t add_face(std::initializer_list<uint32_t> corners, uint32_t material = 0);
+};
+
+struct Sphere {
+  glm::vec3 center{0.0f};
+  float radius = 1.0f;
+};
+
+// An object places a mesh (with a transform) or a sphere in the world.
+struct Object {
+  enum class Kind { kMesh, kSphere } kind = Kind::kMesh;
+  uint32_t mesh = 0;                 // kMesh: index into Scene::meshes
+  Sphere sphere;                     // kSphere
+  glm::mat4 transform{1.0f};         // object to world
+  std::optional<uint32_t> material;  // overrides the mesh's per-face materials
+};
+
+struct DirectionalLight {
+  glm::vec3 direction{-0.4f, -1.0f, -0.6f};  // the direction light travels, world space
+  glm::vec3 color{1.0f};
+  float ambient = 0.15f;
+};
+
+struct Scene {
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials{Material{}};
+  std::vector<Object> objects;
+  DirectionalLight light;
+  glm::vec3 background{0.08f, 0.09f, 0.11f};
+  std::optional<Camera> camera;  // a camera the scene file asks for; flags override it
+
+  // Number of face ids the scene uses (sum over objects; a sphere counts one).
+  size_t face_count() const;
+  // First face id of each object, in object order.
+  std::vector<int32_t> first_face_ids() const;
+  // World-space bounds of every object; empty (min > max) for an empty scene.
+  Bounds bounds() const;
+  bool has_spheres() const;
+};
+
+}  // namespace vsd

@@ -1,0 +1,25 @@
+// Back-face culling as a pass any algorithm can use. The test takes the vector from the eye to the
+// face (perspective) or the viewing direction (orthographic) against the face normal: a face is
+// back-facing when that vector and its normal point the same way. The view-plane-normal shortcut
+// (testing the normal's z in eye space) is wrong under perspective, so it is not used.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/triangle_scene.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/camera.hpp"
+
+namespace vsd {
+
+enum class Facing : uint8_t { kFront, kBack, kEdgeOn };
+
+Facing facing(const glm::dvec3& normal, const glm::dvec3& point, const Camera& camera);
+
+// Per face id: 1 if the face is drawn under `mode`, 0 if culled. Faces seen exactly edge-on and
+// degenerate faces are never culled (they cover no pixel centre anyway). `culled` gets the count.
+std::vector<uint8_t> cull_faces(const TriangleScene& scene, const Camera& camera, CullMode mode,
+                                size_t& culled);
+
+}  // namespace vsd

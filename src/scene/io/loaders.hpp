@@ -1,0 +1,35 @@
+// Internal to the scene loaders: one reader per format, and what they share.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vsd/scene.hpp"
+
+namespace vsd::io {
+
+// The whole file; throws "<path>: cannot open: <reason>".
+std::string read_file(const std::string& path);
+// Throws like read_file if the file cannot be opened for reading.
+void check_readable(const std::string& path);
+
+// Strict readers of our own: assimp hides out-of-range indices, bad numbers and truncation in these
+// formats (and hangs on some broken PLY headers).
+Mesh read_off(const std::string& path, std::string_view text);
+Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials);
+Mesh read_ply(const std::string& path, std::string_view text);
+// STL, glTF and GLB through assimp: the file's meshes in node order, node transforms baked in.
+Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials);
+
+Scene read_scene_json(const std::string& path, std::string_view text);
+
+// Counts faces of (near) zero area or with a repeated corner into mesh.degenerate_faces.
+void count_degenerate_faces(Mesh& mesh);
+
+// Throws vsd::Error(prefix + reason) for the first structural problem in `mesh`: face offsets,
+// faces with < 3 corners, indices out of range, non-finite positions, material indices >= count.
+// Defined in src/scene/validate.cpp.
+void validate_mesh(const Mesh& mesh, size_t material_count, const std::string& prefix);
+
+}  // namespace vsd::io

@@ -1,0 +1,129 @@
+#include "raster/triangle_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vsd {
+
+Viewport::Viewport(const View& view)
+    : width(view.width),
+      height(view.height),
+      planes(view_volume_planes(1.0 + 2.0 * kGuardBandPixels / view.width,
+                                1.0 + 2.0 * kGuardBandPixels / view.height)) {}
+
+namespace {
+
+struct ScreenVertex {
+  int64_t x, y;  // fixed point, y down
+  double z;      // window z
+};
+
+// Round half away from zero, inline (std::llround is a library call on baseline x86-64).
+int64_t round_to_int(double v) {
+  return v >= 0 ? static_cast<int64_t>(v + 0.5) : -static_cast<int64_t>(0.5 - v);
+}
+
+ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
+  const double inv_w = 1.0 / c.w;
+  const double sx = (c.x * inv_w * 0.5 + 0.5) * vp.width;
+  const double sy = (0.5 - c.y * inv_w * 0.5) * vp.height;
+  const double z = std::clamp(c.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
+  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), z};
+}
+
+int64_t ceil_div(int64_t n, int64_t d) {  // d > 0
+  return n >= 0 ? (n + d - 1) / d : -((-n) / d);
+}
+int64_t floor_div(int64_t n, int64_t d) {  // d > 0
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
+// Plane through three screen vertices' values (v0, v1, v2), over pixel indices.
+PixelPlane solve_plane(const ScreenVertex (&s)[3], double v0, double v1, double v2) {
+  const double x0 = double(s[0].x) / kSubpixel, y0 = double(s[0].y) / kSubpixel;
+  const double d1x = double(s[1].x - s[0].x) / kSubpixel, d1y = double(s[1].y - s[0].y) / kSubpixel;
+  const double d2x = double(s[2].x - s[0].x) / kSubpixel, d2y = double(s[2].y - s[0].y) / kSubpixel;
+  const double inv_det = 1.0 / (d1x * d2y - d2x * d1y);
+  const double a = ((v1 - v0) * d2y - (v2 - v0) * d1y) * inv_det;
+  const double b = ((v2 - v0) * d1x - (v1 - v0) * d2x) * inv_det;
+  const double c = v0 - a * x0 - b * y0;
+  return {a, b, c + 0.5 * (a + b)};  // evaluate at pixel centres (x + 0.5, y + 0.5)
+}
+
+void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tri,
+                           std::vector<RasterTriangle>& out, SetupCounts& counts) {
+  int64_t area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
+  if (area == 0) {
+    ++counts.degenerate;
+    return;
+  }
+  if (area < 0) std::swap(s[1], s[2]);  // wind so that the inside is E >= 0 for every edge
+
+  RasterTriangle t;
+  const int64_t min_x = std::min({s[0].x, s[1].x, s[2].x}),
+                max_x = std::max({s[0].x, s[1].x, s[2].x});
+  const int64_t min_y = std::min({s[0].y, s[1].y, s[2].y}),
+                max_y = std::max({s[0].y, s[1].y, s[2].y});
+  const int64_t half = kSubpixel / 2;
+  t.xmin = int32_t(std::max<int64_t>(0, ceil_div(min_x - half, kSubpixel)));
+  t.xmax = int32_t(std::min<int64_t>(vp.width - 1, floor_div(max_x - half, kSubpixel)));
+  t.ymin = int32_t(std::max<int64_t>(0, ceil_div(min_y - half, kSubpixel)));
+  t.ymax = int32_t(std::min<int64_t>(vp.height - 1, floor_div(max_y - half, kSubpixel)));
+  if (t.xmin > t.xmax || t.ymin > t.ymax) {
+    ++counts.degenerate;
+    return;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const ScreenVertex& a = s[i];
+    const ScreenVertex& b = s[(i + 1) % 3];
+    const int64_t dx = b.x - a.x, dy = b.y - a.y;
+    // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x): positive on the inside for this winding (y down).
+    t.ea[i] = -dy;
+    t.eb[i] = dx;
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    t.ec[i] = dy * a.x - dx * a.y - (top_left ? 0 : 1);
+  }
+  t.z = solve_plane(s, s[0].z, s[1].z, s[2].z);
+  t.tri = tri;
+  out.push_back(t);
+  ++counts.rasterized;
+}
+
+}  // namespace
+
+void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tri,
+                    std::vector<RasterTriangle>& out, SetupCounts& counts) {
+  unsigned all = ~0u, any = 0;
+  for (const glm::dvec4& c : clip) {
+    const unsigned code = outcode(c, vp.planes);
+    all &= code;
+    any |= code;
+  }
+  if (all) {
+    ++counts.rejected;
+    return;
+  }
+  if (!any) {
+    ScreenVertex s[3] = {to_screen(vp, clip[0]), to_screen(vp, clip[1]), to_screen(vp, clip[2])};
+    setup_screen_triangle(vp, s, tri, out, counts);
+    return;
+  }
+  ++counts.clipped;
+  ClipPolygon poly;
+  poly.n = 3;
+  for (int i = 0; i < 3; ++i) poly.v[i] = clip[i];
+  for (int p = 0; p < 6 && poly.n >= 3; ++p) {
+    if (any & (1u << p)) clip_polygon(poly, vp.planes[p]);
+  }
+  if (poly.n < 3) {
+    ++counts.rejected;
+    return;
+  }
+  const ScreenVertex s0 = to_screen(vp, poly.v[0]);
+  for (int i = 1; i + 1 < poly.n; ++i) {
+    ScreenVertex s[3] = {s0, to_screen(vp, poly.v[i]), to_screen(vp, poly.v[i + 1])};
+    setup_screen_triangle(vp, s, tri, out, counts);
+  }
+}
+
+}  // namespace vsd

@@ -1,0 +1,60 @@
+// Triangle setup shared by the rasterisers: clip-space triangles are clipped (core/clip), projected
+// to the image, snapped to fixed point and turned into exact integer edge functions plus plane
+// equations for window z and for depth.
+//
+// Fill rule (binding, DESIGN.md §1): a pixel is covered when its centre (x+0.5, y+0.5) is inside
+// the triangle; a centre exactly on an edge is covered only if that edge is a top or a left edge
+// (D3D10 / OpenGL). Vertices snap to 1/256 pixel, so the edge functions are exact 64-bit integers
+// and two triangles sharing an edge never both cover, nor both miss, a pixel centre on it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/clip.hpp"
+#include "vsd/camera.hpp"
+
+namespace vsd {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int64_t kSubpixel = int64_t{1} << kSubpixelBits;
+// Vertices are clipped to a guard band this far outside the image (pixels), which keeps fixed-point
+// coordinates below 2^26 and edge-function products well inside 64 bits.
+inline constexpr double kGuardBandPixels = 131072.0;
+
+// A plane v(x, y) = a*x + b*y + c over integer pixel indices: v at the centre of pixel (x, y).
+struct PixelPlane {
+  double a = 0, b = 0, c = 0;
+  double at(int x, int y) const { return a * x + b * y + c; }
+};
+
+struct RasterTriangle {
+  // Edge i: E(px, py) = ea*px + eb*py + ec in 1/256-pixel units; the pixel centre is inside edge i
+  // when E >= 0 (the top-left bias is folded into ec).
+  int64_t ea[3], eb[3], ec[3];
+  int32_t xmin, xmax, ymin, ymax;  // covered-pixel bounds, clamped to the image
+  PixelPlane z;                    // window z in [0, 1] (0 = near plane)
+  uint32_t tri;                    // index into TriangleScene::triangles
+};
+
+// Per-view constants of the viewport transform.
+struct Viewport {
+  int width, height;
+  std::array<glm::dvec4, 6> planes;  // the view volume with the guard band
+  explicit Viewport(const View& view);
+};
+
+struct SetupCounts {
+  uint64_t clipped = 0;     // triangles that crossed a view-volume plane and were cut
+  uint64_t rejected = 0;    // triangles wholly outside the view volume
+  uint64_t rasterized = 0;  // triangles (after clipping) handed to scan conversion
+  uint64_t degenerate = 0;  // zero area after snapping, or covering no pixel centre
+};
+
+// Sets up one clip-space triangle (corners in their original order); appends 0..7 RasterTriangles.
+void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tri,
+                    std::vector<RasterTriangle>& out, SetupCounts& counts);
+
+}  // namespace vsd

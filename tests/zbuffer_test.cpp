@@ -1,0 +1,182 @@
+// The z-buffer: visibility, statistics, culling, depth formats and thread independence.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "core/backface.hpp"
+#include "test_util.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
+#include "vsd/io.hpp"
+
+namespace vsd {
+namespace {
+
+Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
+  auto zb = make_algorithm("zbuffer");
+  zb->build(s);
+  return zb->render(v, o);
+}
+
+// Two overlapping squares at different depths, the nearer one listed second.
+Scene two_squares(double gap) {
+  test::MeshBuilder b;
+  b.face({b.vertex(2, 2, -5), b.vertex(2, 12, -5), b.vertex(12, 12, -5), b.vertex(12, 2, -5)});
+  b.face({b.vertex(6, 6, -5 + gap), b.vertex(6, 16, -5 + gap), b.vertex(16, 16, -5 + gap),
+          b.vertex(16, 6, -5 + gap)});
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  return s;
+}
+
+TEST(ZBuffer, NearerFaceWinsAndOverdrawIsCounted) {
+  const Frame f = render(two_squares(1.0), test::pixel_view(20, 20));
+  EXPECT_EQ(f.face[f.pixel(3, 3)], 0);
+  EXPECT_EQ(f.face[f.pixel(8, 8)], 1);  // overlap: face 1 is nearer
+  EXPECT_EQ(f.face[f.pixel(14, 14)], 1);
+  EXPECT_EQ(f.face[f.pixel(0, 0)], -1);
+  EXPECT_TRUE(std::isinf(f.depth[f.pixel(0, 0)]));
+  EXPECT_NEAR(f.depth[f.pixel(8, 8)], 14.0, 1e-5);  // eye at z = 10, face at z = -4
+  EXPECT_NEAR(f.depth[f.pixel(3, 3)], 15.0, 1e-5);
+  EXPECT_EQ(f.stats.get("fragments_tested"), 200.0);
+  EXPECT_EQ(f.stats.get("pixels_covered"), 164.0);
+  EXPECT_EQ(f.stats.get("depth_complexity_max"), 2.0);
+  EXPECT_EQ(f.stats.get("fragments_written"), 200.0);  // back first, then front: every test passes
+}
+
+TEST(ZBuffer, InterpenetratingFacesSplitAlongTheirIntersection) {
+  // Two squares crossing at x = 10: face 0 tilts from near (left) to far (right), face 1 the other
+  // way.
+  test::MeshBuilder b;
+  b.face({b.vertex(0, 0, 1), b.vertex(0, 20, 1), b.vertex(20, 20, -1), b.vertex(20, 0, -1)});
+  b.face({b.vertex(0, 0, -1), b.vertex(0, 20, -1), b.vertex(20, 20, 1), b.vertex(20, 0, 1)});
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  const Frame f = render(s, test::pixel_view(20, 20));
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 20; ++x) {
+      if (x == 9 || x == 10) continue;  // within half a pixel of the intersection line
+      EXPECT_EQ(f.face[f.pixel(x, y)], x < 10 ? 0 : 1) << x << "," << y;
+    }
+  }
+}
+
+TEST(ZBuffer, BackFaceCullingUsesTheEyeToFaceVector) {
+  // A face seen from a wide-angle eye: its normal is perpendicular to the view axis (the view-plane
+  // shortcut would call it edge-on), but from the eye we see its front.
+  Camera c;
+  c.eye = {0, 0, 0};
+  c.target = {0, 0, -1};
+  const glm::dvec3 normal(1, 0, 0);                           // facing +x
+  EXPECT_EQ(facing(normal, {-3, 0, -2}, c), Facing::kFront);  // to the left: we see its front
+  EXPECT_EQ(facing(normal, {3, 0, -2}, c), Facing::kBack);
+  c.projection = Projection::kOrthographic;
+  EXPECT_EQ(facing(normal, {-3, 0, -2}, c), Facing::kEdgeOn);
+}
+
+TEST(ZBuffer, CullingDropsBackFacesAndCountsThem) {
+  test::MeshBuilder b;
+  // Pixel coordinates run y down: down-right-up is counter-clockwise as the viewer sees it.
+  b.face({b.vertex(2, 2), b.vertex(2, 8), b.vertex(8, 8), b.vertex(8, 2)});      // front
+  b.face({b.vertex(12, 2), b.vertex(18, 2), b.vertex(18, 8), b.vertex(12, 8)});  // back
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  const View v = test::pixel_view(20, 10);
+  RenderOptions o;
+  o.cull = CullMode::kBack;
+  Frame f = render(s, v, o);
+  EXPECT_EQ(f.stats.get("faces_culled"), 1.0);
+  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], -1);
+  o.cull = CullMode::kFront;
+  f = render(s, v, o);
+  EXPECT_EQ(f.face[f.pixel(5, 5)], -1);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+  o.cull = CullMode::kNone;
+  f = render(s, v, o);
+  EXPECT_EQ(f.stats.get("faces_culled"), 0.0);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+}
+
+// Two parallel planes a small gap apart, 50 units away, near plane at 0.01: window z crowds towards
+// 1, so float32 window z and 16-bit fixed point cannot separate them (z-fighting) where reversed
+// float and 24-bit can. Ties keep the first drawn, the far plane, so every wrong pixel shows.
+int wrong_pixels(double gap, DepthFormat fmt) {
+  test::MeshBuilder b;
+  const double zs[2] = {-50 - gap, -50};
+  for (double z : zs) {  // tilted a little, so window z varies over the image
+    b.face({b.vertex(-10, -10, z - 0.2), b.vertex(-10, 10, z - 0.2), b.vertex(10, 10, z + 0.2),
+            b.vertex(10, -10, z + 0.2)});
+  }
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  View v;
+  v.width = v.height = 64;
+  v.camera.eye = {0, 0, 0};
+  v.camera.target = {0, 0, -1};
+  v.camera.fovy = 20;
+  v.camera.near = 0.01;
+  v.camera.far = 1000;
+  RenderOptions o;
+  o.depth_format = fmt;
+  const Frame f = render(s, v, o);
+  int bad = 0;
+  for (int32_t id : f.face) bad += id != 1;
+  return bad;
+}
+
+TEST(ZBuffer, DepthFormatsShowZFighting) {
+  EXPECT_EQ(wrong_pixels(0.001, DepthFormat::kReversedFloat32), 0);
+  EXPECT_GT(wrong_pixels(0.001, DepthFormat::kFloat32), 64 * 64 / 4);
+  EXPECT_EQ(wrong_pixels(0.1, DepthFormat::kUnorm24), 0);
+  EXPECT_GT(wrong_pixels(0.1, DepthFormat::kUnorm16), 64 * 64 / 4);
+}
+
+TEST(ZBuffer, SpheresAreRefusedClearly) {
+  Scene s;
+  Object o;
+  o.kind = Object::Kind::kSphere;
+  s.objects.push_back(o);
+  auto zb = make_algorithm("zbuffer");
+  try {
+    zb->build(s);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sphere"), std::string::npos);
+  }
+}
+
+TEST(ZBuffer, UnknownAlgorithmIsAnError) { EXPECT_THROW(make_algorithm("nope"), Error); }
+
+bool same_frame(const Frame& a, const Frame& b) {
+  return a.face == b.face &&
+         std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0;
+}
+
+TEST(ZBuffer, FrameIsIdenticalForEveryThreadCount) {
+  Scene s = default_scene();
+  const std::string armadillo = std::string(VSD_MESH_DIR) + "/armadillo.off";
+  ASSERT_TRUE(std::filesystem::exists(armadillo)) << "run `make deps` to fetch CGAL's meshes";
+  Scene arm = load_scene(armadillo);
+  for (const Scene* scene : {&s, &arm}) {
+    View v;
+    v.width = 640;
+    v.height = 480;
+    v.camera = frame_bounds(scene->bounds(), 640.0 / 480.0);
+    auto zb = make_algorithm("zbuffer");
+    zb->build(*scene);
+    RenderOptions o;
+    o.threads = 1;
+    const Frame one = zb->render(v, o);
+    for (int t : {2, 3, 8}) {
+      o.threads = t;
+      const Frame many = zb->render(v, o);
+      EXPECT_TRUE(same_frame(one, many)) << t << " threads";
+      EXPECT_EQ(one.stats.entries(), many.stats.entries());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vsd

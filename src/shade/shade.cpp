@@ -1,0 +1,189 @@
+#include "vsd/shade.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/triangle_scene.hpp"
+#include "vsd/error.hpp"
+
+namespace vsd {
+namespace {
+
+uint8_t to_byte(double v) {
+  return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+}
+
+// IEC 61966-2-1 transfer function.
+uint8_t encode_srgb(double linear) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  return to_byte(linear <= 0.0031308 ? 12.92 * linear
+                                     : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
+}
+
+Rgba8 encode_srgb(const glm::dvec3& c) {
+  return {encode_srgb(c.r), encode_srgb(c.g), encode_srgb(c.b)};
+}
+
+// A finaliser (splitmix64) so neighbouring ids get unrelated bits.
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// Hue steps by the golden ratio, which keeps consecutive ids (neighbours in a mesh) far apart on
+// the colour wheel; saturation and value vary with a hash so ids a hue-cycle apart still differ.
+Rgba8 id_color(int32_t id) {
+  const uint64_t h = mix(static_cast<uint64_t>(static_cast<uint32_t>(id)));
+  const double hue = std::fmod(static_cast<double>(id) * 0.6180339887498949, 1.0) * 6.0;
+  const double s = 0.55 + 0.4 * static_cast<double>(h & 0xff) / 255.0;
+  const double v = 0.7 + 0.3 * static_cast<double>((h >> 8) & 0xff) / 255.0;
+  const int sector = static_cast<int>(hue) % 6;
+  const double f = hue - std::floor(hue);
+  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+  return {to_byte(rgb[sector][0]), to_byte(rgb[sector][1]), to_byte(rgb[sector][2])};
+}
+
+void shade_ids(Frame& frame) {
+  for (size_t i = 0; i < frame.face.size(); ++i) {
+    frame.color[i] = frame.face[i] < 0 ? Rgba8{0, 0, 0} : id_color(frame.face[i]);
+  }
+}
+
+void shade_depth(Frame& frame) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (size_t i = 0; i < frame.face.size(); ++i) {
+    if (frame.face[i] >= 0 && std::isfinite(frame.depth[i])) {
+      lo = std::min(lo, frame.depth[i]);
+      hi = std::max(hi, frame.depth[i]);
+    }
+  }
+  const double range = static_cast<double>(hi) - static_cast<double>(lo);
+  for (size_t i = 0; i < frame.face.size(); ++i) {
+    const float d = frame.depth[i];
+    if (frame.face[i] < 0 || !std::isfinite(d)) {
+      frame.color[i] = Rgba8{0, 0, 0};
+      continue;
+    }
+    const uint8_t g = to_byte(range > 0 ? (static_cast<double>(hi) - d) / range : 1.0);
+    frame.color[i] = Rgba8{g, g, g};
+  }
+}
+
+// Spheres have no face plane: their normal comes from each pixel's hit point, taken back into the
+// sphere's object space (so a scaled sphere shades as the ellipsoid it is).
+struct SphereFace {
+  glm::dmat4 to_object;
+  glm::dmat3 normal_to_world;
+  glm::dvec3 center;
+};
+
+void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
+  const TriangleScene ts = flatten(scene);
+  const size_t faces = ts.face_normal.size();
+  const bool perspective = view.camera.projection == Projection::kPerspective;
+  const glm::dvec3 eye = view.camera.eye;
+  const glm::dvec3 forward = camera_basis(view.camera).forward;
+  const DirectionalLight& light = scene.light;
+  const double light_len = glm::length(glm::dvec3(light.direction));
+  const glm::dvec3 to_light =
+      light_len > 0 ? -glm::dvec3(light.direction) / light_len : glm::dvec3(0.0);
+  const double ambient = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
+
+  auto base_color = [&](size_t face) {
+    const uint32_t m = ts.face_material[face];
+    const glm::vec3 c =
+        m < scene.materials.size() ? scene.materials[m].base_color : Material{}.base_color;
+    return glm::dvec3(c) * glm::dvec3(light.color);
+  };
+  auto lit = [&](size_t face, glm::dvec3 n, const glm::dvec3& to_face) {
+    if (glm::dot(n, to_face) > 0) n = -n;  // the side the viewer sees
+    return encode_srgb(base_color(face) *
+                       (ambient + (1.0 - ambient) * std::max(0.0, glm::dot(n, to_light))));
+  };
+
+  // Polygons are flat: one colour per face, computed once (a sphere's, from its zero normal, is the
+  // ambient fallback for a pixel without a finite depth).
+  std::vector<Rgba8> face_color(faces);
+  std::vector<int32_t> sphere_of(faces, -1);  // index into `spheres`
+  std::vector<SphereFace> spheres;
+  const std::vector<int32_t> first = scene.first_face_ids();
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    if (obj.kind != Object::Kind::kSphere) continue;
+    const glm::dmat4 m(obj.transform);
+    sphere_of[static_cast<size_t>(first[o])] = static_cast<int32_t>(spheres.size());
+    spheres.push_back({glm::inverse(m), glm::inverse(glm::transpose(glm::dmat3(m))),
+                       glm::dvec3(obj.sphere.center)});
+  }
+  for (size_t f = 0; f < faces; ++f) {
+    const glm::dvec3 n(ts.face_normal[f]);
+    const glm::dvec3 to_face = perspective ? glm::dvec3(ts.face_point[f]) - eye : forward;
+    face_color[f] = lit(f, n, to_face);
+  }
+
+  const Rgba8 background = encode_srgb(glm::dvec3(scene.background));
+  for (int y = 0; y < frame.height; ++y) {
+    for (int x = 0; x < frame.width; ++x) {
+      const size_t i = frame.pixel(x, y);
+      const int32_t id = frame.face[i];
+      if (id < 0) {
+        frame.color[i] = background;
+        continue;
+      }
+      const size_t f = static_cast<size_t>(id);
+      if (f >= faces) {
+        throw Error("shade: face id " + std::to_string(id) + " at pixel (" + std::to_string(x) +
+                    ", " + std::to_string(y) + ") is not in the scene (" + std::to_string(faces) +
+                    " faces)");
+      }
+      if (sphere_of[f] < 0 || !std::isfinite(frame.depth[i])) {
+        frame.color[i] = face_color[f];
+        continue;
+      }
+      const SphereFace& s = spheres[static_cast<size_t>(sphere_of[f])];
+      const PixelRay ray = pixel_ray(view, x + 0.5, y + 0.5);
+      const glm::dvec3 hit = ray.origin + ray.direction * static_cast<double>(frame.depth[i]);
+      const glm::dvec3 local = glm::dvec3(s.to_object * glm::dvec4(hit, 1.0));
+      const glm::dvec3 n = s.normal_to_world * (local - s.center);
+      const double len = glm::length(n);
+      frame.color[i] = lit(f, len > 0 ? n / len : glm::dvec3(0.0), ray.direction);
+    }
+  }
+}
+
+}  // namespace
+
+void shade(Frame& frame, const Scene& scene, const View& view, ShadeMode mode) {
+  const size_t pixels = static_cast<size_t>(frame.width) * static_cast<size_t>(frame.height);
+  if (frame.face.size() != pixels || frame.depth.size() != pixels) {
+    throw Error("shade: the frame's ids or depth do not match its " + std::to_string(frame.width) +
+                "x" + std::to_string(frame.height) + " size");
+  }
+  frame.color.assign(pixels, Rgba8{});
+  if (pixels == 0) return;
+  if (mode == ShadeMode::kLambert && (view.width != frame.width || view.height != frame.height)) {
+    throw Error("shade: the view is " + std::to_string(view.width) + "x" +
+                std::to_string(view.height) + " but the frame is " + std::to_string(frame.width) +
+                "x" + std::to_string(frame.height));
+  }
+  switch (mode) {
+    case ShadeMode::kLambert:
+      shade_lambert(frame, scene, view);
+      break;
+    case ShadeMode::kFaceIds:
+      shade_ids(frame);
+      break;
+    case ShadeMode::kDepth:
+      shade_depth(frame);
+      break;
+  }
+}
+
+}  // namespace vsd

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and CLI tests: one executable, every tests/*_test.cpp.
+file(GLOB VSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(vsd_tests ${VSD_TEST_SOURCES})
+target_link_libraries(vsd_tests PRIVATE vsd vsd_warnings GTest::gtest_main TBB::tbb)
+target_include_directories(vsd_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(vsd_tests PRIVATE
+  VSD_MESH_DIR="${VSD_MESH_DIR}"
+  VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  VSD_CLI="$<TARGET_FILE:vsd_cli>")
+add_dependencies(vsd_tests vsd_cli)
+gtest_discover_tests(vsd_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(oracles)
+
+# The installed package works for a program outside the tree (examples/render_mesh).
+set(VSD_EXAMPLE_FLAGS "")
+if(VSD_SANITIZE)
+  set(VSD_EXAMPLE_FLAGS "-fsanitize=address,undefined")  # the library needs the sanitizer runtime
+endif()
+add_test(NAME install_and_build_example
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 ${VSD_MESH_DIR}/elephant.off "${VSD_EXAMPLE_FLAGS}")
+set_tests_properties(install_and_build_example PROPERTIES DEPENDS vsd_tests)

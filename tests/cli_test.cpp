@@ -1,0 +1,157 @@
+// The command line: the contract of DESIGN.md §3, and a one-line error with a non-zero exit (never
+// a crash) for every kind of bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  bool signalled;
+  std::string out, err;
+};
+
+fs::path scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("vsd_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliRun vsd(const std::string& args) {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string cmd = "cd '" + scratch().string() + "' && '" VSD_CLI "' " + args + " >'" +
+                          out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) != 0, slurp(out),
+          slurp(err)};
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// A failing run: non-zero exit, no signal, and exactly one line on stderr containing every
+// `needle`.
+void expect_error(const std::string& args, std::initializer_list<std::string> needles) {
+  SCOPED_TRACE("vsd " + args);
+  const CliRun r = vsd(args);
+  EXPECT_FALSE(r.signalled);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.exit_code, -1);
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
+}
+
+const std::string kCube =
+    "OFF\n8 6 0\n-1 -1 -1\n-1 -1 1\n-1 1 -1\n-1 1 1\n1 -1 -1\n1 -1 1\n1 1 -1\n1 1 1\n"
+    "4 0 1 3 2\n4 4 6 7 5\n4 0 4 5 1\n4 2 3 7 6\n4 0 2 6 4\n4 1 5 7 3\n";
+
+TEST(Cli, AlgosListsTheZBuffer) {
+  const CliRun r = vsd("algos");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("zbuffer", 0), 0u) << r.out;
+}
+
+TEST(Cli, RenderWithoutArgumentsWritesVsdPng) {
+  fs::remove(scratch() / "vsd.png");
+  const CliRun r = vsd("render --width 160 --height 120");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "quiet when not on a terminal: " << r.err;
+  ASSERT_TRUE(fs::exists(scratch() / "vsd.png"));
+  EXPECT_EQ(slurp(scratch() / "vsd.png").substr(1, 3), "PNG");
+}
+
+TEST(Cli, RenderWritesIdsDepthStatsAndExplain) {
+  const fs::path cube = write("cube.off", kCube);
+  const CliRun r = vsd("render " + cube.string() +
+                       " --width 64 --height 48 --out c.png --ids c_ids.npy --depth c_depth.npy"
+                       " --stats c.json --explain c_explain --cull back --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string ids = slurp(scratch() / "c_ids.npy"), depth = slurp(scratch() / "c_depth.npy");
+  EXPECT_EQ(ids.substr(1, 5), "NUMPY");
+  EXPECT_NE(ids.find("'descr': '<i4'"), std::string::npos);
+  EXPECT_NE(ids.find("(48, 64)"), std::string::npos);
+  EXPECT_NE(depth.find("'descr': '<f4'"), std::string::npos);
+  EXPECT_EQ((ids.size() - 64 * 48 * 4) % 64, 0u);  // header padded to 64 bytes
+  const std::string stats = slurp(scratch() / "c.json");
+  EXPECT_NE(stats.find("\"fragments_tested\""), std::string::npos);
+  EXPECT_NE(stats.find("\"faces_culled\": 3"), std::string::npos)
+      << stats;  // a cube shows three faces
+  EXPECT_TRUE(fs::exists(scratch() / "c_explain" / "overdraw.png"));
+  EXPECT_TRUE(fs::exists(scratch() / "c_explain" / "depth_buffer.png"));
+}
+
+TEST(Cli, BenchWritesTheContractJson) {
+  const fs::path cube = write("bench_cube.off", kCube);
+  const CliRun r = vsd("bench " + cube.string() +
+                       " --algo zbuffer --frames 3 --width 64 --height 48 --json b.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string j = slurp(scratch() / "b.json");
+  for (const char* key :
+       {"\"results\"", "\"algo\": \"zbuffer\"", "\"frame_ms_median\"", "\"frame_ms_min\"",
+        "\"frames\": 3", "\"faces\": 6", "\"width\": 64", "\"height\": 48"}) {
+    EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
+  }
+}
+
+TEST(Cli, BadInputGivesOneClearLine) {
+  const fs::path cube = write("ok.off", kCube);
+  const std::string c = cube.string();
+  expect_error("render /nonexistent/x.off", {"/nonexistent/x.off"});
+  expect_error("render " + write("x.xyz", "hello").string(), {"x.xyz", "format"});
+  expect_error("render " + write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1\n").string(),
+               {"bad.off"});
+  expect_error(
+      "render " + write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").string(),
+      {"range.off", "7"});
+  expect_error(
+      "render " + write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n").string(),
+      {"nan.off"});
+  expect_error("render " + write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").string(),
+               {"bad.obj", "9"});
+  expect_error("render " + write("junk.obj", "v 0 0 zero\n").string(), {"junk.obj"});
+  expect_error(
+      "render " +
+          write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n").string(),
+      {"bad.ply"});
+  expect_error("render " + write("bad.json", "{\"objects\": [ }").string(), {"bad.json"});
+  expect_error("render " + c + " --width 0", {"width"});
+  expect_error("render " + c + " --height -3", {"height"});
+  expect_error("render " + c + " --near 0", {"near"});
+  expect_error("render " + c + " --near -1", {"near"});
+  expect_error("render " + c + " --near 5 --far 2", {"near", "far"});
+  expect_error("render " + c + " --near 2 --far 2", {"near", "far"});
+  expect_error("render " + c + " --fovy 0", {"fovy"});
+  expect_error("render " + c + " --fovy 180", {"fovy"});
+  expect_error("render " + c + " --fovy 200", {"fovy"});
+  expect_error("render " + c + " --algo nope", {"nope", "zbuffer"});
+  expect_error("render " + c + " --eye 1,2", {"--eye"});
+  expect_error("render " + c + " --eye a,b,c", {"--eye"});
+  expect_error("render " + c + " --target 1,2,3,4", {"--target"});
+  expect_error("render " + c + " --up 0,0,0", {"up"});
+  expect_error("render " + c + " --eye nan,0,0", {"--eye"});
+  expect_error("render " + c + " --width abc", {"width"});
+  expect_error("bench " + c + " --algo zbuffer,nope --frames 1", {"nope"});
+}
+
+}  // namespace

@@ -1,0 +1,46 @@
+// Progress on a terminal: a single status line on stderr, redrawn in place, only when stderr is a
+// terminal (quiet in pipes, logs and CI).
+#pragma once
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace vsd::cli {
+
+class Progress {
+ public:
+  Progress() : enabled_(isatty(STDERR_FILENO) != 0) {}
+  ~Progress() { done(); }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  // "label" or "label k/n", with the time since the label first appeared.
+  void update(const std::string& label, int k = 0, int n = 0) {
+    if (!enabled_) return;
+    if (label != label_) label_ = label, start_ = std::chrono::steady_clock::now();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (n > 0) {
+      std::fprintf(stderr, "\r\033[Kvsd: %s %d/%d (%.1f s)", label.c_str(), k, n, s);
+    } else {
+      std::fprintf(stderr, "\r\033[Kvsd: %s…", label.c_str());
+    }
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void done() {
+    if (shown_) std::fprintf(stderr, "\r\033[K"), std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::string label_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace vsd::cli

@@ -1,0 +1,69 @@
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "view_flags.hpp"
+#include "vsd/vsd.hpp"
+
+namespace vsd::cli {
+
+namespace {
+
+struct RenderFlags {
+  std::string scene, algo = "zbuffer", out = "vsd.png", ids, depth, svg, stats, explain;
+  std::string color = "lambert";
+  ViewFlags view;
+};
+
+void run_render(const RenderFlags& f) {
+  Progress progress;
+  progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
+  const Scene scene = load_scene_or_default(f.scene);
+  const View view = f.view.view(scene);
+  RenderOptions options = f.view.options();
+  options.explain_dir = f.explain;
+  std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
+  if (!f.svg.empty()) {
+    throw Error("--svg: " + f.algo +
+                " makes no vector output (object-space algorithms will; see vsd algos)");
+  }
+  progress.update("building " + f.algo);
+  algo->build(scene);
+  progress.update("rendering " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  Frame frame = algo->render(view, options);
+  progress.update("writing");
+  const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
+                         : f.color == "depth" ? ShadeMode::kDepth
+                                              : ShadeMode::kLambert;
+  shade(frame, scene, view, mode);
+  write_png(f.out, frame);
+  if (!f.ids.empty()) write_ids_npy(f.ids, frame);
+  if (!f.depth.empty()) write_depth_npy(f.depth, frame);
+  if (!f.stats.empty()) write_stats_json(f.stats, frame, f.algo);
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+  auto flags = std::make_shared<RenderFlags>();
+  auto* cmd =
+      app.add_subcommand("render", "render a scene (or the built-in default scene) to a picture");
+  cmd->add_option("scene", flags->scene, "a mesh file (OBJ, OFF, PLY, STL, glTF) or a scene JSON");
+  cmd->add_option("--algo", flags->algo, "algorithm (see vsd algos)")->capture_default_str();
+  cmd->add_option("--out", flags->out, "colour picture (PNG)")->capture_default_str();
+  cmd->add_option("--color", flags->color,
+                  "colouring: lambert, ids (false colour per face) or depth")
+      ->check(CLI::IsMember({"lambert", "ids", "depth"}))
+      ->capture_default_str();
+  cmd->add_option("--ids", flags->ids, "face ids as .npy (<i4, shape (H, W), -1 = background)");
+  cmd->add_option("--depth", flags->depth,
+                  "view-axis depth as .npy (<f4, shape (H, W), inf = background)");
+  cmd->add_option("--svg", flags->svg, "vector output (object-space algorithms only)");
+  cmd->add_option("--stats", flags->stats, "statistics as JSON");
+  cmd->add_option("--explain", flags->explain, "folder for pictures of the algorithm's inside");
+  flags->view.add_to(*cmd);
+  cmd->callback([flags] { run_render(*flags); });
+}
+
+}  // namespace vsd::cli

@@ -1,0 +1,204 @@
+// vsd's z-buffer against Mesa's llvmpipe (OSMesa) on one mesh, in the same process, on the same
+// cores: both render the same view to face ids and view-axis depth, frames alternating.
+//
+//   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "compare.hpp"
+#include "core/triangle_scene.hpp"
+#include "mesa_reference.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
+#include "vsd/io.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+struct Timing {
+  double median = 0, min = 0;
+};
+
+Timing summarise(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  const size_t n = ms.size();
+  return {n % 2 == 1 ? ms[n / 2] : (ms[n / 2 - 1] + ms[n / 2]) * 0.5, ms.front()};
+}
+
+struct Args {
+  std::string mesh, json;
+  int width = 1920, height = 1080, frames = 20, threads = 0;
+};
+
+int parse_int(const std::string& flag, const char* text, int lo) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > 1 << 20) {
+    throw vsd::Error(flag + ": expected an integer >= " + std::to_string(lo) + ", got '" + text +
+                     "'");
+  }
+  return static_cast<int>(v);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) {
+      if (!a.mesh.empty()) throw vsd::Error("more than one MESH given ('" + arg + "')");
+      a.mesh = arg;
+      continue;
+    }
+    if (i + 1 >= argc) throw vsd::Error(arg + ": missing value");
+    const char* value = argv[++i];
+    if (arg == "--width") {
+      a.width = parse_int(arg, value, 1);
+    } else if (arg == "--height") {
+      a.height = parse_int(arg, value, 1);
+    } else if (arg == "--frames") {
+      a.frames = parse_int(arg, value, 1);
+    } else if (arg == "--threads") {
+      a.threads = parse_int(arg, value, 1);
+    } else if (arg == "--json") {
+      a.json = value;
+    } else {
+      throw vsd::Error("unknown flag " + arg);
+    }
+  }
+  if (a.mesh.empty()) throw vsd::Error("no MESH given");
+  if (a.threads == 0)
+    a.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return a;
+}
+
+int run(const Args& args) {
+  // llvmpipe sizes its thread pool from this when the first context is created.
+  setenv("LP_NUM_THREADS", std::to_string(args.threads).c_str(), 1);
+
+  const vsd::Scene scene = vsd::load_scene(args.mesh);
+  const vsd::TriangleScene ts = vsd::flatten(scene);
+  vsd::View view;
+  view.width = args.width;
+  view.height = args.height;
+  view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
+  vsd::validate(view);
+
+  auto start = Clock::now();
+  auto zbuffer = vsd::make_algorithm("zbuffer");
+  zbuffer->build(scene);
+  const double vsd_build_ms = ms_since(start);
+  start = Clock::now();
+  vsd::MesaRenderer mesa(ts, args.width, args.height);
+  const double mesa_build_ms = ms_since(start);
+  mesa.set_view(view);
+
+  vsd::RenderOptions options;
+  options.threads = args.threads;
+  // Each side fills a Frame it keeps from frame to frame (ids and view-axis depth in memory).
+  auto mesa_frame = [&](vsd::Frame& frame) {
+    mesa.draw();
+    mesa.read(frame);
+  };
+
+  // Warm-up (caches, thread pools, llvmpipe's shader compilation), and a check that both see the
+  // same picture, so the race is between equals.
+  vsd::Frame ours, theirs;
+  for (int i = 0; i < 2; ++i) {
+    zbuffer->render(view, options, ours);
+    mesa_frame(theirs);
+  }
+  const vsd::Agreement agreement = vsd::compare(ours, theirs, 1e-3);
+
+  std::vector<double> vsd_ms, mesa_ms;
+  for (int i = 0; i < args.frames; ++i) {
+    // Alternate who goes first, so neither always runs on a cache the other warmed.
+    for (int turn = 0; turn < 2; ++turn) {
+      if ((turn == 0) == (i % 2 == 0)) {
+        start = Clock::now();
+        zbuffer->render(view, options, ours);
+        vsd_ms.push_back(ms_since(start));
+      } else {
+        start = Clock::now();
+        mesa_frame(theirs);
+        mesa_ms.push_back(ms_since(start));
+      }
+    }
+  }
+  const Timing v = summarise(vsd_ms), m = summarise(mesa_ms);
+  const double ratio = m.median / v.median;
+
+  std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", args.mesh.c_str(),
+              ts.face_normal.size(), ts.triangles.size(), args.width, args.height, args.frames,
+              args.threads, mesa.gl_renderer().c_str());
+  std::printf("agreement: %.4f%% of %zu covered pixels the same face\n", agreement.fraction * 100.0,
+              agreement.covered);
+  std::printf(
+      "vsd zbuffer median %.3f ms (min %.3f) | llvmpipe median %.3f ms (min %.3f) | "
+      "ratio llvmpipe/vsd = %.3f (>1 means vsd is faster)\n",
+      v.median, v.min, m.median, m.min, ratio);
+
+  if (!args.json.empty()) {
+    auto result = [&](const char* algo, const Timing& t, double build_ms) {
+      nlohmann::ordered_json r;
+      r["algo"] = algo;
+      r["frame_ms_median"] = t.median;
+      r["frame_ms_min"] = t.min;
+      r["frames"] = args.frames;
+      r["faces"] = ts.face_normal.size();
+      r["width"] = args.width;
+      r["height"] = args.height;
+      r["build_ms"] = build_ms;
+      return r;
+    };
+    nlohmann::ordered_json j;
+    j["mesh"] = args.mesh;
+    j["threads"] = args.threads;
+    j["gl_renderer"] = mesa.gl_renderer();
+    j["results"] = {result("zbuffer", v, vsd_build_ms), result("llvmpipe", m, mesa_build_ms)};
+    j["ratio_llvmpipe_over_vsd"] = ratio;
+    j["agreement"] = agreement.fraction;
+    std::ofstream out(args.json);
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) throw vsd::Error(args.json + ": cannot write: " + std::strerror(errno));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr,
+                 "vsd_bench_mesa: %s\nusage: vsd_bench_mesa MESH [--width 1920] [--height 1080] "
+                 "[--frames 20] [--threads N] [--json OUT]\n",
+                 e.what());
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vsd_bench_mesa: %s\n", e.what());
+    return 1;
+  }
+}

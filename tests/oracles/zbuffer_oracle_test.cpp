@@ -1,0 +1,159 @@
+// The z-buffer against the oracles: Embree 3 (one ray through each pixel centre) and Mesa's
+// llvmpipe (OpenGL with the depth test on, faces drawn with their id as colour), on real CGAL
+// meshes and on adversarial scenes: >= 99.9% of covered pixels the same face, view-axis depth
+// within 1e-3 relative where the face is the same.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "compare.hpp"
+#include "core/triangle_scene.hpp"
+#include "embree_reference.hpp"
+#include "mesa_reference.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/io.hpp"
+
+namespace vsd {
+namespace {
+
+constexpr double kMinAgreement = 0.999;
+constexpr double kDepthTol = 1e-3;
+
+struct Case {
+  std::string name;
+  Scene scene;
+  View view;
+  CullMode cull = CullMode::kNone;
+};
+
+void check(const Case& c) {
+  SCOPED_TRACE(c.name);
+  auto zb = make_algorithm("zbuffer");
+  zb->build(c.scene);
+  RenderOptions o;
+  o.cull = c.cull;
+  const Frame ours = zb->render(c.view, o);
+  const TriangleScene ts = flatten(c.scene);
+  // Embree has no culling: compare it only where culling is off.
+  if (c.cull == CullMode::kNone) {
+    const Frame rays = embree_render(ts, c.view);
+    const Agreement a = compare(ours, rays, kDepthTol);
+    std::printf("[ oracle ] %-28s embree   %9.5f%% of %zu covered pixels, %zu depth misses\n",
+                c.name.c_str(), 100 * a.fraction, a.covered, a.depth_bad);
+    EXPECT_GE(a.fraction, kMinAgreement);
+    EXPECT_EQ(a.depth_bad, 0u);
+    EXPECT_GT(a.covered, size_t(c.view.width) * c.view.height / 50)
+        << "the view must show something";
+  }
+  MesaRenderer mesa(ts, c.view.width, c.view.height);
+  const Frame gl = mesa.render(c.view, c.cull);
+  const Agreement m = compare(ours, gl, kDepthTol);
+  std::printf("[ oracle ] %-28s llvmpipe %9.5f%% of %zu covered pixels, %zu depth misses\n",
+              c.name.c_str(), 100 * m.fraction, m.covered, m.depth_bad);
+  EXPECT_GE(m.fraction, kMinAgreement);
+  EXPECT_EQ(m.depth_bad, 0u);
+}
+
+std::string mesh_path(const std::string& name) {
+  const std::string p = std::string(VSD_MESH_DIR) + "/" + name;
+  if (!std::filesystem::exists(p)) ADD_FAILURE() << p << " is missing: run `make deps`";
+  return p;
+}
+
+View framed(const Scene& s, int w, int h) {
+  View v;
+  v.width = w;
+  v.height = h;
+  v.camera = frame_bounds(s.bounds(), double(w) / h);
+  return v;
+}
+
+class RealMeshes : public testing::TestWithParam<const char*> {};
+
+TEST_P(RealMeshes, PerspectiveOrthographicAndCulled) {
+  const std::string path = mesh_path(GetParam());
+  const Scene s = load_scene(path);
+  Case c{std::string(GetParam()), s, framed(s, 1600, 1200)};
+  check(c);
+  c.name += " culled";
+  c.cull = CullMode::kBack;
+  check(c);
+  c.name = std::string(GetParam()) + " ortho";
+  c.cull = CullMode::kNone;
+  c.view.camera.projection = Projection::kOrthographic;
+  check(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cgal, RealMeshes,
+                         testing::Values("armadillo.off", "ChineseDragon-10kv.off", "bunny00.off",
+                                         "fandisk.off", "elephant.off", "cow.off"));
+
+TEST(Adversarial, NearPlaneCuttingARealMesh) {
+  const Scene s = load_scene(mesh_path("armadillo.off"));
+  View v = framed(s, 800, 600);
+  // The eye inside the bounds, looking through the mesh: many faces cross the near plane or lie
+  // behind the eye.
+  const Bounds b = s.bounds();
+  v.camera.eye = b.center() + (b.max - b.center()) * glm::dvec3(0.1, 0.3, 0.6);
+  v.camera.target = b.center() - (b.max - b.center()) * glm::dvec3(0.2, 0.0, 0.5);
+  v.camera.near = b.radius() * 0.02;
+  v.camera.far = b.radius() * 4;
+  check({"armadillo near-plane", s, v});
+}
+
+TEST(Adversarial, DefaultSceneInterpenetrationAndCycle) {
+  const Scene s = default_scene();
+  check({"default scene", s, framed(s, 1024, 768)});
+}
+
+TEST(Adversarial, GroundPlaneReachingBehindTheEye) {
+  Scene s = default_scene();  // its ground is a 12 x 12 square
+  View v;
+  v.width = 960;
+  v.height = 540;
+  v.camera.eye = {0.5, 0.35, 4.5};  // low over the ground, which extends far behind the eye
+  v.camera.target = {-0.5, 0.6, 0.0};
+  v.camera.fovy = 70;
+  v.camera.near = 0.01;
+  v.camera.far = 30;
+  check({"ground behind eye", s, v});
+}
+
+// Three long quads, each over the next and under the previous (no depth order exists), plus two
+// quads crossing along a line, in one close-up view.
+TEST(Adversarial, CyclicOverlapAndCrossingQuads) {
+  Scene s;
+  Mesh m;
+  auto quad = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
+    const uint32_t i = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {a, b, c, d});
+    m.add_face({i, i + 1, i + 2, i + 3});
+  };
+  for (int k = 0; k < 3; ++k) {
+    const glm::mat4 r =
+        glm::rotate(glm::mat4(1.0f), glm::radians(120.0f * float(k)), glm::vec3(0, 0, 1));
+    auto p = [&](float x, float y, float z) { return glm::vec3(r * glm::vec4(x, y, z, 1.0f)); };
+    // Runs along x from z = +0.3 (over) to z = -0.3 (under), offset from the centre.
+    quad(p(-2, 0.4f, 0.3f), p(2, 0.4f, -0.3f), p(2, 0.9f, -0.3f), p(-2, 0.9f, 0.3f));
+  }
+  quad({-3, -3, -1}, {3, -3, 1}, {3, -2, 1}, {-3, -2, -1});
+  quad({-3, -3, 1}, {3, -3, -1}, {3, -2, -1}, {-3, -2, 1});
+  s.meshes.push_back(m);
+  s.objects.push_back(Object{});
+  View v;
+  v.width = 800;
+  v.height = 800;
+  v.camera.eye = {0.2, 0.1, 8};
+  v.camera.target = {0, -0.5, 0};
+  v.camera.fovy = 50;
+  v.camera.near = 1;
+  v.camera.far = 20;
+  check({"cycle and crossing", s, v});
+}
+
+}  // namespace
+}  // namespace vsd

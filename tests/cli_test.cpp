@@ -101,6 +101,15 @@ TEST(Cli, RenderWritesIdsDepthStatsAndExplain) {
   EXPECT_TRUE(fs::exists(scratch() / "c_explain" / "depth_buffer.png"));
 }
 
+TEST(Cli, DegenerateFacesAreKeptAndReported) {
+  const fs::path p =
+      write("degenerate.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n2 0 0\n3 0 1 2\n3 0 1 3\n");
+  const CliRun r = vsd("render " + p.string() + " --width 32 --height 32 --stats d.json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 degenerate face"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(scratch() / "d.json").find("\"faces_degenerate\": 1"), std::string::npos);
+}
+
 TEST(Cli, BenchWritesTheContractJson) {
   const fs::path cube = write("bench_cube.off", kCube);
   const CliRun r = vsd("bench " + cube.string() +

@@ -1,3 +1,4 @@
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -16,10 +17,23 @@ struct RenderFlags {
   ViewFlags view;
 };
 
+// Degenerate faces are kept (they keep their ids) but cover nothing: say so once, not silently.
+void report_degenerate_faces(const Scene& scene, Progress& progress) {
+  size_t count = 0;
+  for (const Object& o : scene.objects) {
+    if (o.kind == Object::Kind::kMesh) count += scene.meshes[o.mesh].degenerate_faces;
+  }
+  if (count == 0) return;
+  progress.done();
+  std::fprintf(stderr, "vsd: note: %zu degenerate face%s (zero area) kept; they cover no pixel\n",
+               count, count == 1 ? "" : "s");
+}
+
 void run_render(const RenderFlags& f) {
   Progress progress;
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = load_scene_or_default(f.scene);
+  report_degenerate_faces(scene, progress);
   const View view = f.view.view(scene);
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;

@@ -147,6 +147,7 @@ class ZBuffer final : public Algorithm {
     }
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles.size()));
+    s.set("faces_degenerate", double(scene_.degenerate_faces));
     s.set("faces_culled", double(culled));
     s.set("triangles_clipped", double(binned.counts.clipped));
     s.set("triangles_rejected", double(binned.counts.rejected));

@@ -1,7 +1,9 @@
 // Mesh loaders (OFF, OBJ, PLY, STL, glTF) and vsd::validate: face order and polygons kept, and
 // every kind of bad input ends in a vsd::Error that names the file and the element.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "test_util.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -22,28 +24,10 @@ struct BadInput {
   std::string text, expected;
 };
 
-// A fresh folder per test, removed afterwards.
-class LoaderTest : public ::testing::Test {
+class LoaderTest : public vsd::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("vsd_" + std::string(info->test_suite_name()) + "_" +
-                                        info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
   // Each case, written to a file with extension `ext`, fails to load with the expected message.
   void expect_rejected(const std::string& ext, const std::vector<BadInput>& cases);
-
-  fs::path dir_;
 };
 
 // The message of the vsd::Error that `f` throws ("" and a failure if it throws none).

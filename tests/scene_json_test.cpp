@@ -1,7 +1,9 @@
 // Scene JSON (docs/scene-format.md): the example scenes load as documented, transforms compose as
 // documented, and every bad scene ends in a vsd::Error naming the file and the JSON element.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "test_util.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -17,24 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder per test, removed afterwards.
-class SceneJsonTest : public ::testing::Test {
+class SceneJsonTest : public vsd::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("vsd_" + std::string(info->test_suite_name()) + "_" +
-                                        info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
   // Loads `json` written as scene.json and returns the vsd::Error's message.
   std::string error_of(const std::string& json) {
     const std::string path = write("scene.json", json);
@@ -58,8 +44,6 @@ class SceneJsonTest : public ::testing::Test {
       EXPECT_EQ(message, want);
     }
   }
-
-  fs::path dir_;
 };
 
 constexpr const char* kTriangle =

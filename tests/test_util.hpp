@@ -1,6 +1,13 @@
 // Helpers shared by the unit tests.
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vsd/scene.hpp"
@@ -40,5 +47,27 @@ inline void add_mesh_object(Scene& s, Mesh m, const glm::mat4& transform = glm::
   o.transform = transform;
   s.objects.push_back(o);
 }
+
+// A fresh folder per test, removed afterwards, and a way to write files into it.
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vsd_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+            std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::filesystem::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  std::filesystem::path dir_;
+};
 
 }  // namespace vsd::test

@@ -1,5 +1,6 @@
 #include <string>
 
+#include "algorithms/raycast/raycast.hpp"
 #include "algorithms/zbuffer/zbuffer.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
@@ -18,6 +19,8 @@ const std::vector<Entry>& entries() {
       {{"zbuffer",
         "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)"},
        make_zbuffer},
+      {{"raycast", "ray casting: a BVH (binned SAH) and a watertight triangle test; the reference"},
+       make_raycast},
   };
   return list;
 }

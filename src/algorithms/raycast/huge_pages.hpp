@@ -1,0 +1,56 @@
+// An allocator for the ray caster's big arrays (primitives, BVH nodes, build scratch): blocks of
+// 256 KiB and more are rounded up to whole 2 MiB pages and marked for transparent huge pages,
+// because first-touch page faults of 4 KiB pages otherwise cost about as much as the BVH build
+// itself (measured: ~10 us each in a VM). Smaller blocks come from operator new as usual.
+#pragma once
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace vsd::raycast {
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  static constexpr size_t kHuge = size_t(1) << 21;
+  static constexpr size_t kThreshold = size_t(1) << 18;
+
+  HugePageAllocator() = default;
+  template <class U>
+  explicit HugePageAllocator(const HugePageAllocator<U>&) {}
+
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kThreshold)
+      return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
+    const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) {
+    if (n * sizeof(T) < kThreshold) {
+      ::operator delete(p, std::align_val_t(alignof(T)));
+    } else {
+      std::free(p);
+    }
+  }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+};
+
+template <class T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace vsd::raycast

@@ -1,0 +1,272 @@
+// Ray casting: one ray through every pixel centre, the nearest hit between the near and far planes.
+// This work is based on: A. Appel, "Some Techniques for Shading Machine Renderings of Solids",
+// AFIPS 1968 (visibility by casting a ray per pixel), with the watertight ray/triangle test of
+// Woop, Benthin and Wald (JCGT 2013, see intersect.hpp) and a binned SAH BVH (Wald 2007, see
+// bvh.hpp).
+//
+// The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
+// view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
+// tiles in parallel; each pixel is written by one ray alone, so the frame does not depend on the
+// thread count. It is the reference the other algorithms are checked against.
+#include "algorithms/raycast/raycast.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "algorithms/raycast/ray_scene.hpp"
+#include "explain/pictures.hpp"
+#include "vsd/error.hpp"
+#include "vsd/io.hpp"
+
+namespace vsd {
+
+namespace {
+
+using raycast::Cull;
+using raycast::Hit;
+using raycast::RayCounts;
+
+constexpr int kTile = 16;
+constexpr int kExplainLevels = 6;
+
+struct TileCounts {
+  uint64_t hits = 0, nodes = 0, tests = 0;
+};
+
+Cull to_cull(CullMode mode) {
+  switch (mode) {
+    case CullMode::kNone:
+      return Cull::kNone;
+    case CullMode::kBack:
+      return Cull::kBack;
+    case CullMode::kFront:
+      return Cull::kFront;
+  }
+  return Cull::kNone;
+}
+
+class RayCast final : public Algorithm {
+ public:
+  std::string_view name() const override { return "raycast"; }
+
+  void build(const Scene& scene) override {
+    const auto start = std::chrono::steady_clock::now();
+    scene_.build(scene);
+    build_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  using Algorithm::render;
+  void render(const View& view, const RenderOptions& options, Frame& frame) override {
+    validate(view);
+    const int w = view.width, h = view.height;
+    frame.reshape(w, h);
+    visited_.resize(size_t(w) * h);
+    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+    tile_counts_.assign(size_t(tiles_x) * tiles_y, TileCounts{});
+    const raycast::PixelRays rays(view);
+    const auto tnear = float(view.camera.near);
+    // t < tmax keeps the far plane itself.
+    const float tmax =
+        std::nextafter(float(view.camera.far), std::numeric_limits<float>::infinity());
+    const Cull cull = to_cull(options.cull);
+
+    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
+        TileCounts& tc = tile_counts_[size_t(tile)];
+        // The tile's rays, widened by 1/64 pixel so rounding in the rays cannot leave the frustum.
+        constexpr double kPad = 1.0 / 64;
+        const double cx[4] = {x0 - kPad, x1 - 1 + kPad, x1 - 1 + kPad, x0 - kPad};
+        const double cy[4] = {y0 - kPad, y0 - kPad, y1 - 1 + kPad, y1 - 1 + kPad};
+        glm::dvec3 corner_org[4], corner_dir[4];
+        for (int k = 0; k < 4; ++k) {
+          corner_org[k] = rays.origin(cx[k], cy[k]);
+          corner_dir[k] = rays.direction(cx[k], cy[k]);
+        }
+        const uint32_t start = scene_.entry_node(raycast::make_frustum(corner_org, corner_dir));
+        for (int y = y0; y < y1; ++y) {
+          const size_t row = frame.pixel(0, y);
+          if (start == raycast::kNoNode) {  // no ray of the tile can hit anything
+            std::fill(frame.face.begin() + row + x0, frame.face.begin() + row + x1, -1);
+            std::fill(frame.depth.begin() + row + x0, frame.depth.begin() + row + x1,
+                      std::numeric_limits<float>::infinity());
+            std::fill(visited_.begin() + row + x0, visited_.begin() + row + x1, 0u);
+            continue;
+          }
+          for (int x = x0; x < x1; ++x) {
+            const raycast::Ray ray = rays.ray(x, y, tnear, cull);
+            Hit hit;
+            hit.t = tmax;
+            RayCounts counts;
+            const size_t p = row + x;
+            if (scene_.intersect<false>(ray, hit, counts, start)) {
+              frame.face[p] = scene_.face_of(hit);
+              frame.depth[p] = hit.t;
+              ++tc.hits;
+            } else {
+              frame.face[p] = -1;
+              frame.depth[p] = std::numeric_limits<float>::infinity();
+            }
+            visited_[p] = counts.nodes;
+            tc.nodes += counts.nodes;
+            tc.tests += counts.tests;
+          }
+        }
+      });
+    });
+
+    TileCounts total;
+    for (const TileCounts& c : tile_counts_) {
+      total.hits += c.hits, total.nodes += c.nodes, total.tests += c.tests;
+    }
+    const double rays_cast = double(w) * h;
+    const raycast::BvhStats& b = scene_.bvh().stats;
+    Stats& s = frame.stats;
+    s.set("triangles", double(scene_.triangles()));
+    s.set("spheres", double(scene_.spheres()));
+    s.set("primitives_skipped", double(scene_.skipped()));
+    s.set("bvh_nodes", double(b.nodes));
+    s.set("bvh_leaves", double(b.leaves));
+    s.set("bvh_depth", double(b.max_depth));
+    s.set("bvh_max_leaf", double(b.max_leaf));
+    s.set("bvh_sah_cost", b.sah_cost);
+    s.set("bvh_build_ms", b.build_ms);
+    s.set("build_ms", build_ms_);
+    s.set("rays", rays_cast);
+    s.set("hits", double(total.hits));
+    s.set("nodes_visited", double(total.nodes));
+    s.set("triangle_tests", double(total.tests));
+    s.set("nodes_visited_per_ray", double(total.nodes) / rays_cast);
+    s.set("triangle_tests_per_ray", double(total.tests) / rays_cast);
+    if (!options.explain_dir.empty()) explain(options.explain_dir, view, frame);
+  }
+
+ private:
+  void explain(const std::string& dir, const View& view, const Frame& frame) const {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+    const uint32_t max_visited = *std::max_element(visited_.begin(), visited_.end());
+    write_heatmap_png(dir + "/nodes_visited.png", view.width, view.height, visited_, max_visited);
+    write_png(dir + "/bvh.png", bvh_picture(view, frame));
+  }
+
+  // The boxes of the top BVH levels, outlined in a colour per level, over a dim face-id picture.
+  Frame bvh_picture(const View& view, const Frame& frame) const {
+    Frame pic(view.width, view.height);
+    pic.color.resize(frame.face.size());
+    for (size_t i = 0; i < frame.face.size(); ++i) {
+      const int32_t f = frame.face[i];
+      if (f < 0) {
+        pic.color[i] = {12, 14, 20, 255};
+        continue;
+      }
+      const uint32_t hsh = uint32_t(f) * 2654435761u;
+      pic.color[i] = {uint8_t(50 + (hsh >> 24) % 70), uint8_t(50 + (hsh >> 16) % 70),
+                      uint8_t(50 + (hsh >> 8) % 70), 255};
+    }
+    static constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 255},
+                                                     {255, 120, 40, 255},  {230, 50, 90, 255},
+                                                     {150, 80, 230, 255},  {60, 170, 255, 255}};
+    const raycast::HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
+    if (nodes.empty()) return pic;
+    // Deepest levels first, so the coarse boxes stay on top.
+    std::vector<std::pair<uint32_t, int>> todo{{0u, 0}}, boxes;
+    while (!todo.empty()) {
+      const auto [i, level] = todo.back();
+      todo.pop_back();
+      boxes.emplace_back(i, level);
+      if (nodes[i].count == 0 && level + 1 < kExplainLevels) {
+        todo.emplace_back(i + 1, level + 1);
+        todo.emplace_back(nodes[i].offset, level + 1);
+      }
+    }
+    std::stable_sort(boxes.begin(), boxes.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
+    const CameraBasis basis = camera_basis(view.camera);
+    const bool persp = view.camera.projection == Projection::kPerspective;
+    const double half_h =
+        persp ? std::tan(glm::radians(view.camera.fovy) * 0.5) : view.camera.ortho;
+    const double half_w = half_h * view.width / view.height;
+    auto to_view = [&](const glm::dvec3& p) {
+      const glm::dvec3 d = p - view.camera.eye;
+      return glm::dvec3(glm::dot(d, basis.right), glm::dot(d, basis.up),
+                        glm::dot(d, basis.forward));
+    };
+    auto to_pixel = [&](const glm::dvec3& v) {
+      const double s = persp ? 1.0 / v.z : 1.0;
+      return glm::dvec2((v.x * s / half_w + 1) * 0.5 * view.width,
+                        (1 - v.y * s / half_h) * 0.5 * view.height);
+    };
+    for (const auto& [i, level] : boxes) {
+      const glm::vec3 lo = nodes[i].lo(), hi = nodes[i].hi();
+      glm::dvec3 corner[8];
+      for (int k = 0; k < 8; ++k) {
+        corner[k] =
+            to_view(glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z));
+      }
+      for (int a = 0; a < 8; ++a) {
+        for (int bit = 1; bit < 8; bit <<= 1) {
+          if (a & bit) continue;
+          glm::dvec3 p = corner[a], q = corner[a | bit];
+          // Keep the part in front of the near plane.
+          const double zn = view.camera.near;
+          if (p.z < zn && q.z < zn) continue;
+          if (p.z < zn) p = q + (p - q) * ((q.z - zn) / (q.z - p.z));
+          if (q.z < zn) q = p + (q - p) * ((p.z - zn) / (p.z - q.z));
+          draw_line(pic, to_pixel(p), to_pixel(q), kLevel[level]);
+        }
+      }
+    }
+    return pic;
+  }
+
+  // A line clipped to the image (Liang-Barsky), one pixel wide.
+  static void draw_line(Frame& pic, glm::dvec2 a, glm::dvec2 b, Rgba8 color) {
+    double t0 = 0, t1 = 1;
+    const glm::dvec2 d = b - a;
+    const double lim[2] = {double(pic.width), double(pic.height)};
+    for (int k = 0; k < 2; ++k) {
+      const double p[2] = {-d[k], d[k]}, q[2] = {a[k], lim[k] - a[k]};
+      for (int s = 0; s < 2; ++s) {
+        if (p[s] == 0) {
+          if (q[s] < 0) return;
+          continue;
+        }
+        const double r = q[s] / p[s];
+        if (p[s] < 0)
+          t0 = std::max(t0, r);
+        else
+          t1 = std::min(t1, r);
+      }
+    }
+    if (t0 > t1) return;
+    const glm::dvec2 s = a + d * t0, e = a + d * t1;
+    const int steps = int(std::ceil(std::max(std::fabs(e.x - s.x), std::fabs(e.y - s.y)))) + 1;
+    for (int i = 0; i <= steps; ++i) {
+      const glm::dvec2 p = s + (e - s) * (double(i) / steps);
+      const int x = int(p.x), y = int(p.y);
+      if (x >= 0 && y >= 0 && x < pic.width && y < pic.height) pic.color[pic.pixel(x, y)] = color;
+    }
+  }
+
+  raycast::RayScene scene_;
+  double build_ms_ = 0;
+  std::vector<uint32_t> visited_;  // nodes visited per pixel
+  std::vector<TileCounts> tile_counts_;
+};
+
+}  // namespace
+
+std::unique_ptr<Algorithm> make_raycast() { return std::make_unique<RayCast>(); }
+
+}  // namespace vsd

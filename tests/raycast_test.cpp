@@ -1,0 +1,415 @@
+// The ray caster: watertightness at shared edges and vertices, analytic spheres, culling,
+// orthographic views, thread independence and bad geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "algorithms/raycast/intersect.hpp"
+#include "algorithms/raycast/ray_scene.hpp"
+#include "core/ray_generator.hpp"
+#include "core/triangle_scene.hpp"
+#include "test_util.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/io.hpp"
+
+namespace vsd {
+namespace {
+
+using raycast::Cull;
+using raycast::Hit;
+using raycast::make_ray;
+using raycast::Prim;
+
+Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
+  auto rc = make_algorithm("raycast");
+  rc->build(s);
+  return rc->render(v, o);
+}
+
+// A unit cube around the origin, outward-facing quads (counter-clockwise seen from outside).
+Mesh cube_mesh() {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.positions.emplace_back(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f);
+  }
+  m.add_face({0, 2, 3, 1});  // -z
+  m.add_face({4, 5, 7, 6});  // +z
+  m.add_face({0, 1, 5, 4});  // -y
+  m.add_face({2, 6, 7, 3});  // +y
+  m.add_face({0, 4, 6, 2});  // -x
+  m.add_face({1, 3, 7, 5});  // +x
+  return m;
+}
+
+// An icosahedron subdivided `levels` times, projected onto the unit sphere, outward-facing.
+Mesh icosphere(int levels) {
+  const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+  std::vector<glm::vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                              {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                              {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<glm::uvec3> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                               {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (glm::vec3& v : p) v = glm::normalize(v);
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto middle = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto [it, fresh] = mid.try_emplace(key, uint32_t(p.size()));
+      if (fresh) p.push_back(glm::normalize(p[a] + p[b]));
+      return it->second;
+    };
+    std::vector<glm::uvec3> next;
+    for (const glm::uvec3& tri : f) {
+      const uint32_t ab = middle(tri.x, tri.y), bc = middle(tri.y, tri.z),
+                     ca = middle(tri.z, tri.x);
+      next.insert(next.end(), {{tri.x, ab, ca}, {tri.y, bc, ab}, {tri.z, ca, bc}, {ab, bc, ca}});
+    }
+    f = std::move(next);
+  }
+  Mesh m;
+  m.positions = p;
+  for (const glm::uvec3& tri : f) m.add_face({tri.x, tri.y, tri.z});
+  return m;
+}
+
+Scene one_mesh(Mesh m, const glm::mat4& transform = glm::mat4(1.0f)) {
+  Scene s;
+  test::add_mesh_object(s, std::move(m), transform);
+  return s;
+}
+
+// Every triangle of the scene, tested one by one (no BVH): the number of hits along the ray.
+int count_hits(const TriangleScene& ts, const raycast::Ray& ray) {
+  int n = 0;
+  for (const glm::uvec3& tri : ts.triangles) {
+    const Prim p{ts.positions[tri.x], 0, ts.positions[tri.y], raycast::kTriangle,
+                 ts.positions[tri.z]};
+    Hit h;
+    n += raycast::intersect_triangle(ray, p, 0, h);
+  }
+  return n;
+}
+
+// Rays from far outside through every vertex and edge midpoint of a closed mesh (and through
+// every triangle's centroid, for control), along -(the mean normal there) so they enter the mesh
+// at that point: the BVH never lets one miss, and counted along the whole line every ray crosses
+// the closed surface an even number of times — a ray through an edge or a vertex counts once, not
+// twice or never.
+void expect_watertight(const Scene& s, size_t stride) {
+  const TriangleScene ts = flatten(s);
+  raycast::RayScene rs;
+  rs.build(s);
+  const Bounds b = s.bounds();
+  const float far = float(4 * b.radius());
+  std::map<std::pair<uint32_t, uint32_t>, glm::vec3> edge_normal;
+  std::vector<glm::vec3> vertex_normal(ts.positions.size(), glm::vec3(0.0f));
+  for (const glm::uvec3& tri : ts.triangles) {
+    const glm::vec3 n = glm::normalize(glm::cross(ts.positions[tri.y] - ts.positions[tri.x],
+                                                  ts.positions[tri.z] - ts.positions[tri.x]));
+    for (int k = 0; k < 3; ++k) {
+      edge_normal[std::minmax(tri[k], tri[(k + 1) % 3])] += n;
+      vertex_normal[tri[k]] += n;
+    }
+  }
+  std::vector<std::pair<glm::vec3, glm::vec3>> targets;  // point, normal
+  for (size_t v = 0; v < ts.positions.size(); v += stride) {
+    targets.emplace_back(ts.positions[v], vertex_normal[v]);
+  }
+  size_t e = 0;
+  for (const auto& [edge, n] : edge_normal) {
+    if (e++ % stride == 0) {
+      targets.emplace_back((ts.positions[edge.first] + ts.positions[edge.second]) * 0.5f, n);
+    }
+  }
+  for (size_t t = 0; t < ts.triangles.size(); t += stride * 4) {
+    const glm::uvec3& tri = ts.triangles[t];
+    const glm::vec3 a = ts.positions[tri.x], bb = ts.positions[tri.y], c = ts.positions[tri.z];
+    targets.emplace_back((a + bb + c) / 3.0f, glm::cross(bb - a, c - a));
+  }
+  size_t missed = 0, odd = 0;
+  for (const auto& [p, n] : targets) {
+    if (glm::length(n) == 0) continue;
+    const glm::vec3 d = -glm::normalize(n);
+    const glm::vec3 o = p - d * far;
+    const raycast::Ray ray = make_ray(o, d, 0.0f, Cull::kNone);
+    Hit hit;
+    raycast::RayCounts counts;
+    if (!rs.intersect<false>(ray, hit, counts) || hit.t > far * (1 + 1e-5f)) ++missed;
+    odd += count_hits(ts, ray) % 2;
+  }
+  EXPECT_EQ(missed, 0u) << "of " << targets.size() << " rays";
+  EXPECT_EQ(odd, 0u) << "of " << targets.size() << " rays";
+}
+
+TEST(RayCast, WatertightOnACubeAtEdgesAndVertices) {
+  expect_watertight(one_mesh(cube_mesh()), 1);
+  // Rays exactly along the axes through a grid that includes the quads' diagonals and edges: in
+  // the cube, two hits (enter and leave), never one or three.
+  const Scene s = one_mesh(cube_mesh());
+  const TriangleScene ts = flatten(s);
+  for (float x = -0.875f; x < 1.0f; x += 0.125f) {
+    for (float y = -0.875f; y < 1.0f; y += 0.125f) {
+      for (int axis = 0; axis < 3; ++axis) {
+        glm::vec3 o, d(0.0f);
+        o[axis] = -5;
+        o[(axis + 1) % 3] = x;
+        o[(axis + 2) % 3] = y;
+        d[axis] = 1;
+        EXPECT_EQ(count_hits(ts, make_ray(o, d, 0.0f, Cull::kNone)), 2) << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(RayCast, WatertightOnAnIcosphere) {
+  Scene s = one_mesh(icosphere(3),
+                     glm::rotate(glm::mat4(1.0f), 0.3f, glm::normalize(glm::vec3(1, 2, 3))));
+  expect_watertight(s, 1);
+}
+
+TEST(RayCast, WatertightOnCgalElephant) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+  expect_watertight(load_scene(path), 3);
+}
+
+// Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one
+// triangle takes it.
+TEST(RayCast, RayThroughAVertexHitsOneTriangle) {
+  const TriangleScene ts = flatten(one_mesh(cube_mesh()));
+  const raycast::Ray ray = make_ray({-3, -3, -3}, {1, 1, 1}, 0.0f, Cull::kNone);
+  EXPECT_EQ(count_hits(ts, ray), 2);  // in at (-1, -1, -1), out at (1, 1, 1)
+}
+
+TEST(RayCast, SphereSilhouetteDepthAndFaceId) {
+  Scene s;
+  test::MeshBuilder b;  // a small square far behind, so the sphere's id is not 0
+  b.face({b.vertex(0, 0, -50), b.vertex(0, 1, -50), b.vertex(1, 1, -50), b.vertex(1, 0, -50)});
+  test::add_mesh_object(s, b.mesh);
+  Object sphere;
+  sphere.kind = Object::Kind::kSphere;
+  sphere.sphere = {{0.1f, -0.2f, 0.0f}, 0.5f};
+  // World centre (0.2, -0.4, 0) + (1, 2, -3); world radius 1.
+  sphere.transform = glm::scale(glm::translate(glm::mat4(1.0f), {1, 2, -3}), glm::vec3(2.0f));
+  s.objects.push_back(sphere);
+  ASSERT_EQ(s.first_face_ids()[1], 1);
+  View v;
+  v.width = 160;
+  v.height = 120;
+  v.camera.eye = {1.5, 2.5, 4};
+  v.camera.target = {1.2, 1.6, -3};
+  v.camera.fovy = 30;
+  v.camera.near = 0.5;
+  v.camera.far = 40;
+  const Frame f = render(s, v);
+  const glm::dvec3 c(1.2, 1.6, -3);
+  const RayGenerator rays(v);
+  size_t hits = 0, checked = 0;
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      const PixelRay r = rays.at(x + 0.5, y + 0.5);
+      const glm::dvec3 d = glm::normalize(r.direction);
+      const double along = glm::dot(c - r.origin, d);
+      const double dist = glm::length(c - r.origin - along * d);
+      const int32_t id = f.face[f.pixel(x, y)];
+      if (dist < 1 - 1e-4) {
+        ++hits;
+        ASSERT_EQ(id, 1) << x << "," << y;
+        const double t = (along - std::sqrt(1 - dist * dist)) / glm::length(r.direction);
+        EXPECT_NEAR(f.depth[f.pixel(x, y)], t, 1e-5 * t);
+      } else if (dist > 1 + 1e-4) {
+        ++checked;
+        EXPECT_NE(id, 1) << x << "," << y;
+      }
+    }
+  }
+  EXPECT_GT(hits, 1000u);
+  EXPECT_GT(checked, 1000u);
+  EXPECT_EQ(f.stats.get("spheres"), 1.0);
+}
+
+TEST(RayCast, NonUniformlyScaledSphereIsAnEllipsoid) {
+  Scene s;
+  Object e;
+  e.kind = Object::Kind::kSphere;
+  e.transform = glm::scale(glm::translate(glm::mat4(1.0f), {20, -10, 0}), glm::vec3(8, 4, 4));
+  s.objects.push_back(e);
+  const Frame f = render(s, test::pixel_view(40, 20));
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      const double u = (x + 0.5 - 20) / 8, w = (y + 0.5 - 10) / 4, r2 = u * u + w * w;
+      if (std::fabs(r2 - 1) < 1e-3) continue;
+      EXPECT_EQ(f.face[f.pixel(x, y)], r2 < 1 ? 0 : -1) << x << "," << y;
+      if (r2 < 1) {
+        EXPECT_NEAR(f.depth[f.pixel(x, y)], 10 - 4 * std::sqrt(1 - r2), 1e-4);
+      }
+    }
+  }
+}
+
+TEST(RayCast, OrthographicNearerFaceWinsWithExactDepth) {
+  test::MeshBuilder b;
+  b.face({b.vertex(2, 2, -5), b.vertex(2, 12, -5), b.vertex(12, 12, -5), b.vertex(12, 2, -5)});
+  b.face({b.vertex(6, 6, -4), b.vertex(6, 16, -4), b.vertex(16, 16, -4), b.vertex(16, 6, -4)});
+  const Frame f = render(one_mesh(b.mesh), test::pixel_view(20, 20));
+  EXPECT_EQ(f.face[f.pixel(3, 3)], 0);
+  EXPECT_EQ(f.face[f.pixel(8, 8)], 1);
+  EXPECT_EQ(f.face[f.pixel(14, 14)], 1);
+  EXPECT_EQ(f.face[f.pixel(0, 0)], -1);
+  EXPECT_TRUE(std::isinf(f.depth[f.pixel(0, 0)]));
+  EXPECT_NEAR(f.depth[f.pixel(8, 8)], 14.0, 1e-5);
+  EXPECT_NEAR(f.depth[f.pixel(3, 3)], 15.0, 1e-5);
+  EXPECT_EQ(f.stats.get("rays"), 400.0);
+  EXPECT_EQ(f.stats.get("hits"), 164.0);
+}
+
+TEST(RayCast, CullingHonoursWindingAsSeen) {
+  test::MeshBuilder b;
+  b.face({b.vertex(2, 2), b.vertex(2, 8), b.vertex(8, 8), b.vertex(8, 2)});      // front
+  b.face({b.vertex(12, 2), b.vertex(18, 2), b.vertex(18, 8), b.vertex(12, 8)});  // back
+  const Scene s = one_mesh(b.mesh);
+  const View v = test::pixel_view(20, 10);
+  RenderOptions o;
+  o.cull = CullMode::kBack;
+  Frame f = render(s, v, o);
+  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], -1);
+  o.cull = CullMode::kFront;
+  f = render(s, v, o);
+  EXPECT_EQ(f.face[f.pixel(5, 5)], -1);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+  o.cull = CullMode::kNone;
+  f = render(s, v, o);
+  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
+  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+}
+
+TEST(RayCast, CullingAClosedMeshUnderPerspective) {
+  const Scene s = one_mesh(icosphere(2));
+  View v;
+  v.width = 64;
+  v.height = 48;
+  v.camera.eye = {0.5, 0.8, 3};
+  v.camera.fovy = 60;
+  RenderOptions o;
+  const Frame none = render(s, v, o);
+  o.cull = CullMode::kBack;
+  const Frame back = render(s, v, o);
+  o.cull = CullMode::kFront;
+  const Frame front = render(s, v, o);
+  size_t covered = 0;
+  for (size_t i = 0; i < none.face.size(); ++i) {
+    EXPECT_EQ(none.face[i], back.face[i]);  // from outside, the nearest face is a front face
+    EXPECT_EQ(none.face[i] >= 0, front.face[i] >= 0);
+    if (none.face[i] >= 0) {
+      ++covered;
+      EXPECT_NE(none.face[i], front.face[i]);  // the inside of the far side instead
+      EXPECT_GT(front.depth[i], none.depth[i]);
+    }
+  }
+  EXPECT_GT(covered, 500u);
+  // Spheres: back-culling keeps the entering hit, front-culling the leaving one.
+  Scene sp;
+  Object ball;
+  ball.kind = Object::Kind::kSphere;
+  sp.objects.push_back(ball);
+  o.cull = CullMode::kBack;
+  const Frame sb = render(sp, v, o);
+  o.cull = CullMode::kFront;
+  const Frame sf = render(sp, v, o);
+  const size_t centre = sb.pixel(32, 24);
+  ASSERT_EQ(sb.face[centre], 0);
+  ASSERT_EQ(sf.face[centre], 0);
+  EXPECT_GT(sf.depth[centre], sb.depth[centre] + 1.5f);
+}
+
+TEST(RayCast, FrameIsIdenticalForEveryThreadCount) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+  const Scene s = load_scene(path);
+  View v;
+  v.width = 301;
+  v.height = 199;
+  v.camera = frame_bounds(s.bounds(), double(v.width) / v.height);
+  auto rc = make_algorithm("raycast");
+  rc->build(s);
+  RenderOptions o;
+  o.threads = 1;
+  const Frame one = rc->render(v, o);
+  for (int t : {2, 3, 7}) {
+    o.threads = t;
+    Frame many;
+    rc->render(v, o, many);
+    ASSERT_EQ(one.face.size(), many.face.size());
+    EXPECT_EQ(std::memcmp(one.face.data(), many.face.data(), one.face.size() * sizeof(int32_t)), 0);
+    EXPECT_EQ(std::memcmp(one.depth.data(), many.depth.data(), one.depth.size() * sizeof(float)),
+              0);
+    EXPECT_EQ(one.stats.get("nodes_visited"), many.stats.get("nodes_visited"));
+  }
+}
+
+TEST(RayCast, DegenerateAndNonFiniteGeometryIsADocumentedMiss) {
+  test::MeshBuilder b;
+  b.face({b.vertex(1, 1), b.vertex(5, 5), b.vertex(9, 9)});     // collinear
+  b.face({b.vertex(1, 8), b.vertex(1, 8), b.vertex(6, 3)});     // repeated corner
+  b.face({b.vertex(2, 2), b.vertex(2, 2), b.vertex(2, 2)});     // a point
+  b.face({b.vertex(12, 1), b.vertex(12, 9), b.vertex(19, 5)});  // a real one
+  const uint32_t nan = b.vertex(14, 5);
+  b.mesh.positions[nan].x = std::nanf("");
+  b.face({nan, b.vertex(10, 9), b.vertex(18, 9)});
+  const Scene s = one_mesh(b.mesh);
+  const Frame f = render(s, test::pixel_view(20, 10));
+  EXPECT_EQ(f.stats.get("primitives_skipped"), 1.0);
+  size_t covered = 0;
+  for (size_t i = 0; i < f.face.size(); ++i) {
+    EXPECT_FALSE(std::isnan(f.depth[i]));
+    if (f.face[i] >= 0) {
+      EXPECT_EQ(f.face[i], 3);
+      ++covered;
+    }
+  }
+  EXPECT_GT(covered, 20u);
+  // A zero or non-finite direction hits nothing.
+  raycast::RayScene rs;
+  rs.build(s);
+  Hit h;
+  raycast::RayCounts counts;
+  EXPECT_FALSE(rs.intersect<false>(make_ray({15, -5, 10}, {0, 0, 0}, 0, Cull::kNone), h, counts));
+  EXPECT_FALSE(rs.intersect<false>(make_ray({15, -5, 10}, {0, std::nanf(""), -1}, 0, Cull::kNone),
+                                   h, counts));
+  // An empty scene renders background.
+  const Frame empty = render(Scene{}, test::pixel_view(8, 8));
+  for (int32_t id : empty.face) EXPECT_EQ(id, -1);
+}
+
+TEST(RayCast, StatisticsAndExplainPictures) {
+  const Scene s = one_mesh(icosphere(3));
+  View v;
+  v.width = 64;
+  v.height = 64;
+  v.camera.eye = {0, 0, 3};
+  RenderOptions o;
+  o.explain_dir = (std::filesystem::temp_directory_path() / "vsd_raycast_explain").string();
+  std::filesystem::remove_all(o.explain_dir);
+  const Frame f = render(s, v, o);
+  EXPECT_EQ(f.stats.get("triangles"), 1280.0);
+  EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / raycast::kMaxLeafSize);
+  EXPECT_EQ(f.stats.get("bvh_nodes"), 2 * f.stats.get("bvh_leaves") - 1);
+  EXPECT_LE(f.stats.get("bvh_max_leaf"), double(raycast::kMaxLeafSize));
+  EXPECT_GT(f.stats.get("bvh_sah_cost"), 1.0);
+  EXPECT_GT(f.stats.get("nodes_visited_per_ray"), 1.0);
+  EXPECT_GT(f.stats.get("hits"), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(o.explain_dir + "/bvh.png"));
+  EXPECT_TRUE(std::filesystem::exists(o.explain_dir + "/nodes_visited.png"));
+}
+
+}  // namespace
+}  // namespace vsd

@@ -1,0 +1,150 @@
+// vsd::SceneQuery (include/vsd/query.hpp): the ray caster's BVH and watertight test behind the
+// public queries.
+#include "vsd/query.hpp"
+
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "algorithms/raycast/ray_scene.hpp"
+
+namespace vsd {
+
+namespace {
+
+using raycast::Cull;
+using raycast::Hit;
+using raycast::RayCounts;
+
+// hit.t for "t <= tmax": the traversal keeps t < hit.t.
+float upper(double tmax) {
+  return std::nextafter(static_cast<float>(tmax), std::numeric_limits<float>::infinity());
+}
+
+raycast::Ray prepare(const Ray& ray) {
+  return raycast::make_ray(glm::vec3(ray.origin), glm::vec3(ray.direction), 0.0f, Cull::kNone);
+}
+
+template <class F>
+void parallel(size_t n, int threads, F&& body) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const auto& r) {
+      for (size_t i = r.begin(); i != r.end(); ++i) body(i);
+    });
+  });
+}
+
+}  // namespace
+
+struct SceneQuery::Impl {
+  raycast::RayScene scene;
+  size_t faces = 0;
+
+  RayHit describe(const Ray& ray, const Hit& h) const {
+    const raycast::Prim& p = scene.prim(h.prim);
+    RayHit r;
+    r.face = p.face;
+    r.t = h.t;
+    r.point = ray.origin + r.t * ray.direction;
+    if (p.sphere == raycast::kTriangle) {
+      const glm::dvec3 a(p.a), b(p.b), c(p.c);
+      const glm::dvec3 n = glm::cross(b - a, c - a);
+      const double len = glm::length(n);
+      r.normal = len > 0 ? n / len : glm::dvec3(0.0);
+      r.barycentric = {h.u, h.v};
+    } else {
+      // The object-space normal, carried to world space by the inverse transpose.
+      const raycast::SpherePrim& s = scene.sphere(p.sphere);
+      const glm::dvec4 q(r.point, 1.0);
+      const glm::dvec3 local =
+          glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) -
+          s.center;
+      const glm::dvec3 n = glm::dvec3(s.row[0]) * local.x + glm::dvec3(s.row[1]) * local.y +
+                           glm::dvec3(s.row[2]) * local.z;
+      const double len = glm::length(n);
+      r.normal = len > 0 ? n / len : glm::dvec3(0.0);
+    }
+    return r;
+  }
+};
+
+SceneQuery::SceneQuery(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  impl_->scene.build(scene);
+  impl_->faces = scene.face_count();
+}
+
+SceneQuery::~SceneQuery() = default;
+SceneQuery::SceneQuery(SceneQuery&&) noexcept = default;
+SceneQuery& SceneQuery::operator=(SceneQuery&&) noexcept = default;
+
+RayHit SceneQuery::first_hit(const Ray& ray, double tmax) const {
+  Hit h;
+  h.t = upper(tmax);
+  RayCounts counts;
+  if (!impl_->scene.intersect<false>(prepare(ray), h, counts)) return {};
+  return impl_->describe(ray, h);
+}
+
+bool SceneQuery::occluded(const Ray& ray, double tmax) const {
+  Hit h;
+  h.t = upper(tmax);
+  RayCounts counts;
+  return impl_->scene.intersect<true>(prepare(ray), h, counts);
+}
+
+bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
+  constexpr double kEnds = 1e-4;
+  raycast::Ray r =
+      raycast::make_ray(glm::vec3(p), glm::vec3(q - p), static_cast<float>(kEnds), Cull::kNone);
+  Hit h;
+  h.t = static_cast<float>(1.0 - kEnds);
+  RayCounts counts;
+  return !impl_->scene.intersect<true>(r, h, counts);
+}
+
+std::vector<FaceCount> SceneQuery::visible_faces(const View& view, int threads) const {
+  validate(view);
+  const raycast::PixelRays rays(view);
+  const auto tnear = static_cast<float>(view.camera.near);
+  const float tmax = upper(view.camera.far);
+  std::vector<int32_t> seen(size_t(view.width) * view.height, -1);
+  parallel(size_t(view.height), threads, [&](size_t y) {
+    for (int x = 0; x < view.width; ++x) {
+      const raycast::Ray r = rays.ray(x, int(y), tnear, Cull::kNone);
+      Hit h;
+      h.t = tmax;
+      RayCounts counts;
+      if (impl_->scene.intersect<false>(r, h, counts)) {
+        seen[y * size_t(view.width) + size_t(x)] = impl_->scene.face_of(h);
+      }
+    }
+  });
+  std::vector<uint64_t> count(impl_->faces, 0);
+  for (int32_t f : seen) {
+    if (f >= 0) ++count[size_t(f)];
+  }
+  std::vector<FaceCount> out;
+  for (size_t f = 0; f < count.size(); ++f) {
+    if (count[f] > 0) out.push_back({int32_t(f), count[f]});
+  }
+  return out;
+}
+
+std::vector<RayHit> SceneQuery::first_hit(std::span<const Ray> rays, double tmax,
+                                          int threads) const {
+  std::vector<RayHit> out(rays.size());
+  parallel(rays.size(), threads, [&](size_t i) { out[i] = first_hit(rays[i], tmax); });
+  return out;
+}
+
+std::vector<uint8_t> SceneQuery::occluded(std::span<const Ray> rays, double tmax,
+                                          int threads) const {
+  std::vector<uint8_t> out(rays.size());
+  parallel(rays.size(), threads, [&](size_t i) { out[i] = occluded(rays[i], tmax) ? 1 : 0; });
+  return out;
+}
+
+}  // namespace vsd

@@ -1,3 +1,7 @@
 # Whole-frame benchmarks against peers in the same run (run by `make bench`, never by `make test`).
 add_executable(vsd_bench_mesa mesa_bench.cpp)
 target_link_libraries(vsd_bench_mesa PRIVATE vsd_references vsd_warnings)
+
+# vsd's ray caster against Embree 3 (which comes through vsd_references) on the same rays.
+add_executable(vsd_bench_embree embree_bench.cpp)
+target_link_libraries(vsd_bench_embree PRIVATE vsd_references vsd_warnings TBB::tbb)

@@ -1,0 +1,446 @@
+// vsd's ray caster against Embree 3 on one mesh (or a grid of its instances), in the same process,
+// on the same cores: both cast one ray per pixel centre and write face ids and view-axis depth,
+// frames alternating. Embree runs in its fastest mode for coherent primary rays (static scene,
+// default build quality, 4x4 packets with rtcIntersect16, coherent context, 16x16 tiles).
+//
+//   vsd_bench_embree MESH [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K]
+//                         [--embree-only] [--json OUT]
+//
+// --grid K places K x K copies of the scene side by side in the world x-z plane (objects that share
+// the mesh, translated by 1.1x the scene's extent in x and z), so a real mesh becomes a large
+// scene: bunny00.off (75 408 triangles) with --grid 9 has 81 copies, 6.1 million triangles.
+// --embree-only runs only the Embree half. Without it, a vsd that has no "raycast" algorithm yet
+// still gets the Embree half measured and reported, but the exit status is 1.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "compare.hpp"
+#include "core/ray_generator.hpp"
+#include "core/triangle_scene.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
+#include "vsd/io.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+struct Timing {
+  double median = 0, min = 0;
+};
+
+Timing summarise(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  const size_t n = ms.size();
+  return {n % 2 == 1 ? ms[n / 2] : (ms[n / 2 - 1] + ms[n / 2]) * 0.5, ms.front()};
+}
+
+struct Args {
+  std::string mesh, json;
+  int width = 1920, height = 1080, frames = 10, threads = 0, grid = 1;
+  bool embree_only = false;
+};
+
+int parse_int(const std::string& flag, const char* text, int lo) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > 1 << 20) {
+    throw vsd::Error(flag + ": expected an integer >= " + std::to_string(lo) + ", got '" + text +
+                     "'");
+  }
+  return static_cast<int>(v);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) {
+      if (!a.mesh.empty()) throw vsd::Error("more than one MESH given ('" + arg + "')");
+      a.mesh = arg;
+      continue;
+    }
+    if (arg == "--embree-only") {
+      a.embree_only = true;
+      continue;
+    }
+    if (i + 1 >= argc) throw vsd::Error(arg + ": missing value");
+    const char* value = argv[++i];
+    if (arg == "--width") {
+      a.width = parse_int(arg, value, 1);
+    } else if (arg == "--height") {
+      a.height = parse_int(arg, value, 1);
+    } else if (arg == "--frames") {
+      a.frames = parse_int(arg, value, 1);
+    } else if (arg == "--threads") {
+      a.threads = parse_int(arg, value, 1);
+    } else if (arg == "--grid") {
+      a.grid = parse_int(arg, value, 1);
+    } else if (arg == "--json") {
+      a.json = value;
+    } else {
+      throw vsd::Error("unknown flag " + arg);
+    }
+  }
+  if (a.mesh.empty()) throw vsd::Error("no MESH given");
+  if (a.threads == 0)
+    a.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return a;
+}
+
+// K x K copies of every object, as instances of the same Scene::meshes entries.
+void make_grid(vsd::Scene& scene, int k) {
+  const vsd::Bounds b = scene.bounds();
+  if (b.empty()) return;
+  const glm::dvec3 step = (b.max - b.min) * 1.1;
+  const std::vector<vsd::Object> base = std::move(scene.objects);
+  scene.objects.clear();
+  for (int i = 0; i < k; ++i) {
+    for (int j = 0; j < k; ++j) {
+      const glm::vec3 offset(step.x * i, 0.0, step.z * j);
+      for (vsd::Object o : base) {
+        o.transform = glm::translate(glm::mat4(1.0f), offset) * o.transform;
+        scene.objects.push_back(o);
+      }
+    }
+  }
+}
+
+constexpr int kTile = 16;
+
+// What every tile of one Embree frame reads and writes.
+struct FrameJob {
+  RTCScene scene;
+  const vsd::RayGenerator* rays;
+  const int32_t* tri_face;
+  float tnear, tfar;
+  vsd::Frame* frame;
+};
+
+// Traces one 16x16 tile in PW x PH pixel packets of N = PW * PH rays (lanes off the image are
+// masked out), writing every pixel of the tile.
+template <int PW, int PH, typename RayHitN,
+          void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, RayHitN*)>
+void trace_tile(const FrameJob& job, int x0, int y0) {
+  constexpr int kN = PW * PH;
+  vsd::Frame& frame = *job.frame;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const int x1 = std::min(x0 + kTile, frame.width), y1 = std::min(y0 + kTile, frame.height);
+  for (int py = y0; py < y1; py += PH) {
+    for (int px = x0; px < x1; px += PW) {
+      alignas(64) int valid[kN];
+      RayHitN rh;
+      for (int i = 0; i < kN; ++i) {
+        const int x = px + i % PW, y = py + i / PW;
+        valid[i] = x < x1 && y < y1 ? -1 : 0;
+        // The direction's view-axis component is 1, so t is view-axis depth and the near/far
+        // planes are exactly tnear/tfar, as for vsd's rays.
+        const vsd::PixelRay r = job.rays->at(x + 0.5, y + 0.5);
+        rh.ray.org_x[i] = static_cast<float>(r.origin.x);
+        rh.ray.org_y[i] = static_cast<float>(r.origin.y);
+        rh.ray.org_z[i] = static_cast<float>(r.origin.z);
+        rh.ray.dir_x[i] = static_cast<float>(r.direction.x);
+        rh.ray.dir_y[i] = static_cast<float>(r.direction.y);
+        rh.ray.dir_z[i] = static_cast<float>(r.direction.z);
+        rh.ray.tnear[i] = job.tnear;
+        rh.ray.tfar[i] = job.tfar;
+        rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = 0xffffffffu;
+        rh.ray.id[i] = 0;
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      Intersect(valid, job.scene, &context, &rh);
+      for (int i = 0; i < kN; ++i) {
+        if (valid[i] == 0) continue;
+        const size_t p = frame.pixel(px + i % PW, py + i / PW);
+        const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+        frame.face[p] = hit ? job.tri_face[rh.hit.primID[i]] : -1;
+        frame.depth[p] = hit ? rh.ray.tfar[i] : std::numeric_limits<float>::infinity();
+      }
+    }
+  }
+}
+
+class EmbreeBench {
+ public:
+  EmbreeBench(const vsd::TriangleScene& ts, int threads) : ts_(ts) {
+    const std::string config = "threads=" + std::to_string(threads);
+    device_ = rtcNewDevice(config.c_str());
+    if (device_ == nullptr) throw vsd::Error("embree: cannot create a device");
+    // The widest packet this Embree build traces natively; wider ones would be split anyway.
+    if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0) {
+      tile_ = trace_tile<4, 4, RTCRayHit16, rtcIntersect16>;
+      packets_ = "rtcIntersect16 (4x4)";
+    } else if (rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0) {
+      tile_ = trace_tile<4, 2, RTCRayHit8, rtcIntersect8>;
+      packets_ = "rtcIntersect8 (4x2)";
+    } else {
+      tile_ = trace_tile<2, 2, RTCRayHit4, rtcIntersect4>;
+      packets_ = "rtcIntersect4 (2x2)";
+    }
+  }
+  ~EmbreeBench() {
+    if (scene_ != nullptr) rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+  EmbreeBench(const EmbreeBench&) = delete;
+  EmbreeBench& operator=(const EmbreeBench&) = delete;
+
+  const std::string& packets() const { return packets_; }
+
+  // Builds the BVH from scratch; returns the time of rtcCommitScene alone, the BVH build proper
+  // (copying the triangles into Embree's buffers before it is not timed).
+  double build() {
+    if (scene_ != nullptr) rtcReleaseScene(scene_);
+    scene_ = rtcNewScene(device_);
+    // Static scene (no DYNAMIC flag), not ROBUST (the fast path), default build quality.
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+    // One geometry with exactly vsd's flattened triangles, so both sides intersect the same
+    // triangles and primID indexes tri_face.
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // New (Embree-owned) buffers get the tail padding Embree's SIMD loads need.
+    void* vertices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                             sizeof(glm::vec3), ts_.positions.size());
+    void* indices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                            sizeof(glm::uvec3), ts_.triangles.size());
+    check("allocating buffers");
+    std::memcpy(vertices, ts_.positions.data(), ts_.positions.size() * sizeof(glm::vec3));
+    std::memcpy(indices, ts_.triangles.data(), ts_.triangles.size() * sizeof(glm::uvec3));
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+    const auto start = Clock::now();
+    rtcCommitScene(scene_);
+    const double ms = ms_since(start);
+    check("building the BVH");
+    return ms;
+  }
+
+  // Runs inside the caller's task arena, so it uses the same threads as vsd.
+  void render(const vsd::View& view, vsd::Frame& frame) const {
+    frame.reshape(view.width, view.height);
+    const vsd::RayGenerator rays(view);
+    const FrameJob job{scene_,
+                       &rays,
+                       ts_.tri_face.data(),
+                       static_cast<float>(view.camera.near),
+                       static_cast<float>(view.camera.far),
+                       &frame};
+    const int tiles_x = (view.width + kTile - 1) / kTile;
+    const int tiles = tiles_x * ((view.height + kTile - 1) / kTile);
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& r) {
+      for (int t = r.begin(); t != r.end(); ++t)
+        tile_(job, t % tiles_x * kTile, t / tiles_x * kTile);
+    });
+  }
+
+ private:
+  void check(const char* what) const {
+    const RTCError err = rtcGetDeviceError(device_);
+    if (err != RTC_ERROR_NONE) {
+      throw vsd::Error(std::string("embree: ") + what + " failed (error " + std::to_string(err) +
+                       ")");
+    }
+  }
+
+  const vsd::TriangleScene& ts_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  void (*tile_)(const FrameJob&, int, int) = nullptr;
+  std::string packets_;
+};
+
+int run(const Args& args) {
+  vsd::Scene scene = vsd::load_scene(args.mesh);
+  if (args.grid > 1) make_grid(scene, args.grid);
+  auto start = Clock::now();
+  const vsd::TriangleScene ts = vsd::flatten(scene);
+  const double flatten_ms = ms_since(start);
+  vsd::View view;
+  view.width = args.width;
+  view.height = args.height;
+  view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
+  vsd::validate(view);
+
+  // Every build and frame of both sides runs in this arena, so both get the same threads.
+  tbb::task_arena arena(args.threads);
+  vsd::RenderOptions options;
+  options.threads = args.threads;
+
+  std::unique_ptr<vsd::Algorithm> raycast;
+  std::string missing;
+  if (!args.embree_only) {
+    try {
+      raycast = vsd::make_algorithm("raycast");
+    } catch (const vsd::Error& e) {
+      missing = e.what();
+    }
+  }
+  double vsd_build_ms = 0;
+  if (raycast) {
+    start = Clock::now();
+    arena.execute([&] { raycast->build(scene); });
+    vsd_build_ms = ms_since(start);
+  }
+
+  EmbreeBench embree(ts, args.threads);
+  std::vector<double> builds;
+  for (int i = 0; i < 3; ++i) builds.push_back(arena.execute([&] { return embree.build(); }));
+  const double embree_build_ms = summarise(builds).median;
+
+  // Warm-up (caches, thread pools), and a check that both see the same picture, so the race is
+  // between equals.
+  vsd::Frame ours, theirs;
+  for (int i = 0; i < 2; ++i) {
+    if (raycast) arena.execute([&] { raycast->render(view, options, ours); });
+    arena.execute([&] { embree.render(view, theirs); });
+  }
+  std::optional<vsd::Agreement> agreement;
+  if (raycast) agreement = vsd::compare(ours, theirs, 1e-4);
+  // build() also flattens the scene; the ray caster reports its BVH build alone in its statistics
+  // (0 if it does not).
+  const double vsd_bvh_ms = raycast ? ours.stats.get("bvh_build_ms") : 0.0;
+
+  std::vector<double> vsd_ms, embree_ms;
+  for (int i = 0; i < args.frames; ++i) {
+    // Alternate who goes first, so neither always runs on a cache the other warmed.
+    for (int turn = 0; turn < 2; ++turn) {
+      if ((turn == 0) == (i % 2 == 0)) {
+        if (!raycast) continue;
+        start = Clock::now();
+        arena.execute([&] { raycast->render(view, options, ours); });
+        vsd_ms.push_back(ms_since(start));
+      } else {
+        start = Clock::now();
+        arena.execute([&] { embree.render(view, theirs); });
+        embree_ms.push_back(ms_since(start));
+      }
+    }
+  }
+  const double rays = static_cast<double>(args.width) * args.height;
+  auto mrays = [&](const Timing& t) { return rays / (t.median * 1e3); };
+  const Timing e = summarise(embree_ms);
+  const Timing v = raycast ? summarise(vsd_ms) : Timing{};
+
+  const std::string grid =
+      args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
+                    : "";
+  std::printf("%s%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, embree packets: %s\n",
+              args.mesh.c_str(), grid.c_str(), ts.face_normal.size(), ts.triangles.size(),
+              args.width, args.height, args.frames, args.threads, embree.packets().c_str());
+  if (!raycast && !args.embree_only) {
+    std::printf("vsd raycast: not available (%s); Embree measured alone\n", missing.c_str());
+  }
+  if (agreement) {
+    std::printf(
+        "agreement: %.4f%% of %zu covered pixels the same face, %zu of those with depth off by "
+        "more than 1e-4 relative\n",
+        agreement->fraction * 100.0, agreement->covered, agreement->depth_bad);
+  }
+  const double throughput = raycast ? e.median / v.median : 0.0;
+  const double build = raycast ? embree_build_ms / vsd_build_ms : 0.0;
+  if (raycast) {
+    std::printf(
+        "vsd raycast median %.3f ms (min %.3f), %.2f Mrays/s, build %.1f ms | embree median %.3f "
+        "ms (min %.3f), %.2f Mrays/s, build %.1f ms | throughput vsd/embree = %.3f (target >= "
+        "0.5), build embree/vsd = %.3f (target >= 0.5: vsd build within 2x of embree's)\n",
+        v.median, v.min, mrays(v), vsd_build_ms, e.median, e.min, mrays(e), embree_build_ms,
+        throughput, build);
+  } else {
+    std::printf("embree median %.3f ms (min %.3f), %.2f Mrays/s, build %.1f ms\n", e.median, e.min,
+                mrays(e), embree_build_ms);
+  }
+  std::printf("(flattening the scene takes %.1f ms: in vsd's build time, not in embree's",
+              flatten_ms);
+  if (vsd_bvh_ms > 0) std::printf("; vsd's BVH build alone: %.1f ms", vsd_bvh_ms);
+  std::printf(")\n");
+
+  if (!args.json.empty()) {
+    auto result = [&](const char* algo, const Timing& t, double build_ms) {
+      nlohmann::ordered_json r;
+      r["algo"] = algo;
+      r["frame_ms_median"] = t.median;
+      r["frame_ms_min"] = t.min;
+      r["frames"] = args.frames;
+      r["faces"] = ts.face_normal.size();
+      r["width"] = args.width;
+      r["height"] = args.height;
+      r["build_ms"] = build_ms;
+      r["mrays_per_s"] = mrays(t);
+      return r;
+    };
+    nlohmann::ordered_json j;
+    j["mesh"] = args.mesh;
+    j["grid"] = args.grid;
+    j["triangles"] = ts.triangles.size();
+    j["threads"] = args.threads;
+    j["embree_packets"] = embree.packets();
+    j["flatten_ms"] = flatten_ms;
+    j["results"] = nlohmann::ordered_json::array();
+    if (raycast) j["results"].push_back(result("raycast", v, vsd_build_ms));
+    j["results"].push_back(result("embree", e, embree_build_ms));
+    if (raycast) {
+      j["ratio_throughput_vsd_over_embree"] = throughput;
+      j["ratio_build_embree_over_vsd"] = build;
+      j["agreement"] = agreement->fraction;
+      j["agreement_depth_bad"] = agreement->depth_bad;
+      if (vsd_bvh_ms > 0) j["vsd_bvh_build_ms"] = vsd_bvh_ms;
+    } else {
+      j["vsd_unavailable"] = args.embree_only ? "--embree-only" : missing;
+    }
+    std::ofstream out(args.json);
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) throw vsd::Error(args.json + ": cannot write: " + std::strerror(errno));
+  }
+  return raycast || args.embree_only ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr,
+                 "vsd_bench_embree: %s\nusage: vsd_bench_embree MESH [--width 1920] [--height "
+                 "1080] [--frames 10] [--threads N] [--grid K] [--embree-only] [--json OUT]\n",
+                 e.what());
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vsd_bench_embree: %s\n", e.what());
+    return 1;
+  }
+}

@@ -291,4 +291,48 @@ TEST_F(SceneJsonTest, MeshFileErrorsNameBothFiles) {
   expect_error(R"({"meshes": {"s": "other.json"}, "objects": []})", "meshes.s: ");
 }
 
+TEST_F(SceneJsonTest, RayTracingMaterialsAndPointLights) {
+  const vsd::Scene s = vsd::load_scene(write("scene.json", std::string(R"({
+    "meshes": {)") + kTriangle + R"(},
+    "materials": {"glass": {"transmission": 0.9, "ior": 1.33}, "mirror": {"reflectivity": 0.7}},
+    "objects": [{"mesh": "tri", "material": "glass"}],
+    "point_lights": [{"position": [1, 2, 3], "color": [1, 0.5, 0], "intensity": 8},
+                     {"position": [0, 5, 0]}]})"));
+  ASSERT_EQ(s.materials.size(), 3u);
+  EXPECT_FLOAT_EQ(s.materials[1].transmission, 0.9f);
+  EXPECT_FLOAT_EQ(s.materials[1].ior, 1.33f);
+  EXPECT_FLOAT_EQ(s.materials[1].reflectivity, 0.0f);
+  EXPECT_FLOAT_EQ(s.materials[2].reflectivity, 0.7f);
+  EXPECT_FLOAT_EQ(s.materials[2].ior, 1.5f);
+  ASSERT_EQ(s.point_lights.size(), 2u);
+  EXPECT_EQ(s.point_lights[0].position, glm::vec3(1, 2, 3));
+  EXPECT_EQ(s.point_lights[0].color, glm::vec3(1, 0.5f, 0));
+  EXPECT_FLOAT_EQ(s.point_lights[0].intensity, 8.0f);
+  EXPECT_EQ(s.point_lights[1].color, glm::vec3(1));
+  EXPECT_FLOAT_EQ(s.point_lights[1].intensity, 1.0f);
+}
+
+TEST_F(SceneJsonTest, BadRayTracingFields) {
+  auto with = [](const std::string& extra) {
+    return std::string(R"({"meshes": {)") + kTriangle + R"(}, "objects": [{"mesh": "tri"}], )" +
+           extra + "}";
+  };
+  expect_error(with(R"("materials": {"glass": {"ior": 0.9}})"), "materials.glass.ior: must be >= 1",
+               false);
+  expect_error(with(R"("materials": {"m": {"reflectivity": 1.5}})"),
+               "materials.m.reflectivity: must be in [0, 1]", false);
+  expect_error(with(R"("materials": {"m": {"transmission": -0.1}})"),
+               "materials.m.transmission: must be in [0, 1]", false);
+  expect_error(with(R"("materials": {"m": {"reflectivity": 0.6, "transmission": 0.6}})"),
+               "materials.m: reflectivity + transmission must be <= 1", false);
+  expect_error(with(R"("point_lights": [{"color": [1, 1, 1]}])"),
+               "point_lights[0]: missing required field 'position'", false);
+  expect_error(with(R"("point_lights": [{"position": [0, 1, 0], "intensity": -2}])"),
+               "point_lights[0].intensity: must be >= 0", false);
+  expect_error(with(R"("point_lights": [{"position": [0, 1, 0], "colour": [1, 1, 1]}])"),
+               "point_lights[0].colour: unknown field", true);
+  expect_error(with(R"("point_lights": {})"),
+               "point_lights: expected an array of point lights, got object", false);
+}
+
 }  // namespace

@@ -1,5 +1,5 @@
 // The scene: meshes of planar polygons, materials, objects (mesh instances and analytic spheres),
-// a directional light and a background colour.
+// a directional light, point lights and a background colour.
 //
 // Face ids (binding, see docs/conventions.md): faces are numbered in load order — objects in the
 // order Scene::objects lists them, and within a mesh in the mesh's own face order (the file's
@@ -22,6 +22,12 @@ struct Material {
   std::string name = "default";
   glm::vec3 base_color{0.8f, 0.8f, 0.8f};  // linear RGB in [0, 1]
   float opacity = 1.0f;
+  // Recursive ray tracing (raycast with max_depth > 0): the weight of the mirror reflection, the
+  // weight of the refracted ray (the rest is the Lambert colour), and the index of refraction of
+  // the inside (the outside is vacuum, 1).
+  float reflectivity = 0.0f;
+  float transmission = 0.0f;
+  float ior = 1.5f;
 };
 
 // A polygon mesh: face f has the vertex indices indices[face_offsets[f] .. face_offsets[f + 1]).
@@ -60,11 +66,19 @@ struct DirectionalLight {
   float ambient = 0.15f;
 };
 
+// A point light: radiance intensity * color, falling off as 1 / distance^2.
+struct PointLight {
+  glm::vec3 position{0.0f};
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+};
+
 struct Scene {
   std::vector<Mesh> meshes;
   std::vector<Material> materials{Material{}};
   std::vector<Object> objects;
   DirectionalLight light;
+  std::vector<PointLight> point_lights;  // used by recursive ray tracing only
   glm::vec3 background{0.08f, 0.09f, 0.11f};
   std::optional<Camera> camera;  // a camera the scene file asks for; flags override it
 

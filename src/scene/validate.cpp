@@ -77,6 +77,19 @@ void validate(const Scene& scene) {
     const std::string name = "material " + std::to_string(i) + " '" + m.name + "': ";
     if (!finite(m.base_color)) throw Error(name + "base colour is not finite");
     if (!(m.opacity >= 0.0f && m.opacity <= 1.0f)) throw Error(name + "opacity must be in [0, 1]");
+    if (!(m.reflectivity >= 0.0f && m.transmission >= 0.0f &&
+          m.reflectivity + m.transmission <= 1.0f)) {
+      throw Error(name + "reflectivity and transmission must be >= 0 with a sum <= 1");
+    }
+    if (!(m.ior >= 1.0f && std::isfinite(m.ior))) throw Error(name + "ior must be finite and >= 1");
+  }
+  for (size_t i = 0; i < scene.point_lights.size(); ++i) {
+    const PointLight& l = scene.point_lights[i];
+    if (!finite(l.position) || !finite(l.color) ||
+        !(std::isfinite(l.intensity) && l.intensity >= 0)) {
+      throw Error("point light " + std::to_string(i) +
+                  ": position, colour and intensity must be finite (intensity >= 0)");
+    }
   }
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     io::validate_mesh(scene.meshes[i], scene.materials.size(),

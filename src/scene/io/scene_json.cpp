@@ -1,6 +1,7 @@
 // Scene JSON (docs/scene-format.md): meshes, materials, objects in face-id order, camera, light,
-// background. Strict: unknown fields, wrong types and out-of-range values are errors that name the
-// file and the element's path, e.g. "scene.json: objects[2].mesh: unknown mesh 'teapot'".
+// point lights, background. Strict: unknown fields, wrong types and out-of-range values are errors
+// that name the file and the element's path, e.g. "scene.json: objects[2].mesh: unknown mesh
+// 'teapot'".
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -28,12 +29,14 @@ class SceneReader {
   }
 
   Scene read(const Json& root) {
-    object(root, "", {"meshes", "materials", "objects", "camera", "light", "background"});
+    object(root, "",
+           {"meshes", "materials", "objects", "camera", "light", "point_lights", "background"});
     if (root.contains("materials")) read_materials(root["materials"], "materials");
     if (root.contains("meshes")) read_meshes(root["meshes"], "meshes");
     read_objects(required(root, "", "objects"), "objects");
     if (root.contains("camera")) scene_.camera = read_camera(root["camera"], "camera");
     if (root.contains("light")) read_light(root["light"], "light");
+    if (root.contains("point_lights")) read_point_lights(root["point_lights"], "point_lights");
     if (root.contains("background")) scene_.background = color(root["background"], "background");
     return std::move(scene_);
   }
@@ -110,6 +113,12 @@ class SceneReader {
     return glm::vec3(c);
   }
 
+  float unit(const Json& j, const std::string& where) {
+    const double v = number(j, where);
+    if (v < 0 || v > 1) fail(where, "must be in [0, 1]");
+    return static_cast<float>(v);
+  }
+
   double positive(const Json& j, const std::string& where) {
     const double v = number(j, where);
     if (v <= 0) fail(where, "must be > 0");
@@ -135,12 +144,26 @@ class SceneReader {
       const std::string w = child(where, name);
       Material material;
       material.name = name;
-      object(m, w, {"base_color", "opacity"});
+      object(m, w, {"base_color", "opacity", "reflectivity", "transmission", "ior"});
       if (m.contains("base_color")) material.base_color = color(m["base_color"], w + ".base_color");
       if (m.contains("opacity")) {
         const double o = number(m["opacity"], w + ".opacity");
         if (o < 0 || o > 1) fail(w + ".opacity", "must be in [0, 1]");
         material.opacity = static_cast<float>(o);
+      }
+      if (m.contains("reflectivity")) {
+        material.reflectivity = unit(m["reflectivity"], w + ".reflectivity");
+      }
+      if (m.contains("transmission")) {
+        material.transmission = unit(m["transmission"], w + ".transmission");
+      }
+      if (m.contains("ior")) {
+        const double ior = number(m["ior"], w + ".ior");
+        if (ior < 1) fail(w + ".ior", "must be >= 1");
+        material.ior = static_cast<float>(ior);
+      }
+      if (material.reflectivity + material.transmission > 1) {
+        fail(w, "reflectivity + transmission must be <= 1");
       }
       // "default" redefines the material of faces that name none.
       if (name == scene_.materials[0].name) {
@@ -375,6 +398,27 @@ class SceneReader {
       const double a = number(j["ambient"], where + ".ambient");
       if (a < 0 || a > 1) fail(where + ".ambient", "must be in [0, 1]");
       l.ambient = static_cast<float>(a);
+    }
+  }
+
+  void read_point_lights(const Json& j, const std::string& where) {
+    array(j, where, "point lights");
+    for (size_t i = 0; i < j.size(); ++i) {
+      const std::string w = item(where, i);
+      object(j[i], w, {"position", "color", "intensity"});
+      PointLight l;
+      l.position = glm::vec3(vec3(required(j[i], w, "position"), w + ".position"));
+      if (j[i].contains("color")) {
+        const glm::dvec3 c = vec3(j[i]["color"], w + ".color");
+        if (c.x < 0 || c.y < 0 || c.z < 0) fail(w + ".color", "must not be negative");
+        l.color = glm::vec3(c);
+      }
+      if (j[i].contains("intensity")) {
+        const double v = number(j[i]["intensity"], w + ".intensity");
+        if (v < 0) fail(w + ".intensity", "must be >= 0");
+        l.intensity = static_cast<float>(v);
+      }
+      scene_.point_lights.push_back(l);
     }
   }
 

@@ -161,6 +161,26 @@ TEST(Cli, BadInputGivesOneClearLine) {
   expect_error("render " + c + " --eye nan,0,0", {"--eye"});
   expect_error("render " + c + " --width abc", {"width"});
   expect_error("bench " + c + " --algo zbuffer,nope --frames 1", {"nope"});
+  expect_error("render " + c + " --samples 2",
+               {"--samples: zbuffer does not supersample (use --algo raycast)"});
+  expect_error("render " + c + " --max-depth 3", {"--max-depth", "zbuffer", "--algo raycast"});
+  expect_error("render " + c + " --algo raycast --samples 0", {"--samples"});
+  expect_error("render " + c + " --algo raycast --samples 17", {"--samples"});
+  expect_error("render " + c + " --algo raycast --max-depth 17", {"--max-depth"});
+  expect_error("bench " + c + " --algo raycast,zbuffer --samples 2 --frames 1", {"--samples"});
+}
+
+TEST(Cli, RayTracedRenderWritesItsOwnColour) {
+  const std::string scene = VSD_SOURCE_DIR "/scenes/mirror_and_glass.json";
+  const CliRun flat =
+      vsd("render " + scene + " --algo raycast --width 64 --height 48 --out flat.png");
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const CliRun traced = vsd("render " + scene +
+                            " --algo raycast --width 64 --height 48 --samples 2 --max-depth 4 "
+                            "--out traced.png --stats traced.json");
+  ASSERT_EQ(traced.exit_code, 0) << traced.err;
+  EXPECT_NE(slurp(scratch() / "flat.png"), slurp(scratch() / "traced.png"));
+  EXPECT_NE(slurp(scratch() / "traced.json").find("trace_rays"), std::string::npos);
 }
 
 }  // namespace

@@ -27,6 +27,12 @@ struct RenderOptions {
   DepthFormat depth_format = DepthFormat::kFloat32;
   int threads = 0;          // 0: every core. Results never depend on it.
   std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
+  // Ray tracing (raycast only; other algorithms ignore them, and the CLI refuses them there):
+  // samples x samples rays per pixel on a regular grid, box-filtered, and up to max_depth bounces
+  // of mirror reflection and refraction. With either above its default the algorithm fills
+  // Frame::color itself (with shadows); face ids and depth still come from the pixel-centre ray.
+  int samples = 1;
+  int max_depth = 0;
 };
 
 class Algorithm {

@@ -38,8 +38,10 @@ void run_bench(const BenchFlags& f) {
   std::stringstream list(f.algos);
   for (std::string name; std::getline(list, name, ',');) names.push_back(name);
   std::vector<std::unique_ptr<Algorithm>> algos;
-  for (const std::string& name : names)
+  for (const std::string& name : names) {
     algos.push_back(make_algorithm(name));  // fail before timing
+    check_ray_tracing(name, options);
+  }
 
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (size_t a = 0; a < algos.size(); ++a) {

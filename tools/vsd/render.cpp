@@ -38,6 +38,7 @@ void run_render(const RenderFlags& f) {
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;
   std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
+  check_ray_tracing(f.algo, options);
   if (!f.svg.empty()) {
     throw Error("--svg: " + f.algo +
                 " makes no vector output (object-space algorithms will; see vsd algos)");
@@ -50,7 +51,8 @@ void run_render(const RenderFlags& f) {
   const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
                          : f.color == "depth" ? ShadeMode::kDepth
                                               : ShadeMode::kLambert;
-  shade(frame, scene, view, mode);
+  // A ray-traced frame comes with its colour.
+  if (mode != ShadeMode::kLambert || frame.color.empty()) shade(frame, scene, view, mode);
   write_png(f.out, frame);
   if (!f.ids.empty()) write_ids_npy(f.ids, frame);
   if (!f.depth.empty()) write_depth_npy(f.depth, frame);

@@ -30,6 +30,24 @@ void ViewFlags::add_to(CLI::App& app) {
   app.add_option("--threads", threads,
                  "worker threads (default: every core); results never depend on it")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--samples", samples,
+                 "N x N rays per pixel, box-filtered (raycast only; colour by ray tracing)")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  app.add_option("--max-depth", max_depth,
+                 "bounces of mirror reflection and refraction, with shadows (raycast only)")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
+}
+
+void check_ray_tracing(const std::string& algo, const RenderOptions& options) {
+  if (algo == "raycast") return;
+  if (options.samples > 1) {
+    throw Error("--samples: " + algo + " does not supersample (use --algo raycast)");
+  }
+  if (options.max_depth > 0) {
+    throw Error("--max-depth: " + algo + " does not trace rays (use --algo raycast)");
+  }
 }
 
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text) {
@@ -121,6 +139,8 @@ RenderOptions ViewFlags::options() const {
                    : depth_format == "reversed" ? DepthFormat::kReversedFloat32
                                                 : DepthFormat::kFloat32;
   o.threads = threads;
+  o.samples = samples;
+  o.max_depth = max_depth;
   return o;
 }
 

@@ -19,6 +19,7 @@ struct ViewFlags {
   std::string cull = "none";
   std::string depth_format = "float32";
   int threads = 0;
+  int samples = 1, max_depth = 0;
 
   void add_to(CLI::App& app);
   // The view for `scene`: its own camera if it has one, else one that frames its bounds; then every
@@ -26,6 +27,10 @@ struct ViewFlags {
   View view(const Scene& scene) const;
   RenderOptions options() const;
 };
+
+// Throws vsd::Error("--samples: zbuffer does not supersample (use --algo raycast)") (or the same
+// for --max-depth) when `options` ask an algorithm other than raycast to trace rays.
+void check_ray_tracing(const std::string& algo, const RenderOptions& options);
 
 // Parses "X,Y,Z" into a vector; throws vsd::Error("--flag: ...") if malformed or not finite.
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text);

@@ -49,24 +49,8 @@ struct SceneQuery::Impl {
     r.face = p.face;
     r.t = h.t;
     r.point = ray.origin + r.t * ray.direction;
-    if (p.sphere == raycast::kTriangle) {
-      const glm::dvec3 a(p.a), b(p.b), c(p.c);
-      const glm::dvec3 n = glm::cross(b - a, c - a);
-      const double len = glm::length(n);
-      r.normal = len > 0 ? n / len : glm::dvec3(0.0);
-      r.barycentric = {h.u, h.v};
-    } else {
-      // The object-space normal, carried to world space by the inverse transpose.
-      const raycast::SpherePrim& s = scene.sphere(p.sphere);
-      const glm::dvec4 q(r.point, 1.0);
-      const glm::dvec3 local =
-          glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) -
-          s.center;
-      const glm::dvec3 n = glm::dvec3(s.row[0]) * local.x + glm::dvec3(s.row[1]) * local.y +
-                           glm::dvec3(s.row[2]) * local.z;
-      const double len = glm::length(n);
-      r.normal = len > 0 ? n / len : glm::dvec3(0.0);
-    }
+    r.normal = scene.normal(h, r.point);
+    if (p.sphere == raycast::kTriangle) r.barycentric = {h.u, h.v};
     return r;
   }
 };

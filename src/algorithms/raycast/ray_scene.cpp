@@ -50,6 +50,24 @@ Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction
   return f;
 }
 
+glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
+  const Prim& p = prims_[hit.prim];
+  glm::dvec3 n;
+  if (p.sphere == kTriangle) {
+    const glm::dvec3 a(p.a), b(p.b), c(p.c);
+    n = glm::cross(b - a, c - a);
+  } else {
+    const SpherePrim& s = spheres_[p.sphere];
+    const glm::dvec4 q(point, 1.0);
+    const glm::dvec3 local =
+        glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) - s.center;
+    n = glm::dvec3(s.row[0]) * local.x + glm::dvec3(s.row[1]) * local.y +
+        glm::dvec3(s.row[2]) * local.z;
+  }
+  const double len = glm::length(n);
+  return len > 0 ? n / len : glm::dvec3(0.0);
+}
+
 uint32_t RayScene::entry_node(const Frustum& frustum) const {
   if (bvh_.nodes.empty()) return kNoNode;
   const Node* nodes = bvh_.nodes.data();

@@ -71,6 +71,10 @@ class RayScene {
   uint32_t entry_node(const Frustum& frustum) const;
 
   int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
+  // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
+  // (b - a) x (c - a), a sphere's outward normal (its object-space normal carried to world space
+  // by the inverse transpose). Zero for a degenerate triangle.
+  glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const SpherePrim& sphere(uint32_t index) const { return spheres_[index]; }
   const Bvh& bvh() const { return bvh_; }

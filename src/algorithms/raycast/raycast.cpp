@@ -7,7 +7,8 @@
 // The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
 // view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
 // tiles in parallel; each pixel is written by one ray alone, so the frame does not depend on the
-// thread count. It is the reference the other algorithms are checked against.
+// thread count. It is the reference the other algorithms are checked against. With samples > 1 or
+// max_depth > 0 it also resolves colour by recursive ray tracing (trace.hpp).
 #include "algorithms/raycast/raycast.hpp"
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <tbb/task_arena.h>
 
 #include "algorithms/raycast/ray_scene.hpp"
+#include "algorithms/raycast/trace.hpp"
 #include "explain/pictures.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -58,6 +60,7 @@ class RayCast final : public Algorithm {
   void build(const Scene& scene) override {
     const auto start = std::chrono::steady_clock::now();
     scene_.build(scene);
+    tracer_.build(scene);
     build_ms_ =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
@@ -65,6 +68,8 @@ class RayCast final : public Algorithm {
   using Algorithm::render;
   void render(const View& view, const RenderOptions& options, Frame& frame) override {
     validate(view);
+    if (options.samples < 1) throw Error("samples: must be >= 1");
+    if (options.max_depth < 0) throw Error("max_depth: must be >= 0");
     const int w = view.width, h = view.height;
     frame.reshape(w, h);
     visited_.resize(size_t(w) * h);
@@ -147,6 +152,13 @@ class RayCast final : public Algorithm {
     s.set("triangle_tests", double(total.tests));
     s.set("nodes_visited_per_ray", double(total.nodes) / rays_cast);
     s.set("triangle_tests_per_ray", double(total.tests) / rays_cast);
+    if (options.samples > 1 || options.max_depth > 0) {
+      const auto start = std::chrono::steady_clock::now();
+      s.set("trace_rays", double(tracer_.render(scene_, view, options, cull, frame)));
+      s.set("trace_ms",
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
+    }
     if (!options.explain_dir.empty()) explain(options.explain_dir, view, frame);
   }
 
@@ -260,6 +272,7 @@ class RayCast final : public Algorithm {
   }
 
   raycast::RayScene scene_;
+  raycast::Tracer tracer_;
   double build_ms_ = 0;
   std::vector<uint32_t> visited_;  // nodes visited per pixel
   std::vector<TileCounts> tile_counts_;

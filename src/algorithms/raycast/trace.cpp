@@ -1,0 +1,220 @@
+// Recursive ray tracing. This work is based on: T. Whitted, "An Improved Illumination Model for
+// Shaded Display", Communications of the ACM 23(6), 1980 — at each hit a local colour lit by the
+// lights a shadow ray reaches, plus the colour along the mirror-reflected ray and along the
+// refracted ray (Snell's law), recursively to a depth limit; and on C. Schlick, "An Inexpensive
+// BRDF Model for Physically-based Rendering", Computer Graphics Forum 13(3), 1994, for the Fresnel
+// weight between reflection and refraction.
+//
+// A hit's colour is (1 - reflectivity - transmission) x Lambert + (reflectivity + transmission F)
+// x reflected + transmission (1 - F) x refracted, F = 1 under total internal reflection. The
+// Lambert term is the CLI's flat shading (base_color x (ambient + (1 - ambient) cos) under the
+// directional light) with the light's share kept only where its shadow ray is unblocked, plus
+// each point light's color x intensity / distance^2 x cos, shadowed the same way. Every object
+// blocks shadow rays, transparent ones included (Whitted's simplification). Whether a ray enters
+// or leaves a refracting object is decided by the side of the geometric normal it arrives from
+// (outward for spheres and for counter-clockwise faces seen from outside).
+//
+// Pixels are sampled on a regular N x N grid at offsets ((i + 0.5) / N) inside the pixel and
+// averaged with equal weights (a box filter) in linear RGB. Each pixel is computed by one task from
+// its own rays alone, so colours do not depend on the thread count.
+#include "algorithms/raycast/trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace vsd::raycast {
+
+namespace {
+
+// IEC 61966-2-1 transfer function, as vsd::shade encodes.
+uint8_t encode_srgb(double linear) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  const double v =
+      linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+  return static_cast<uint8_t>(std::lround(v * 255.0));
+}
+
+// The ray parameter of a secondary ray is world distance; this is its upper bound.
+constexpr float kFar = std::numeric_limits<float>::infinity();
+
+}  // namespace
+
+double schlick_fresnel(double cos_i, double n1, double n2) {
+  if (n1 == n2) return 0.0;
+  double c = std::clamp(cos_i, 0.0, 1.0);
+  if (n1 > n2) {
+    // Schlick's formula holds for the cosine on the side of the lower index.
+    const double sin2_t = (n1 / n2) * (n1 / n2) * (1.0 - c * c);
+    if (sin2_t >= 1.0) return 1.0;
+    c = std::sqrt(1.0 - sin2_t);
+  }
+  const double r0 = ((n1 - n2) / (n1 + n2)) * ((n1 - n2) / (n1 + n2));
+  return r0 + (1.0 - r0) * std::pow(1.0 - c, 5.0);
+}
+
+std::optional<glm::dvec3> refract(const glm::dvec3& dir, const glm::dvec3& n, double n1,
+                                  double n2) {
+  const double eta = n1 / n2;
+  const double cos_i = -glm::dot(n, dir);
+  const double k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
+  if (k < 0) return std::nullopt;
+  return glm::normalize(eta * dir + (eta * cos_i - std::sqrt(k)) * n);
+}
+
+struct Tracer::Context {
+  const RayScene& rays;
+  uint64_t& count;
+  int max_depth;
+  Cull primary_cull;
+};
+
+void Tracer::build(const Scene& scene) {
+  std::vector<Surface> surfaces;
+  for (const Material& m : scene.materials) {
+    const double kr = std::clamp(double(m.reflectivity), 0.0, 1.0);
+    surfaces.push_back({glm::dvec3(m.base_color), kr,
+                        std::clamp(double(m.transmission), 0.0, 1.0 - kr),
+                        std::max(1.0, double(m.ior))});
+  }
+  const auto surface = [&](uint32_t material) {
+    return material < surfaces.size() ? surfaces[material] : surfaces.at(0);
+  };
+  light_ = scene.light;
+  point_lights_ = scene.point_lights;
+  background_ = glm::dvec3(scene.background);
+  face_surface_.assign(scene.face_count(), surface(0));
+  const std::vector<int32_t> first = scene.first_face_ids();
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    const auto f0 = size_t(first[o]);
+    if (obj.kind == Object::Kind::kSphere) {
+      face_surface_[f0] = surface(obj.material.value_or(0));
+      continue;
+    }
+    const Mesh& mesh = scene.meshes[obj.mesh];
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+      face_surface_[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
+    }
+  }
+  const Bounds b = scene.bounds();
+  scale_ = 1;
+  if (!b.empty()) {
+    scale_ = std::max({1.0, glm::length(glm::dvec3(b.max)), glm::length(glm::dvec3(b.min))});
+  }
+}
+
+glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dvec3& p,
+                         const glm::dvec3& n) const {
+  const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
+  const glm::dvec3 origin = p + n * (1e-5 * scale_);  // off the surface, so it cannot shadow itself
+  auto visible = [&](const glm::dvec3& to, float tmax) {
+    ++c.count;
+    Hit hit;
+    hit.t = tmax;
+    RayCounts counts;
+    return !c.rays.intersect<true>(make_ray(glm::vec3(origin), glm::vec3(to), 0.0f, Cull::kNone),
+                                   hit, counts);
+  };
+  glm::dvec3 light = glm::dvec3(light_.color) * ambient;
+  const double len = glm::length(glm::dvec3(light_.direction));
+  if (len > 0) {
+    const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
+    const double cos = glm::dot(n, to_light);
+    if (cos > 0 && visible(to_light, kFar)) light += glm::dvec3(light_.color) * (1 - ambient) * cos;
+  }
+  for (const PointLight& l : point_lights_) {
+    const glm::dvec3 d = glm::dvec3(l.position) - origin;
+    const double dist = glm::length(d);
+    if (!(dist > 0)) continue;
+    const double cos = glm::dot(n, d / dist);
+    // The shadow ray's t runs to the light (the direction is not normalised): stop just short.
+    if (cos > 0 && visible(d, 1.0f - 1e-5f)) {
+      light += glm::dvec3(l.color) * double(l.intensity) * cos / (dist * dist);
+    }
+  }
+  return base * light;
+}
+
+glm::dvec3 Tracer::radiance(const Context& c, const glm::dvec3& org, const glm::dvec3& dir,
+                            float tnear, float tmax, int depth) const {
+  ++c.count;
+  Hit hit;
+  hit.t = tmax;
+  RayCounts counts;
+  // Culling applies to the camera's rays only: a mirror or a lens sees every face.
+  const Cull cull = depth == 0 ? c.primary_cull : Cull::kNone;
+  if (!c.rays.intersect<false>(make_ray(glm::vec3(org), glm::vec3(dir), tnear, cull), hit,
+                               counts)) {
+    return background_;
+  }
+  const glm::dvec3 p = org + double(hit.t) * dir;
+  const glm::dvec3 d = glm::normalize(dir);
+  const glm::dvec3 n = c.rays.normal(hit, p);
+  const bool entering = glm::dot(n, d) < 0;
+  const glm::dvec3 nf = entering ? n : -n;  // the side the ray arrives from
+  const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
+  const double kr = m.kr, kt = m.kt, kd = 1.0 - kr - kt;
+  // At the depth limit the mirror and refracted shares fall back to the Lambert colour, so
+  // max_depth 0 gives the flat shading with shadows.
+  if (depth >= c.max_depth || kd == 1) return local(c, m.base, p, nf);
+  glm::dvec3 color(0.0);
+  if (kd > 0) color += kd * local(c, m.base, p, nf);
+  const double offset = 1e-5 * scale_;
+  double reflect_weight = kr;
+  if (kt > 0) {
+    const double n1 = entering ? 1.0 : m.ior, n2 = entering ? m.ior : 1.0;
+    const double fresnel = schlick_fresnel(-glm::dot(nf, d), n1, n2);
+    const std::optional<glm::dvec3> t = refract(d, nf, n1, n2);
+    if (t && fresnel < 1) {
+      color += kt * (1 - fresnel) * radiance(c, p - nf * offset, *t, 0.0f, kFar, depth + 1);
+      reflect_weight += kt * fresnel;
+    } else {
+      reflect_weight += kt;  // total internal reflection
+    }
+  }
+  if (reflect_weight > 0) {
+    const glm::dvec3 r = d - 2.0 * glm::dot(d, nf) * nf;
+    color += reflect_weight * radiance(c, p + nf * offset, r, 0.0f, kFar, depth + 1);
+  }
+  return color;
+}
+
+uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOptions& options,
+                        Cull cull, Frame& frame) const {
+  const int w = view.width, h = view.height;
+  const int n = std::max(1, options.samples);
+  const PixelRays pixel(view);
+  const auto tnear = float(view.camera.near);
+  const float tmax = std::nextafter(float(view.camera.far), kFar);
+  frame.color.resize(size_t(w) * h);
+  std::vector<uint64_t> row_rays(size_t(h), 0);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth), cull};
+      for (int x = 0; x < w; ++x) {
+        glm::dvec3 sum(0.0);
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < n; ++i) {
+            // PixelRays puts pixel centres at integer coordinates.
+            const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
+            sum += radiance(c, pixel.origin(sx, sy), pixel.direction(sx, sy), tnear, tmax, 0);
+          }
+        }
+        sum /= double(n * n);
+        frame.color[frame.pixel(x, y)] = {encode_srgb(sum.r), encode_srgb(sum.g),
+                                          encode_srgb(sum.b), 255};
+      }
+    });
+  });
+  uint64_t total = 0;
+  for (uint64_t r : row_rays) total += r;
+  return total;
+}
+
+}  // namespace vsd::raycast

@@ -1,0 +1,59 @@
+// Recursive ray tracing for the ray caster (--max-depth, --samples): colour from shadow rays,
+// mirror reflection and refraction, and supersampling of each pixel.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "algorithms/raycast/ray_scene.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/frame.hpp"
+#include "vsd/scene.hpp"
+
+namespace vsd::raycast {
+
+// Schlick's approximation of the Fresnel reflectance at an interface from index n1 into n2, with
+// cos_i the cosine of the angle of incidence (in n1). Uses the transmitted angle when n1 > n2, and
+// is 1 beyond the critical angle (total internal reflection) and 0 for matched indices (there is
+// no interface to reflect from).
+double schlick_fresnel(double cos_i, double n1, double n2);
+
+// Snell's law: the refracted unit direction of unit `dir` through a surface with unit normal `n`
+// facing against `dir`, from index n1 into n2; nullopt on total internal reflection.
+std::optional<glm::dvec3> refract(const glm::dvec3& dir, const glm::dvec3& n, double n1, double n2);
+
+class Tracer {
+ public:
+  // Takes the materials and lights of `scene` (the scene the RayScene given to render() was built
+  // from).
+  void build(const Scene& scene);
+  // Fills frame.color (frame already has the view's size) with options.samples^2 rays per pixel
+  // traced to options.max_depth bounces, sRGB-encoded. Returns the number of rays cast (primary,
+  // secondary and shadow rays).
+  // `cull` applies to the camera's rays.
+  uint64_t render(const RayScene& rays, const View& view, const RenderOptions& options, Cull cull,
+                  Frame& frame) const;
+
+ private:
+  struct Context;
+  glm::dvec3 radiance(const Context& c, const glm::dvec3& org, const glm::dvec3& dir, float tnear,
+                      float tmax, int depth) const;
+  glm::dvec3 local(const Context& c, const glm::dvec3& base, const glm::dvec3& p,
+                   const glm::dvec3& n) const;
+
+  // A material as the tracer uses it, weights clamped to a valid split.
+  struct Surface {
+    glm::dvec3 base;
+    double kr, kt, ior;
+  };
+  std::vector<Surface> face_surface_;  // per face id
+  DirectionalLight light_;
+  std::vector<PointLight> point_lights_;
+  glm::dvec3 background_{0.0};
+  double scale_ = 1;  // the scene's size, for the offset of secondary ray origins
+};
+
+}  // namespace vsd::raycast

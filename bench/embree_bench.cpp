@@ -32,6 +32,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_common.hpp"
 #include "compare.hpp"
 #include "core/ray_generator.hpp"
 #include "core/triangle_scene.hpp"
@@ -41,75 +42,14 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using vsd::bench::Clock;
+using vsd::bench::ms_since;
+using vsd::bench::Timing;
 
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-struct Timing {
-  double median = 0, min = 0;
-};
-
-Timing summarise(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  const size_t n = ms.size();
-  return {n % 2 == 1 ? ms[n / 2] : (ms[n / 2 - 1] + ms[n / 2]) * 0.5, ms.front()};
-}
-
-struct Args {
-  std::string mesh, json;
-  int width = 1920, height = 1080, frames = 10, threads = 0, grid = 1;
+struct Args : vsd::bench::Args {
+  int grid = 1;
   bool embree_only = false;
 };
-
-int parse_int(const std::string& flag, const char* text, int lo) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text, &end, 10);
-  if (errno != 0 || end == text || *end != '\0' || v < lo || v > 1 << 20) {
-    throw vsd::Error(flag + ": expected an integer >= " + std::to_string(lo) + ", got '" + text +
-                     "'");
-  }
-  return static_cast<int>(v);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) {
-      if (!a.mesh.empty()) throw vsd::Error("more than one MESH given ('" + arg + "')");
-      a.mesh = arg;
-      continue;
-    }
-    if (arg == "--embree-only") {
-      a.embree_only = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw vsd::Error(arg + ": missing value");
-    const char* value = argv[++i];
-    if (arg == "--width") {
-      a.width = parse_int(arg, value, 1);
-    } else if (arg == "--height") {
-      a.height = parse_int(arg, value, 1);
-    } else if (arg == "--frames") {
-      a.frames = parse_int(arg, value, 1);
-    } else if (arg == "--threads") {
-      a.threads = parse_int(arg, value, 1);
-    } else if (arg == "--grid") {
-      a.grid = parse_int(arg, value, 1);
-    } else if (arg == "--json") {
-      a.json = value;
-    } else {
-      throw vsd::Error("unknown flag " + arg);
-    }
-  }
-  if (a.mesh.empty()) throw vsd::Error("no MESH given");
-  if (a.threads == 0)
-    a.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return a;
-}
 
 // K x K copies of every object, as instances of the same Scene::meshes entries.
 void make_grid(vsd::Scene& scene, int k) {
@@ -314,7 +254,7 @@ int run(const Args& args) {
   EmbreeBench embree(ts, args.threads);
   std::vector<double> builds;
   for (int i = 0; i < 3; ++i) builds.push_back(arena.execute([&] { return embree.build(); }));
-  const double embree_build_ms = summarise(builds).median;
+  const double embree_build_ms = vsd::bench::summarise(builds).median;
 
   // Warm-up (caches, thread pools), and a check that both see the same picture, so the race is
   // between equals.
@@ -347,8 +287,8 @@ int run(const Args& args) {
   }
   const double rays = static_cast<double>(args.width) * args.height;
   auto mrays = [&](const Timing& t) { return rays / (t.median * 1e3); };
-  const Timing e = summarise(embree_ms);
-  const Timing v = raycast ? summarise(vsd_ms) : Timing{};
+  const Timing e = vsd::bench::summarise(embree_ms);
+  const Timing v = raycast ? vsd::bench::summarise(vsd_ms) : Timing{};
 
   const std::string grid =
       args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
@@ -429,7 +369,8 @@ int run(const Args& args) {
 int main(int argc, char** argv) {
   Args args;
   try {
-    args = parse(argc, argv);
+    vsd::bench::parse_args(argc, argv, args,
+                           {{{"--embree-only", &args.embree_only}}, {{"--grid", &args.grid, 1}}});
   } catch (const std::exception& e) {
     std::fprintf(stderr,
                  "vsd_bench_embree: %s\nusage: vsd_bench_embree MESH [--width 1920] [--height "

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_common.hpp"
 #include "compare.hpp"
 #include "core/triangle_scene.hpp"
 #include "mesa_reference.hpp"
@@ -25,68 +26,10 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-struct Timing {
-  double median = 0, min = 0;
-};
-
-Timing summarise(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  const size_t n = ms.size();
-  return {n % 2 == 1 ? ms[n / 2] : (ms[n / 2 - 1] + ms[n / 2]) * 0.5, ms.front()};
-}
-
-struct Args {
-  std::string mesh, json;
-  int width = 1920, height = 1080, frames = 20, threads = 0;
-};
-
-int parse_int(const std::string& flag, const char* text, int lo) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text, &end, 10);
-  if (errno != 0 || end == text || *end != '\0' || v < lo || v > 1 << 20) {
-    throw vsd::Error(flag + ": expected an integer >= " + std::to_string(lo) + ", got '" + text +
-                     "'");
-  }
-  return static_cast<int>(v);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) {
-      if (!a.mesh.empty()) throw vsd::Error("more than one MESH given ('" + arg + "')");
-      a.mesh = arg;
-      continue;
-    }
-    if (i + 1 >= argc) throw vsd::Error(arg + ": missing value");
-    const char* value = argv[++i];
-    if (arg == "--width") {
-      a.width = parse_int(arg, value, 1);
-    } else if (arg == "--height") {
-      a.height = parse_int(arg, value, 1);
-    } else if (arg == "--frames") {
-      a.frames = parse_int(arg, value, 1);
-    } else if (arg == "--threads") {
-      a.threads = parse_int(arg, value, 1);
-    } else if (arg == "--json") {
-      a.json = value;
-    } else {
-      throw vsd::Error("unknown flag " + arg);
-    }
-  }
-  if (a.mesh.empty()) throw vsd::Error("no MESH given");
-  if (a.threads == 0)
-    a.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return a;
-}
+using vsd::bench::Args;
+using vsd::bench::Clock;
+using vsd::bench::ms_since;
+using vsd::bench::Timing;
 
 int run(const Args& args) {
   // llvmpipe sizes its thread pool from this when the first context is created.
@@ -141,7 +84,7 @@ int run(const Args& args) {
       }
     }
   }
-  const Timing v = summarise(vsd_ms), m = summarise(mesa_ms);
+  const Timing v = vsd::bench::summarise(vsd_ms), m = vsd::bench::summarise(mesa_ms);
   const double ratio = m.median / v.median;
 
   std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", args.mesh.c_str(),
@@ -187,7 +130,8 @@ int run(const Args& args) {
 int main(int argc, char** argv) {
   Args args;
   try {
-    args = parse(argc, argv);
+    args.frames = 20;
+    vsd::bench::parse_args(argc, argv, args);
   } catch (const std::exception& e) {
     std::fprintf(stderr,
                  "vsd_bench_mesa: %s\nusage: vsd_bench_mesa MESH [--width 1920] [--height 1080] "

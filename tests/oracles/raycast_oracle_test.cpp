@@ -11,6 +11,7 @@
 #include "compare.hpp"
 #include "core/triangle_scene.hpp"
 #include "embree_reference.hpp"
+#include "oracle_views.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/io.hpp"
 
@@ -55,20 +56,6 @@ void against_zbuffer(const std::string& name, const Scene& s, const View& v,
               name.c_str(), 100 * a.fraction, a.covered, a.depth_bad);
   EXPECT_GE(a.fraction, kMinZBuffer);
   EXPECT_EQ(a.depth_bad, 0u);
-}
-
-std::string mesh_path(const std::string& name) {
-  const std::string p = std::string(VSD_MESH_DIR) + "/" + name;
-  if (!std::filesystem::exists(p)) ADD_FAILURE() << p << " is missing: run `make deps`";
-  return p;
-}
-
-View framed(const Scene& s, int w, int h) {
-  View v;
-  v.width = w;
-  v.height = h;
-  v.camera = frame_bounds(s.bounds(), double(w) / h);
-  return v;
 }
 
 class RayCastOracleMeshes : public testing::TestWithParam<const char*> {};

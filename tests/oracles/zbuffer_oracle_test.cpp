@@ -14,6 +14,7 @@
 #include "core/triangle_scene.hpp"
 #include "embree_reference.hpp"
 #include "mesa_reference.hpp"
+#include "oracle_views.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/io.hpp"
 
@@ -56,20 +57,6 @@ void check(const Case& c) {
               c.name.c_str(), 100 * m.fraction, m.covered, m.depth_bad);
   EXPECT_GE(m.fraction, kMinAgreement);
   EXPECT_EQ(m.depth_bad, 0u);
-}
-
-std::string mesh_path(const std::string& name) {
-  const std::string p = std::string(VSD_MESH_DIR) + "/" + name;
-  if (!std::filesystem::exists(p)) ADD_FAILURE() << p << " is missing: run `make deps`";
-  return p;
-}
-
-View framed(const Scene& s, int w, int h) {
-  View v;
-  v.width = w;
-  v.height = h;
-  v.camera = frame_bounds(s.bounds(), double(w) / h);
-  return v;
 }
 
 class RealMeshes : public testing::TestWithParam<const char*> {};

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <string>
 #include <thread>
 #include <utility>
@@ -93,6 +95,25 @@ inline void parse_args(int argc, char** argv, Args& args, const ExtraFlags& extr
   if (args.mesh.empty()) throw Error("no MESH given");
   if (args.threads == 0)
     args.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// A benchmark's main: parse(args) reads the flags (a bad one prints the usage, exit 2), then
+// run(args) returns the exit status (an exception prints one line, exit 1).
+template <class A, class Parse, class Run>
+int bench_main(const char* program, const char* usage, Parse parse, Run run) {
+  A args;
+  try {
+    parse(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\nusage: %s %s\n", program, e.what(), program, usage);
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 }  // namespace vsd::bench

@@ -367,21 +367,14 @@ int run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    vsd::bench::parse_args(argc, argv, args,
-                           {{{"--embree-only", &args.embree_only}}, {{"--grid", &args.grid, 1}}});
-  } catch (const std::exception& e) {
-    std::fprintf(stderr,
-                 "vsd_bench_embree: %s\nusage: vsd_bench_embree MESH [--width 1920] [--height "
-                 "1080] [--frames 10] [--threads N] [--grid K] [--embree-only] [--json OUT]\n",
-                 e.what());
-    return 2;
-  }
-  try {
-    return run(args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vsd_bench_embree: %s\n", e.what());
-    return 1;
-  }
+  return vsd::bench::bench_main<Args>(
+      "vsd_bench_embree",
+      "MESH [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K] [--embree-only] "
+      "[--json OUT]",
+      [&](Args& args) {
+        vsd::bench::parse_args(
+            argc, argv, args,
+            {{{"--embree-only", &args.embree_only}}, {{"--grid", &args.grid, 1}}});
+      },
+      run);
 }

@@ -128,21 +128,12 @@ int run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    args.frames = 20;
-    vsd::bench::parse_args(argc, argv, args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr,
-                 "vsd_bench_mesa: %s\nusage: vsd_bench_mesa MESH [--width 1920] [--height 1080] "
-                 "[--frames 20] [--threads N] [--json OUT]\n",
-                 e.what());
-    return 2;
-  }
-  try {
-    return run(args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vsd_bench_mesa: %s\n", e.what());
-    return 1;
-  }
+  return vsd::bench::bench_main<Args>(
+      "vsd_bench_mesa",
+      "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]",
+      [&](Args& args) {
+        args.frames = 20;
+        vsd::bench::parse_args(argc, argv, args);
+      },
+      run);
 }

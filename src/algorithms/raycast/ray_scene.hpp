@@ -85,6 +85,12 @@ class RayScene {
  private:
   template <bool kAnyHit, int KX, int KY, int KZ>
   bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start) const;
+  // The test of one leaf primitive (leaf-order index i), whatever its kind.
+  template <int KX, int KY, int KZ>
+  bool intersect_prim(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
+    return p.sphere == kTriangle ? intersect_triangle<KX, KY, KZ>(ray, p, i, hit)
+                                 : intersect_sphere(ray, spheres_[p.sphere], i, hit);
+  }
 
   HugeVector<Prim> prims_;  // leaf order
   std::vector<SpherePrim> spheres_;
@@ -140,10 +146,7 @@ bool RayScene::traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t st
     } else {
       counts.tests += n.count;
       for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
-        const Prim& p = prims[i];
-        const bool h = p.sphere == kTriangle ? intersect_triangle<KX, KY, KZ>(ray, p, i, hit)
-                                             : intersect_sphere(ray, spheres_[p.sphere], i, hit);
-        if (h) {
+        if (intersect_prim<KX, KY, KZ>(ray, prims[i], i, hit)) {
           found = true;
           if constexpr (kAnyHit) return true;
         }

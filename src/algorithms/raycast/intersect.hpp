@@ -85,18 +85,28 @@ inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cul
   return r;
 }
 
-// A triangle in leaf order: its corners exactly as the scene has them (the test needs the
-// corners, not edges, for watertightness), its face id and, for a sphere, its index instead.
+// The kinds of primitive other than triangles; each is kept in a side list of its own.
+enum class Shape : uint32_t { kSphere = 1 };
+// A primitive's shape reference: kTriangle, or the kind in the top 4 bits and the index into that
+// kind's list below them.
+constexpr uint32_t kTriangle = 0xffffffffu;
+constexpr uint32_t shape_ref(Shape kind, uint32_t index) {
+  return (static_cast<uint32_t>(kind) << 28) | index;
+}
+constexpr Shape shape_kind(uint32_t ref) { return static_cast<Shape>(ref >> 28); }
+constexpr uint32_t shape_index(uint32_t ref) { return ref & 0x0fffffffu; }
+
+// A primitive in leaf order. A triangle keeps its corners exactly as the scene has them (the test
+// needs the corners, not edges, for watertightness); another shape only its reference.
 struct alignas(16) Prim {
   glm::vec3 a;
   int32_t face;
   glm::vec3 b;
-  uint32_t sphere;  // kTriangle, or an index into the sphere list
+  uint32_t shape;  // kTriangle or shape_ref(kind, index)
   glm::vec3 c;
   uint32_t pad = 0;
 };
 static_assert(sizeof(Prim) == 48);
-constexpr uint32_t kTriangle = 0xffffffffu;
 
 // A sphere: world to object transform (rows of a 3x4 affine matrix) and its object-space centre
 // and radius.

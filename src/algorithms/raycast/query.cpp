@@ -50,7 +50,7 @@ struct SceneQuery::Impl {
     r.t = h.t;
     r.point = ray.origin + r.t * ray.direction;
     r.normal = scene.normal(h, r.point);
-    if (p.sphere == raycast::kTriangle) r.barycentric = {h.u, h.v};
+    if (p.shape == raycast::kTriangle) r.barycentric = {h.u, h.v};
     return r;
   }
 };

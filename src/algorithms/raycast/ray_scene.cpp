@@ -53,11 +53,11 @@ Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction
 glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   const Prim& p = prims_[hit.prim];
   glm::dvec3 n;
-  if (p.sphere == kTriangle) {
+  if (p.shape == kTriangle) {
     const glm::dvec3 a(p.a), b(p.b), c(p.c);
     n = glm::cross(b - a, c - a);
   } else {
-    const SpherePrim& s = spheres_[p.sphere];
+    const SpherePrim& s = spheres_[shape_index(p.shape)];
     const glm::dvec4 q(point, 1.0);
     const glm::dvec3 local =
         glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) - s.center;
@@ -199,7 +199,8 @@ void RayScene::build(const Scene& scene) {
     const uint32_t src = bvh_.order[i];
     if (src >= tris.size()) {
       const uint32_t k = src - uint32_t(tris.size());
-      prims_[i] = Prim{glm::vec3(0.0f), sphere_faces[k], glm::vec3(0.0f), k, glm::vec3(0.0f)};
+      prims_[i] = Prim{glm::vec3(0.0f), sphere_faces[k], glm::vec3(0.0f),
+                       shape_ref(Shape::kSphere, k), glm::vec3(0.0f)};
       return;
     }
     const Tri& t = tris[src];

@@ -76,7 +76,6 @@ class RayScene {
   // by the inverse transpose). Zero for a degenerate triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
-  const SpherePrim& sphere(uint32_t index) const { return spheres_[index]; }
   const Bvh& bvh() const { return bvh_; }
   size_t triangles() const { return triangles_; }
   size_t spheres() const { return spheres_.size(); }
@@ -88,8 +87,12 @@ class RayScene {
   // The test of one leaf primitive (leaf-order index i), whatever its kind.
   template <int KX, int KY, int KZ>
   bool intersect_prim(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
-    return p.sphere == kTriangle ? intersect_triangle<KX, KY, KZ>(ray, p, i, hit)
-                                 : intersect_sphere(ray, spheres_[p.sphere], i, hit);
+    if (p.shape == kTriangle) return intersect_triangle<KX, KY, KZ>(ray, p, i, hit);
+    switch (shape_kind(p.shape)) {
+      case Shape::kSphere:
+        return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
+    }
+    return false;
   }
 
   HugeVector<Prim> prims_;  // leaf order

@@ -35,6 +35,7 @@ find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(hwy REQUIRED)
 
 file(GLOB_RECURSE VSD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(vsd SHARED ${VSD_SOURCES})
@@ -43,8 +44,12 @@ target_include_directories(vsd
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src /usr/include/stb)
 target_link_libraries(vsd PUBLIC glm::glm
-  PRIVATE vsd_warnings assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE vsd_warnings assimp::assimp TBB::tbb nlohmann_json::nlohmann_json hwy::hwy)
 target_compile_definitions(vsd PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
+# No fused multiply-adds behind the code's back: in the AVX2/AVX-512 variants of the SIMD code GCC
+# would otherwise contract a * b - c * d, which breaks the antisymmetry the watertight ray/triangle
+# test relies on, and results would depend on the CPU.
+target_compile_options(vsd PRIVATE -ffp-contract=off)
 set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)

@@ -2,6 +2,7 @@
 // orthographic views, thread independence and bad geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -135,6 +136,7 @@ void expect_watertight(const Scene& s, size_t stride) {
     targets.emplace_back((a + bb + c) / 3.0f, glm::cross(bb - a, c - a));
   }
   size_t missed = 0, odd = 0;
+  std::vector<raycast::Ray> rays;
   for (const auto& [p, n] : targets) {
     if (glm::length(n) == 0) continue;
     const glm::vec3 d = -glm::normalize(n);
@@ -144,9 +146,28 @@ void expect_watertight(const Scene& s, size_t stride) {
     raycast::RayCounts counts;
     if (!rs.intersect<false>(ray, hit, counts) || hit.t > far * (1 + 1e-5f)) ++missed;
     odd += count_hits(ts, ray) % 2;
+    rays.push_back(ray);
   }
   EXPECT_EQ(missed, 0u) << "of " << targets.size() << " rays";
   EXPECT_EQ(odd, 0u) << "of " << targets.size() << " rays";
+  // The same rays in packets (grouped by direction permutation, so they go down together): no
+  // packet lane misses either.
+  std::stable_sort(rays.begin(), rays.end(), [](const raycast::Ray& p, const raycast::Ray& q) {
+    return std::pair(p.kx, p.ky) < std::pair(q.kx, q.ky);
+  });
+  size_t packet_missed = 0;
+  for (size_t i = 0; i < rays.size(); i += raycast::kPacket) {
+    raycast::Packet packet;
+    for (size_t k = i; k < std::min(rays.size(), i + raycast::kPacket); ++k) {
+      packet.ray[packet.size++] = rays[k];
+    }
+    rs.intersect(packet, raycast::Entry{});
+    for (int l = 0; l < packet.size; ++l) {
+      packet_missed +=
+          packet.hit[l].prim == raycast::kTriangle || packet.hit[l].t > far * (1 + 1e-5f);
+    }
+  }
+  EXPECT_EQ(packet_missed, 0u) << "of " << rays.size() << " rays in packets";
 }
 
 TEST(RayCast, WatertightOnACubeAtEdgesAndVertices) {
@@ -179,6 +200,58 @@ TEST(RayCast, WatertightOnCgalElephant) {
   const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
   expect_watertight(load_scene(path), 3);
+}
+
+// Packets give every ray exactly the hit it finds alone (prim, t, barycentrics bit for bit):
+// coherent pixel-block packets that go down the tree together, partial packets, culled packets,
+// and packets of mixed direction permutations that fall back to single rays; spheres included.
+TEST(RayCast, PacketsFindWhatSingleRaysFind) {
+  Scene s = one_mesh(icosphere(4), glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0, 0)));
+  test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
+  Object ball;
+  ball.kind = Object::Kind::kSphere;
+  ball.sphere = {{1.2f, -0.4f, 0.5f}, 0.6f};
+  s.objects.push_back(ball);
+  raycast::RayScene rs;
+  rs.build(s);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1, 1);
+  size_t together = 0, lanes = 0, hits = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Cull cull = trial % 3 == 0 ? Cull::kBack : (trial % 3 == 1 ? Cull::kFront : Cull::kNone);
+    const bool coherent = trial % 4 != 0;
+    raycast::Packet packet;
+    packet.size = 1 + trial % raycast::kPacket;
+    const glm::vec3 eye(4 * u(rng), 4 * u(rng), 4 + u(rng));
+    const glm::vec3 aim(u(rng), u(rng), u(rng));
+    for (int l = 0; l < packet.size; ++l) {
+      const glm::vec3 jitter =
+          coherent ? glm::vec3(l % 4, l / 4, 0) * 0.01f : glm::vec3(u(rng), u(rng), u(rng)) * 4.0f;
+      packet.ray[l] = make_ray(eye, aim + jitter - eye, 0.5f, cull);
+      packet.hit[l].t = 20.0f;
+    }
+    const raycast::Packet alone = packet;
+    rs.intersect(packet, raycast::Entry{});
+    bool same_permutation = true;
+    for (int l = 0; l < packet.size; ++l) {
+      same_permutation = same_permutation && packet.ray[l].kx == packet.ray[0].kx &&
+                         packet.ray[l].ky == packet.ray[0].ky;
+      Hit h = alone.hit[l];
+      raycast::RayCounts c;
+      rs.intersect<false>(alone.ray[l], h, c);
+      const Hit& p = packet.hit[l];
+      ASSERT_EQ(p.prim, h.prim) << "trial " << trial << " lane " << l;
+      ASSERT_EQ(std::memcmp(&p.t, &h.t, sizeof(float)), 0) << p.t << " vs " << h.t;
+      ASSERT_EQ(p.u, h.u);
+      ASSERT_EQ(p.v, h.v);
+      hits += h.prim != raycast::kTriangle;
+    }
+    together += same_permutation;
+    lanes += size_t(packet.size);
+  }
+  EXPECT_GT(together, 1500u);  // the packet path itself was exercised
+  EXPECT_GT(hits, lanes / 4);
+  EXPECT_LT(hits, lanes);
 }
 
 // Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one

@@ -68,20 +68,50 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   return len > 0 ? n / len : glm::dvec3(0.0);
 }
 
-uint32_t RayScene::entry_node(const Frustum& frustum) const {
-  if (bvh_.nodes.empty()) return kNoNode;
-  const Node* nodes = bvh_.nodes.data();
-  if (outside(frustum, nodes[0].lo(), nodes[0].hi())) return kNoNode;
-  uint32_t index = 0;
-  while (nodes[index].count == 0) {
-    const uint32_t left = index + 1, right = nodes[index].offset;
-    const bool l = !outside(frustum, nodes[left].lo(), nodes[left].hi());
-    const bool r = !outside(frustum, nodes[right].lo(), nodes[right].hi());
-    if (l && r) break;
-    if (!l && !r) return kNoNode;
-    index = l ? left : right;
+Entry RayScene::entry_node(const Frustum& frustum) const {
+  const auto meets = [&](const float* lo, const float* hi) {
+    return !outside(frustum, glm::vec3(lo[0], lo[1], lo[2]), glm::vec3(hi[0], hi[1], hi[2]));
+  };
+  if (wide_.nodes.empty() || !meets(&wide_.root_box.lo.x, &wide_.root_box.hi.x)) {
+    return {kNoNode, kNoNode};
   }
-  return index;
+  Entry e;
+  while (!is_leaf(e.wide)) {
+    const WideNode& n = wide_.nodes[e.wide];
+    uint32_t only = kNoNode;
+    int reached = 0;
+    for (int i = 0; i < kWidth && n.child[i] != kEmptyRef; ++i) {
+      const float lo[3] = {n.box[0][i], n.box[1][i], n.box[2][i]};
+      const float hi[3] = {n.box[3][i], n.box[4][i], n.box[5][i]};
+      if (meets(lo, hi)) only = n.child[i], ++reached;
+    }
+    if (reached == 0) return {kNoNode, kNoNode};
+    if (reached > 1) break;
+    e.wide = only;
+  }
+  const Node* nodes = bvh_.nodes.data();
+  while (nodes[e.binary].count == 0) {
+    const uint32_t left = e.binary + 1, right = nodes[e.binary].offset;
+    const bool l = meets(nodes[left].box, nodes[left].box + 3);
+    const bool r = meets(nodes[right].box, nodes[right].box + 3);
+    if (l == r) break;  // both; or neither, and the packet's box tests find that out
+    e.binary = l ? left : right;
+  }
+  return e;
+}
+
+void RayScene::intersect(Packet& packet, const Entry& start) const {
+  if (start.wide == kNoNode) return;
+  bool together = true;
+  const Ray& r0 = packet.ray[0];
+  for (int l = 0; l < packet.size; ++l) {
+    const Ray& r = packet.ray[l];
+    together = together && r.valid && r.kx == r0.kx && r.ky == r0.ky && r.keep_sign == r0.keep_sign;
+  }
+  if (together) return traverse_packet(packet, start.binary);
+  for (int l = 0; l < packet.size; ++l) {
+    intersect<false>(packet.ray[l], packet.hit[l], packet.counts[l], start.wide);
+  }
 }
 
 namespace {
@@ -194,6 +224,7 @@ void RayScene::build(const Scene& scene) {
     for (uint32_t v : tris[i].v) b.grow(world[v]);
     return b;
   });
+  wide_ = collapse(bvh_);
   prims_.resize(bvh_.order.size());
   tbb::parallel_for(size_t(0), prims_.size(), [&](size_t i) {
     const uint32_t src = bvh_.order[i];

@@ -1,13 +1,13 @@
 // The scene as the ray caster sees it: every triangle (and sphere) in one BVH, the primitives
-// stored in leaf order next to each other, and the ordered traversal.
+// stored in leaf order next to each other; the traversal is in traverse.cpp.
 #pragma once
 
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "algorithms/raycast/bvh.hpp"
 #include "algorithms/raycast/intersect.hpp"
+#include "algorithms/raycast/wide_bvh.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/scene.hpp"
@@ -29,7 +29,23 @@ struct Frustum {
 // around the bundle (each plane holds two neighbouring corner rays).
 Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction)[4]);
 
-constexpr uint32_t kNoNode = 0xffffffffu;
+constexpr uint32_t kNoNode = kEmptyRef;
+
+// Where the traversal of rays begins: a reference into the wide tree (single rays) and a node of
+// the binary tree (packets). The root by default.
+struct Entry {
+  uint32_t wide = 0, binary = 0;
+};
+
+constexpr int kPacket = 8;
+
+// Rays traced together (the first `size` lanes), with their hits and counts.
+struct Packet {
+  Ray ray[kPacket];
+  Hit hit[kPacket];
+  RayCounts counts[kPacket];
+  int size = 0;
+};
 
 // Pixel-centre rays of a view (core/ray_generator), which are affine in the pixel coordinates: set
 // up once, then stepped per pixel, in double, rounded to float for the tests.
@@ -62,13 +78,24 @@ class RayScene {
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root, or an entry_node() for a bundle the ray is in.
+  // `start` is the node to begin at: the root (0), or an entry_node() for a bundle the ray is in.
+  // The traversal is compiled for several instruction sets and picked at run time (traverse.cpp).
   template <bool kAnyHit>
-  bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const;
+  bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {
+    if (!ray.valid || wide_.nodes.empty() || start == kEmptyRef) return false;
+    return traverse(ray, hit, counts, start, kAnyHit);
+  }
 
-  // The deepest node whose subtree holds every primitive the frustum can reach (descending while
-  // only one child's box meets the frustum), or kNoNode when it reaches none.
-  uint32_t entry_node(const Frustum& frustum) const;
+  // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
+  // find it: the nearest hit in [tnear, hit.t). Rays that share a direction permutation and a
+  // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
+  // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
+  void intersect(Packet& packet, const Entry& start) const;
+
+  // Where a bundle of rays inside the frustum begins: in each tree the deepest node (or leaf)
+  // whose subtree holds every primitive the frustum can reach (descending while only one child's
+  // box meets it); kNoNode in both when it reaches none.
+  Entry entry_node(const Frustum& frustum) const;
 
   int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
@@ -77,13 +104,12 @@ class RayScene {
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
+  const WideBvh& wide_bvh() const { return wide_; }
+  const Prim* prims() const { return prims_.data(); }
   size_t triangles() const { return triangles_; }
   size_t spheres() const { return spheres_.size(); }
   size_t skipped() const { return skipped_; }
 
- private:
-  template <bool kAnyHit, int KX, int KY, int KZ>
-  bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start) const;
   // The test of one leaf primitive (leaf-order index i), whatever its kind.
   template <int KX, int KY, int KZ>
   bool intersect_prim(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
@@ -95,72 +121,15 @@ class RayScene {
     return false;
   }
 
+ private:
+  bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start, bool any_hit) const;
+  void traverse_packet(Packet& packet, uint32_t start) const;
+
   HugeVector<Prim> prims_;  // leaf order
   std::vector<SpherePrim> spheres_;
   Bvh bvh_;
+  WideBvh wide_;
   size_t triangles_ = 0, skipped_ = 0;
 };
-
-template <bool kAnyHit>
-bool RayScene::intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start) const {
-  if (!ray.valid || start >= bvh_.nodes.size()) return false;
-  return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
-    return traverse<kAnyHit, KX, KY, KZ>(ray, hit, counts, start);
-  });
-}
-
-// Ordered traversal: both children's boxes are tested at their parent; when both are hit, the
-// nearer (by the ray's direction on the split axis) is visited first and the other is pushed with
-// its entry distance, so a popped node farther than the hit found meanwhile is dropped untouched.
-template <bool kAnyHit, int KX, int KY, int KZ>
-bool RayScene::traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start) const {
-  const Node* nodes = bvh_.nodes.data();
-  const Prim* prims = prims_.data();
-  const bool neg[3] = {ray.dir.x < 0, ray.dir.y < 0, ray.dir.z < 0};
-  struct Entry {
-    uint32_t node;
-    float t;
-  };
-  Entry stack[kMaxDepth];
-  int sp = 0;
-  bool found = false;
-  float t_root;
-  ++counts.nodes;
-  if (!hit_box(nodes[start].box, ray, hit.t, t_root)) return false;
-  uint32_t index = start;
-  for (;;) {
-    const Node& n = nodes[index];
-    if (n.count == 0) {
-      uint32_t first = index + 1, second = n.offset;
-      if (neg[n.axis]) std::swap(first, second);
-      float t_first, t_second;
-      const bool h_first = hit_box(nodes[first].box, ray, hit.t, t_first);
-      const bool h_second = hit_box(nodes[second].box, ray, hit.t, t_second);
-      counts.nodes += 2;
-      if (h_first) {
-        if (h_second) stack[sp++] = {second, t_second};
-        index = first;
-        continue;
-      }
-      if (h_second) {
-        index = second;
-        continue;
-      }
-    } else {
-      counts.tests += n.count;
-      for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
-        if (intersect_prim<KX, KY, KZ>(ray, prims[i], i, hit)) {
-          found = true;
-          if constexpr (kAnyHit) return true;
-        }
-      }
-    }
-    do {
-      if (sp == 0) return found;
-      --sp;
-    } while (stack[sp].t > hit.t);
-    index = stack[sp].node;
-  }
-}
 
 }  // namespace vsd::raycast

@@ -97,33 +97,47 @@ class RayCast final : public Algorithm {
           corner_org[k] = rays.origin(cx[k], cy[k]);
           corner_dir[k] = rays.direction(cx[k], cy[k]);
         }
-        const uint32_t start = scene_.entry_node(raycast::make_frustum(corner_org, corner_dir));
-        for (int y = y0; y < y1; ++y) {
-          const size_t row = frame.pixel(0, y);
-          if (start == raycast::kNoNode) {  // no ray of the tile can hit anything
+        const raycast::Entry start =
+            scene_.entry_node(raycast::make_frustum(corner_org, corner_dir));
+        if (start.wide == raycast::kNoNode) {  // no ray of the tile can hit anything
+          for (int y = y0; y < y1; ++y) {
+            const size_t row = frame.pixel(0, y);
             std::fill(frame.face.begin() + row + x0, frame.face.begin() + row + x1, -1);
             std::fill(frame.depth.begin() + row + x0, frame.depth.begin() + row + x1,
                       std::numeric_limits<float>::infinity());
             std::fill(visited_.begin() + row + x0, visited_.begin() + row + x1, 0u);
-            continue;
           }
-          for (int x = x0; x < x1; ++x) {
-            const raycast::Ray ray = rays.ray(x, y, tnear, cull);
-            Hit hit;
-            hit.t = tmax;
-            RayCounts counts;
-            const size_t p = row + x;
-            if (scene_.intersect<false>(ray, hit, counts, start)) {
-              frame.face[p] = scene_.face_of(hit);
-              frame.depth[p] = hit.t;
-              ++tc.hits;
-            } else {
-              frame.face[p] = -1;
-              frame.depth[p] = std::numeric_limits<float>::infinity();
+          return;
+        }
+        // Packets of 4 x 2 pixels.
+        for (int by = y0; by < y1; by += 2) {
+          for (int bx = x0; bx < x1; bx += 4) {
+            raycast::Packet packet;
+            int px[raycast::kPacket], py[raycast::kPacket];
+            for (int y = by; y < std::min(y1, by + 2); ++y) {
+              for (int x = bx; x < std::min(x1, bx + 4); ++x) {
+                const int l = packet.size++;
+                packet.ray[l] = rays.ray(x, y, tnear, cull);
+                packet.hit[l].t = tmax;
+                px[l] = x, py[l] = y;
+              }
             }
-            visited_[p] = counts.nodes;
-            tc.nodes += counts.nodes;
-            tc.tests += counts.tests;
+            scene_.intersect(packet, start);
+            for (int l = 0; l < packet.size; ++l) {
+              const Hit& hit = packet.hit[l];
+              const size_t p = frame.pixel(px[l], py[l]);
+              if (hit.prim != raycast::kTriangle) {
+                frame.face[p] = scene_.face_of(hit);
+                frame.depth[p] = hit.t;
+                ++tc.hits;
+              } else {
+                frame.face[p] = -1;
+                frame.depth[p] = std::numeric_limits<float>::infinity();
+              }
+              visited_[p] = packet.counts[l].nodes;
+              tc.nodes += packet.counts[l].nodes;
+              tc.tests += packet.counts[l].tests;
+            }
           }
         }
       });

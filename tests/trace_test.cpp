@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "algorithms/raycast/trace.hpp"
 #include "test_util.hpp"
@@ -303,6 +307,35 @@ TEST(RayTrace, ColourDoesNotDependOnThreads) {
     }
     EXPECT_EQ(one.stats.get("trace_rays"), many.stats.get("trace_rays"));
   }
+}
+
+// Progress reports rows done: serialised, increasing, ending with all rows; none for a plain
+// ray-cast frame (it is quick).
+TEST(RayTrace, ReportsProgressByRows) {
+  Scene s;
+  add_rect(s, 2, 2, 300, 200, 0, add_material(s, {1, 0, 0}, 0.5f));
+  RenderOptions o = traced(2, 3, 2);
+  std::vector<int> done;
+  std::atomic<int> inside{0};
+  bool overlapped = false;
+  o.progress = [&](int k, int total) {
+    overlapped = overlapped || inside.fetch_add(1) != 0;
+    EXPECT_EQ(total, 240);
+    done.push_back(k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));  // so more than one report
+    inside.fetch_sub(1);
+  };
+  render(s, test::pixel_view(320, 240), o);
+  EXPECT_FALSE(overlapped);
+  ASSERT_FALSE(done.empty());
+  EXPECT_EQ(done.back(), 240);
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  EXPECT_EQ(std::adjacent_find(done.begin(), done.end()), done.end());  // no repeats
+  done.clear();
+  RenderOptions plain;
+  plain.progress = o.progress;
+  render(s, test::pixel_view(32, 24), plain);
+  EXPECT_TRUE(done.empty());
 }
 
 TEST(RayTrace, BadOptionsAreErrors) {

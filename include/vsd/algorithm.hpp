@@ -33,6 +33,10 @@ struct RenderOptions {
   // Frame::color itself (with shadows); face ids and depth still come from the pixel-centre ray.
   int samples = 1;
   int max_depth = 0;
+  // Long renders (ray tracing with samples > 1 or max_depth > 0) call this as work finishes, with
+  // the steps done and the total (image rows): from any thread but never two calls at once, at
+  // most every 0.1 s, and always once at the end. Empty: no reports.
+  std::function<void(int done, int total)> progress;
 };
 
 class Algorithm {

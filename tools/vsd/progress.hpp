@@ -17,13 +17,17 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  // "label" or "label k/n", with the time since the label first appeared.
+  // "label" or "label k/n", with the time since the label first appeared (and, for k/n, an
+  // estimate of the time left).
   void update(const std::string& label, int k = 0, int n = 0) {
     if (!enabled_) return;
     if (label != label_) label_ = label, start_ = std::chrono::steady_clock::now();
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (n > 0) {
+    if (n > 0 && k > 0 && k < n) {
+      std::fprintf(stderr, "\r\033[Kvsd: %s %d/%d (%.1f s, about %.0f s left)", label.c_str(), k, n,
+                   s, s * (n - k) / k);
+    } else if (n > 0) {
       std::fprintf(stderr, "\r\033[Kvsd: %s %d/%d (%.1f s)", label.c_str(), k, n, s);
     } else {
       std::fprintf(stderr, "\r\033[Kvsd: %s…", label.c_str());

@@ -45,7 +45,12 @@ void run_render(const RenderFlags& f) {
   }
   progress.update("building " + f.algo);
   algo->build(scene);
-  progress.update("rendering " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  const std::string rendering =
+      "rendering " + std::to_string(view.width) + "x" + std::to_string(view.height);
+  progress.update(rendering);
+  options.progress = [&](int done, int total) {
+    progress.update(rendering + ", rows", done, total);
+  };
   Frame frame = algo->render(view, options);
   progress.update("writing");
   const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds

@@ -27,6 +27,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/progress.hpp"
+
 namespace vsd::raycast {
 
 namespace {
@@ -193,6 +195,7 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
   const float tmax = std::nextafter(float(view.camera.far), kFar);
   frame.color.resize(size_t(w) * h);
   std::vector<uint64_t> row_rays(size_t(h), 0);
+  ProgressReporter progress(options.progress, h);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
@@ -210,6 +213,7 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
         frame.color[frame.pixel(x, y)] = {encode_srgb(sum.r), encode_srgb(sum.g),
                                           encode_srgb(sum.b), 255};
       }
+      progress.step();
     });
   });
   uint64_t total = 0;

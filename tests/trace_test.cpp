@@ -111,6 +111,26 @@ TEST(RayTrace, ShadowBoundaryIsTheAnalyticOne) {
   EXPECT_EQ(in_shadow, 50);  // x in (15, 20) beside the occluder, y in (5, 15)
 }
 
+// The same set-up with a transmissive occluder, then two stacked: the shadow keeps the
+// transmission share of the direct light per sheet crossed (0.6, then 0.6 x 0.5), not all or none.
+TEST(RayTrace, TransmissiveOccludersFilterTheShadow) {
+  for (const int sheets : {1, 2}) {
+    SCOPED_TRACE(sheets);
+    Scene s;
+    s.light.direction = {1, 0, -1};
+    s.light.ambient = 0.2f;
+    add_rect(s, -1, -1, 41, 41, 0, add_material(s, glm::vec3(0.7f)));
+    add_rect(s, 5, 5, 15, 15, 5, add_material(s, {0.2f, 0.4f, 0.9f}, 0, 0.6f));
+    if (sheets == 2) add_rect(s, 6, 5, 16, 15, 6, add_material(s, {0.9f, 0.4f, 0.2f}, 0, 0.5f));
+    const Frame f = render(s, test::pixel_view(40, 40), traced(1, 2));
+    const double share = sheets == 1 ? 0.6 : 0.3;
+    const uint8_t filtered = srgb(0.7 * (0.2 + 0.8 / std::sqrt(2.0) * share));
+    const size_t p = f.pixel(17, 10);  // ground at (17.5, 10.5): behind both sheets
+    ASSERT_EQ(f.face[p], 0);
+    EXPECT_EQ(f.color[p].r, filtered);
+  }
+}
+
 // A mirror at z = 0 facing the camera reflects a red wall behind the camera (z = 15, which the
 // camera's own rays never reach); the light comes from the side so nothing shadows the wall.
 TEST(RayTrace, MirrorShowsTheColouredObject) {

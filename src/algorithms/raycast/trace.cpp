@@ -9,8 +9,9 @@
 // x reflected + transmission (1 - F) x refracted, F = 1 under total internal reflection. The
 // Lambert term is the CLI's flat shading (base_color x (ambient + (1 - ambient) cos) under the
 // directional light) with the light's share kept only where its shadow ray is unblocked, plus
-// each point light's color x intensity / distance^2 x cos, shadowed the same way. Every object
-// blocks shadow rays, transparent ones included (Whitted's simplification). Whether a ray enters
+// each point light's color x intensity / distance^2 x cos, shadowed the same way. Opaque surfaces
+// block shadow rays; a transmissive one passes its transmission share of the light, the shadow ray
+// going straight through (a filter, as Whitted's paper suggests; no caustics). Whether a ray enters
 // or leaves a refracting object is decided by the side of the geometric normal it arrives from
 // (outward for spheres and for counter-clockwise faces seen from outside).
 //
@@ -43,6 +44,8 @@ uint8_t encode_srgb(double linear) {
 
 // The ray parameter of a secondary ray is world distance; this is its upper bound.
 constexpr float kFar = std::numeric_limits<float>::infinity();
+// Transmissive surfaces a shadow ray passes before the light counts as blocked.
+constexpr int kMaxShadowCrossings = 16;
 
 }  // namespace
 
@@ -103,6 +106,8 @@ void Tracer::build(const Scene& scene) {
       face_surface_[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
     }
   }
+  any_transmissive_ = std::any_of(face_surface_.begin(), face_surface_.end(),
+                                  [](const Surface& f) { return f.kt > 0; });
   const Bounds b = scene.bounds();
   scale_ = 1;
   if (!b.empty()) {
@@ -114,20 +119,33 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dv
                          const glm::dvec3& n) const {
   const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
   const glm::dvec3 origin = p + n * (1e-5 * scale_);  // off the surface, so it cannot shadow itself
+  // The share of the light that reaches the point: 1 unblocked, 0 behind an opaque surface, and
+  // each transmissive surface in between passes its transmission (a filter: the shadow ray goes
+  // straight on, no refraction, so no caustics). An opaque-only scene needs one any-hit ray.
   auto visible = [&](const glm::dvec3& to, float tmax) {
-    ++c.count;
-    Hit hit;
-    hit.t = tmax;
-    RayCounts counts;
-    return !c.rays.intersect<true>(make_ray(glm::vec3(origin), glm::vec3(to), 0.0f, Cull::kNone),
-                                   hit, counts);
+    double share = 1;
+    float from = 0;
+    for (int crossings = 0; crossings < kMaxShadowCrossings; ++crossings) {
+      ++c.count;
+      Hit hit;
+      hit.t = tmax;
+      RayCounts counts;
+      const Ray ray = make_ray(glm::vec3(origin), glm::vec3(to), from, Cull::kNone);
+      if (!any_transmissive_) return c.rays.intersect<true>(ray, hit, counts) ? 0.0 : 1.0;
+      if (!c.rays.intersect<false>(ray, hit, counts)) return share;
+      share *= face_surface_[size_t(c.rays.face_of(hit))].kt;
+      if (share == 0) return 0.0;
+      // Past this surface: the next hit is strictly farther along the same ray.
+      from = std::nextafter(hit.t, kFar);
+    }
+    return 0.0;
   };
   glm::dvec3 light = glm::dvec3(light_.color) * ambient;
   const double len = glm::length(glm::dvec3(light_.direction));
   if (len > 0) {
     const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
     const double cos = glm::dot(n, to_light);
-    if (cos > 0 && visible(to_light, kFar)) light += glm::dvec3(light_.color) * (1 - ambient) * cos;
+    if (cos > 0) light += glm::dvec3(light_.color) * (1 - ambient) * cos * visible(to_light, kFar);
   }
   for (const PointLight& l : point_lights_) {
     const glm::dvec3 d = glm::dvec3(l.position) - origin;
@@ -135,8 +153,9 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dv
     if (!(dist > 0)) continue;
     const double cos = glm::dot(n, d / dist);
     // The shadow ray's t runs to the light (the direction is not normalised): stop just short.
-    if (cos > 0 && visible(d, 1.0f - 1e-5f)) {
-      light += glm::dvec3(l.color) * double(l.intensity) * cos / (dist * dist);
+    if (cos > 0) {
+      light += glm::dvec3(l.color) * double(l.intensity) * cos / (dist * dist) *
+               visible(d, 1.0f - 1e-5f);
     }
   }
   return base * light;

@@ -53,7 +53,8 @@ class Tracer {
   DirectionalLight light_;
   std::vector<PointLight> point_lights_;
   glm::dvec3 background_{0.0};
-  double scale_ = 1;  // the scene's size, for the offset of secondary ray origins
+  bool any_transmissive_ = false;  // else shadow rays need only an any-hit test
+  double scale_ = 1;               // the scene's size, for the offset of secondary ray origins
 };
 
 }  // namespace vsd::raycast

@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 
+#include <hwy/targets.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "algorithms/raycast/intersect.hpp"
@@ -205,7 +206,50 @@ TEST(RayCast, WatertightOnCgalElephant) {
 // Packets give every ray exactly the hit it finds alone (prim, t, barycentrics bit for bit):
 // coherent pixel-block packets that go down the tree together, partial packets, culled packets,
 // and packets of mixed direction permutations that fall back to single rays; spheres included.
+void expect_packets_match_single_rays();
+
+// Every instruction set the SIMD traversal was compiled for that this CPU runs (Highway picks one
+// at run time; here each is forced in turn), as (name, target) pairs.
+std::vector<std::pair<std::string, int64_t>> simd_targets() {
+  std::vector<std::pair<std::string, int64_t>> targets;
+  for (const int64_t t : hwy::SupportedAndGeneratedTargets()) {
+    targets.emplace_back(hwy::TargetName(t), t);
+  }
+  return targets;
+}
+
 TEST(RayCast, PacketsFindWhatSingleRaysFind) {
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    expect_packets_match_single_rays();
+  }
+  hwy::SetSupportedTargetsForTest(0);  // back to what the CPU has
+}
+
+// The frame is the same bit for bit whichever instruction set the traversal runs on.
+TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
+  Scene s = one_mesh(icosphere(4));
+  test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
+  View v;
+  v.width = 160, v.height = 120;
+  v.camera.eye = {2.5, 1.5, 3.0};
+  v.camera.target = {0, 0, 0};
+  const Frame reference = render(s, v);
+  const auto targets = simd_targets();
+  EXPECT_GE(targets.size(), 2u);  // x86-64 always has at least SSE2-class and one wider target
+  for (const auto& [name, target] : targets) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    const Frame f = render(s, v);
+    EXPECT_EQ(f.face, reference.face);
+    EXPECT_EQ(std::memcmp(f.depth.data(), reference.depth.data(), f.depth.size() * sizeof(float)),
+              0);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+void expect_packets_match_single_rays() {
   Scene s = one_mesh(icosphere(4), glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0, 0)));
   test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
   Object ball;

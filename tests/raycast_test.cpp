@@ -249,6 +249,40 @@ TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
   hwy::SetSupportedTargetsForTest(0);
 }
 
+// The 8-wide tree holds every primitive in exactly one leaf, and each child's box contains the
+// primitives below it.
+TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
+  raycast::RayScene rs;
+  rs.build(one_mesh(icosphere(4)));
+  const raycast::WideBvh& w = rs.wide_bvh();
+  std::vector<int> seen(rs.bvh().order.size(), 0);
+  size_t bad_boxes = 0;
+  std::vector<std::pair<uint32_t, raycast::Box>> todo = {{0, w.root_box}};
+  while (!todo.empty()) {
+    const auto [ref, box] = todo.back();
+    todo.pop_back();
+    if (raycast::is_leaf(ref)) {
+      for (uint32_t i = raycast::leaf_first(ref);
+           i < raycast::leaf_first(ref) + raycast::leaf_count(ref); ++i) {
+        ++seen[i];
+        const Prim& p = rs.prims()[i];
+        for (const glm::vec3& c : {p.a, p.b, p.c}) {
+          bad_boxes += glm::any(glm::lessThan(c, box.lo)) || glm::any(glm::greaterThan(c, box.hi));
+        }
+      }
+      continue;
+    }
+    const raycast::WideNode& n = w.nodes[ref];
+    for (int i = 0; i < raycast::kWidth; ++i) {
+      if (n.child[i] == raycast::kEmptyRef) continue;
+      todo.push_back({n.child[i], raycast::Box{{n.box[0][i], n.box[1][i], n.box[2][i]},
+                                               {n.box[3][i], n.box[4][i], n.box[5][i]}}});
+    }
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), ptrdiff_t(seen.size()));
+  EXPECT_EQ(bad_boxes, 0u);
+}
+
 void expect_packets_match_single_rays() {
   Scene s = one_mesh(icosphere(4), glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0, 0)));
   test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
@@ -521,6 +555,10 @@ TEST(RayCast, StatisticsAndExplainPictures) {
   EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / raycast::kMaxLeafSize);
   EXPECT_EQ(f.stats.get("bvh_nodes"), 2 * f.stats.get("bvh_leaves") - 1);
   EXPECT_LE(f.stats.get("bvh_max_leaf"), double(raycast::kMaxLeafSize));
+  // A wide node stands for one to seven binary inner nodes.
+  const double inner = f.stats.get("bvh_nodes") - f.stats.get("bvh_leaves");
+  EXPECT_GE(f.stats.get("bvh_wide_nodes"), inner / 7);
+  EXPECT_LE(f.stats.get("bvh_wide_nodes"), inner);
   EXPECT_GT(f.stats.get("bvh_sah_cost"), 1.0);
   EXPECT_GT(f.stats.get("nodes_visited_per_ray"), 1.0);
   EXPECT_GT(f.stats.get("hits"), 0.0);

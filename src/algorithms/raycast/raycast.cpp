@@ -159,6 +159,8 @@ class RayCast final : public Algorithm {
     s.set("bvh_max_leaf", double(b.max_leaf));
     s.set("bvh_sah_cost", b.sah_cost);
     s.set("bvh_build_ms", b.build_ms);
+    s.set("bvh_wide_nodes", double(scene_.wide_bvh().nodes.size()));
+    s.set("bvh_collapse_ms", scene_.wide_bvh().collapse_ms);
     s.set("build_ms", build_ms_);
     s.set("rays", rays_cast);
     s.set("hits", double(total.hits));

@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "algorithms/raycast/ray_scene.hpp"
+#include "algorithms/raycast/primary.hpp"
 
 namespace vsd {
 
@@ -91,21 +91,14 @@ bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
 
 std::vector<FaceCount> SceneQuery::visible_faces(const View& view, int threads) const {
   validate(view);
-  const raycast::PixelRays rays(view);
-  const auto tnear = static_cast<float>(view.camera.near);
-  const float tmax = upper(view.camera.far);
   std::vector<int32_t> seen(size_t(view.width) * view.height, -1);
-  parallel(size_t(view.height), threads, [&](size_t y) {
-    for (int x = 0; x < view.width; ++x) {
-      const raycast::Ray r = rays.ray(x, int(y), tnear, Cull::kNone);
-      Hit h;
-      h.t = tmax;
-      RayCounts counts;
-      if (impl_->scene.intersect<false>(r, h, counts)) {
-        seen[y * size_t(view.width) + size_t(x)] = impl_->scene.face_of(h);
-      }
-    }
-  });
+  raycast::cast_primary(impl_->scene, view, Cull::kNone, threads,
+                        [&](int, int x, int y, const Hit& h, const RayCounts&) {
+                          if (h.prim != raycast::kTriangle) {
+                            seen[size_t(y) * size_t(view.width) + size_t(x)] =
+                                impl_->scene.face_of(h);
+                          }
+                        });
   std::vector<uint64_t> count(impl_->faces, 0);
   for (int32_t f : seen) {
     if (f >= 0) ++count[size_t(f)];

@@ -17,10 +17,7 @@
 #include <filesystem>
 #include <limits>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
-#include "algorithms/raycast/ray_scene.hpp"
+#include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/trace.hpp"
 #include "explain/pictures.hpp"
 #include "vsd/error.hpp"
@@ -34,7 +31,6 @@ using raycast::Cull;
 using raycast::Hit;
 using raycast::RayCounts;
 
-constexpr int kTile = 16;
 constexpr int kExplainLevels = 6;
 
 struct TileCounts {
@@ -73,75 +69,24 @@ class RayCast final : public Algorithm {
     const int w = view.width, h = view.height;
     frame.reshape(w, h);
     visited_.resize(size_t(w) * h);
-    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-    tile_counts_.assign(size_t(tiles_x) * tiles_y, TileCounts{});
-    const raycast::PixelRays rays(view);
-    const auto tnear = float(view.camera.near);
-    // t < tmax keeps the far plane itself.
-    const float tmax =
-        std::nextafter(float(view.camera.far), std::numeric_limits<float>::infinity());
+    tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
     const Cull cull = to_cull(options.cull);
-
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
-      tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
-        TileCounts& tc = tile_counts_[size_t(tile)];
-        // The tile's rays, widened by 1/64 pixel so rounding in the rays cannot leave the frustum.
-        constexpr double kPad = 1.0 / 64;
-        const double cx[4] = {x0 - kPad, x1 - 1 + kPad, x1 - 1 + kPad, x0 - kPad};
-        const double cy[4] = {y0 - kPad, y0 - kPad, y1 - 1 + kPad, y1 - 1 + kPad};
-        glm::dvec3 corner_org[4], corner_dir[4];
-        for (int k = 0; k < 4; ++k) {
-          corner_org[k] = rays.origin(cx[k], cy[k]);
-          corner_dir[k] = rays.direction(cx[k], cy[k]);
-        }
-        const raycast::Entry start =
-            scene_.entry_node(raycast::make_frustum(corner_org, corner_dir));
-        if (start.wide == raycast::kNoNode) {  // no ray of the tile can hit anything
-          for (int y = y0; y < y1; ++y) {
-            const size_t row = frame.pixel(0, y);
-            std::fill(frame.face.begin() + row + x0, frame.face.begin() + row + x1, -1);
-            std::fill(frame.depth.begin() + row + x0, frame.depth.begin() + row + x1,
-                      std::numeric_limits<float>::infinity());
-            std::fill(visited_.begin() + row + x0, visited_.begin() + row + x1, 0u);
-          }
-          return;
-        }
-        // Packets of 4 x 2 pixels.
-        for (int by = y0; by < y1; by += 2) {
-          for (int bx = x0; bx < x1; bx += 4) {
-            raycast::Packet packet;
-            int px[raycast::kPacket], py[raycast::kPacket];
-            for (int y = by; y < std::min(y1, by + 2); ++y) {
-              for (int x = bx; x < std::min(x1, bx + 4); ++x) {
-                const int l = packet.size++;
-                packet.ray[l] = rays.ray(x, y, tnear, cull);
-                packet.hit[l].t = tmax;
-                px[l] = x, py[l] = y;
-              }
-            }
-            scene_.intersect(packet, start);
-            for (int l = 0; l < packet.size; ++l) {
-              const Hit& hit = packet.hit[l];
-              const size_t p = frame.pixel(px[l], py[l]);
-              if (hit.prim != raycast::kTriangle) {
-                frame.face[p] = scene_.face_of(hit);
-                frame.depth[p] = hit.t;
-                ++tc.hits;
-              } else {
-                frame.face[p] = -1;
-                frame.depth[p] = std::numeric_limits<float>::infinity();
-              }
-              visited_[p] = packet.counts[l].nodes;
-              tc.nodes += packet.counts[l].nodes;
-              tc.tests += packet.counts[l].tests;
-            }
-          }
-        }
-      });
-    });
+    raycast::cast_primary(scene_, view, cull, options.threads,
+                          [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
+                            TileCounts& tc = tile_counts_[size_t(tile)];
+                            const size_t p = frame.pixel(x, y);
+                            if (hit.prim != raycast::kTriangle) {
+                              frame.face[p] = scene_.face_of(hit);
+                              frame.depth[p] = hit.t;
+                              ++tc.hits;
+                            } else {
+                              frame.face[p] = -1;
+                              frame.depth[p] = std::numeric_limits<float>::infinity();
+                            }
+                            visited_[p] = counts.nodes;
+                            tc.nodes += counts.nodes;
+                            tc.tests += counts.tests;
+                          });
 
     TileCounts total;
     for (const TileCounts& c : tile_counts_) {

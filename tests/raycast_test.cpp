@@ -189,6 +189,29 @@ TEST(RayCast, RayThroughAVertexHitsOneTriangle) {
   EXPECT_EQ(count_hits(ts, ray), 2);  // in at (-1, -1, -1), out at (1, 1, 1)
 }
 
+// Rays along an axis exactly through shared edges and vertices of a flat grid of triangles, split
+// by the BVH into boxes whose sides are those edges: every pixel centre on the grid, on an edge
+// too, is covered (by the face the tie rule picks), none is lost between two boxes.
+TEST(RayCast, AxisAlignedRaysOnBoxSidesAreNotLost) {
+  test::MeshBuilder b;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) {
+      const double x = 0.5 + 2 * i, y = 0.5 + 2 * j;
+      const uint32_t p = b.vertex(x, y), q = b.vertex(x, y + 2), r = b.vertex(x + 2, y + 2),
+                     s = b.vertex(x + 2, y);
+      b.face({p, q, r});
+      b.face({p, r, s});
+    }
+  }
+  const Scene s = one_mesh(b.mesh);
+  const Frame f = render(s, test::pixel_view(18, 18));
+  for (int y = 1; y <= 16; ++y) {
+    for (int x = 1; x <= 16; ++x) {
+      EXPECT_GE(f.face[f.pixel(x, y)], 0) << x << "," << y;
+    }
+  }
+}
+
 TEST(RayCast, SphereSilhouetteDepthAndFaceId) {
   Scene s;
   test::MeshBuilder b;  // a small square far behind, so the sphere's id is not 0

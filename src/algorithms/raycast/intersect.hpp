@@ -75,8 +75,14 @@ inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cul
   r.sy = dir[r.ky] / dir[r.kz];
   r.sz = 1.0f / dir[r.kz];
   for (int i = 0; i < 3; ++i) {
-    // A zero component would make (bound - origin) * inf a NaN when the origin lies on a slab.
-    const float d = std::fabs(dir[i]) > 1e-30f ? dir[i] : std::copysign(1e-30f, dir[i]);
+    // A zero component would make (bound - origin) * inf a NaN when the origin lies on a slab. It
+    // becomes a tiny one of the sign the tie rule moves the ray (+e along KX, -e^2 along KY), so a
+    // ray exactly on a box side is in the box exactly when the moved ray is: the box of the face
+    // the tie rule gives such a ray is never skipped.
+    const float zero = i == r.ky ? -1e-30f : 1e-30f;
+    const float d = std::fabs(dir[i]) > 1e-30f ? dir[i]
+                    : dir[i] == 0.0f           ? zero
+                                               : std::copysign(1e-30f, dir[i]);
     r.inv[i] = 1.0f / d;
     r.near[i] = r.inv[i] < 0 ? 3 + i : i;
     r.far[i] = r.inv[i] < 0 ? i : 3 + i;

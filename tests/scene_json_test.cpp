@@ -175,8 +175,8 @@ TEST_F(SceneJsonTest, UnknownNames) {
   expect_error(scene_with_object(R"({"mesh": "tri"}, {"mesh": "tri", "material": "gold"})"),
                "objects[1].material: unknown material 'gold' (known: default)", false);
   expect_error(scene_with_object(R"({"mesh": "tri", "transfrom": {}})"),
-               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, transform, "
-               "material)",
+               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, plane, "
+               "transform, material)",
                false);
   expect_error(R"({"objects": [], "lights": {}})", "lights: unknown field");
 }
@@ -218,10 +218,10 @@ TEST_F(SceneJsonTest, BadTransforms) {
 TEST_F(SceneJsonTest, MissingRequiredFields) {
   expect_error(R"({"meshes": {}})", "missing required field 'objects'", false);
   expect_error(scene_with_object(R"({"transform": {"scale": 2}})"),
-               "objects[0]: missing required field 'mesh' or 'sphere'", false);
+               "objects[0]: missing required field 'mesh', 'sphere' or 'plane'", false);
   expect_error(
       scene_with_object(R"({"mesh": "tri", "sphere": {"center": [0, 0, 0], "radius": 1}})"),
-      "objects[0]: give either 'mesh' or 'sphere', not both", false);
+      "objects[0]: give exactly one of 'mesh', 'sphere', 'plane'", false);
   expect_error(scene_with_object(R"({"sphere": {"center": [0, 0, 0]}})"),
                "objects[0].sphere: missing required field 'radius'", false);
   expect_error(R"({"objects": [], "camera": {"target": [0, 0, 0]}})",
@@ -336,3 +336,47 @@ TEST_F(SceneJsonTest, BadRayTracingFields) {
 }
 
 }  // namespace
+
+TEST_F(SceneJsonTest, Planes) {
+  const std::string path = write("scene.json", R"({
+    "materials": {"red": {"base_color": [1, 0, 0]}},
+    "objects": [{"plane": {}},
+                {"plane": {"point": [1, 2, 3], "normal": [0, 0, -2]}, "material": "red",
+                 "transform": {"translate": [0, 1, 0]}},
+                {"sphere": {"center": [0, 0, 0], "radius": 1}}]
+  })");
+  const vsd::Scene s = vsd::load_scene(path);
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].kind, vsd::Object::Kind::kPlane);
+  EXPECT_EQ(s.objects[0].plane.point, glm::vec3(0));
+  EXPECT_EQ(s.objects[0].plane.normal, glm::vec3(0, 1, 0));
+  EXPECT_EQ(s.objects[1].plane.point, glm::vec3(1, 2, 3));
+  EXPECT_EQ(s.objects[1].plane.normal, glm::vec3(0, 0, -2));
+  EXPECT_EQ(s.objects[1].material, 1u);
+  EXPECT_EQ(glm::vec3(s.objects[1].transform[3]), glm::vec3(0, 1, 0));
+  EXPECT_EQ(s.face_count(), 3u);
+  EXPECT_EQ(s.bounds().max, glm::dvec3(1));  // the sphere's alone
+}
+
+TEST_F(SceneJsonTest, BadPlanes) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"plane": {"normal": [0, 0, 0]}})",
+       "objects[0].plane.normal: must be finite and not zero"},
+      {R"({"plane": {"normal": [0, 1e-50, 0]}})",
+       "objects[0].plane.normal: must be finite and not zero"},
+      {R"({"plane": {"normal": [0, 1e50, 0]}})",
+       "objects[0].plane.normal: must be finite and not zero"},
+      {R"({"plane": {"normal": [0, 1]}})",
+       "objects[0].plane.normal: expected an array of 3 numbers, got 2 values"},
+      {R"({"plane": {"point": [0, "up", 0]}})",
+       "objects[0].plane.point[1]: expected a number, got string"},
+      {R"({"plane": {"nromal": [0, 1, 0]}})",
+       "objects[0].plane.nromal: unknown field (expected one of: point, normal)"},
+      {R"({"plane": 1})", "objects[0].plane: expected an object, got number"},
+      {R"({"plane": {}, "mesh": "tri"})",
+       "objects[0]: give exactly one of 'mesh', 'sphere', 'plane'"},
+  };
+  for (const auto& [object, expected] : cases) {
+    expect_error(scene_with_object(object), expected, false);
+  }
+}

@@ -147,6 +147,20 @@ TEST(ZBuffer, SpheresAreRefusedClearly) {
   }
 }
 
+TEST(ZBuffer, PlanesAreRefusedClearly) {
+  Scene s;
+  Object o;
+  o.kind = Object::Kind::kPlane;
+  s.objects.push_back(o);
+  auto zb = make_algorithm("zbuffer");
+  try {
+    zb->build(s);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("infinite plane"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ZBuffer, UnknownAlgorithmIsAnError) { EXPECT_THROW(make_algorithm("nope"), Error); }
 
 bool same_frame(const Frame& a, const Frame& b) {

@@ -1,10 +1,10 @@
-// The scene: meshes of planar polygons, materials, objects (mesh instances and analytic spheres),
-// a directional light, point lights and a background colour.
+// The scene: meshes of planar polygons, materials, objects (mesh instances, analytic spheres and
+// infinite planes), a directional light, point lights and a background colour.
 //
 // Face ids (binding, see docs/conventions.md): faces are numbered in load order — objects in the
 // order Scene::objects lists them, and within a mesh in the mesh's own face order (the file's
 // order). A polygon keeps one id however an algorithm splits or triangulates it. A sphere is one
-// face. The background is -1.
+// face, and so is a plane. The background is -1.
 #pragma once
 
 #include <cstdint>
@@ -51,11 +51,20 @@ struct Sphere {
   float radius = 1.0f;
 };
 
-// An object places a mesh (with a transform) or a sphere in the world.
+// An infinite plane through `point` with normal `normal` (need not be unit length, must not be
+// zero); its front is the side the normal points to.
+struct InfinitePlane {
+  glm::vec3 point{0.0f};
+  glm::vec3 normal{0.0f, 1.0f, 0.0f};
+};
+
+// An object places a mesh, a sphere or a plane in the world (with a transform; a plane's normal
+// goes through the transform's inverse transpose).
 struct Object {
-  enum class Kind { kMesh, kSphere } kind = Kind::kMesh;
+  enum class Kind { kMesh, kSphere, kPlane } kind = Kind::kMesh;
   uint32_t mesh = 0;                 // kMesh: index into Scene::meshes
   Sphere sphere;                     // kSphere
+  InfinitePlane plane;               // kPlane
   glm::mat4 transform{1.0f};         // object to world
   std::optional<uint32_t> material;  // overrides the mesh's per-face materials
 };
@@ -82,13 +91,15 @@ struct Scene {
   glm::vec3 background{0.08f, 0.09f, 0.11f};
   std::optional<Camera> camera;  // a camera the scene file asks for; flags override it
 
-  // Number of face ids the scene uses (sum over objects; a sphere counts one).
+  // Number of face ids the scene uses (sum over objects; a sphere or a plane counts one).
   size_t face_count() const;
   // First face id of each object, in object order.
   std::vector<int32_t> first_face_ids() const;
-  // World-space bounds of every object; empty (min > max) for an empty scene.
+  // World-space bounds of every object but the planes (an infinite box would be no use for framing
+  // a camera); empty (min > max) for an empty scene.
   Bounds bounds() const;
   bool has_spheres() const;
+  bool has_planes() const;
 };
 
 }  // namespace vsd

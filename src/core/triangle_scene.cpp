@@ -14,6 +14,17 @@ TriangleScene flatten(const Scene& scene) {
   std::vector<glm::uvec3> local;
   int32_t face_id = 0;
   for (const Object& o : scene.objects) {
+    if (o.kind == Object::Kind::kPlane) {
+      // Its world plane, for flat shading and culling: the normal by the inverse transpose.
+      const glm::dmat4 m(o.transform);
+      const glm::dvec3 n = glm::transpose(glm::inverse(glm::dmat3(m))) * glm::dvec3(o.plane.normal);
+      const double len = glm::length(n);
+      if (len > 0) ts.face_normal[face_id] = glm::vec3(n / len);
+      ts.face_point[face_id] = glm::vec3(m * glm::dvec4(glm::dvec3(o.plane.point), 1.0));
+      ts.face_material[face_id] = o.material.value_or(0);
+      ++face_id;
+      continue;
+    }
     if (o.kind == Object::Kind::kSphere) {
       ts.face_material[face_id] = o.material.value_or(0);
       ++ts.sphere_objects;

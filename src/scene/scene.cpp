@@ -15,7 +15,7 @@ uint32_t Mesh::add_face(std::initializer_list<uint32_t> corners, uint32_t materi
 size_t Scene::face_count() const {
   size_t n = 0;
   for (const Object& o : objects)
-    n += o.kind == Object::Kind::kSphere ? 1 : meshes[o.mesh].face_count();
+    n += o.kind == Object::Kind::kMesh ? meshes[o.mesh].face_count() : 1;
   return n;
 }
 
@@ -25,7 +25,7 @@ std::vector<int32_t> Scene::first_face_ids() const {
   size_t n = 0;
   for (const Object& o : objects) {
     first.push_back(static_cast<int32_t>(n));
-    n += o.kind == Object::Kind::kSphere ? 1 : meshes[o.mesh].face_count();
+    n += o.kind == Object::Kind::kMesh ? meshes[o.mesh].face_count() : 1;
   }
   return first;
 }
@@ -33,6 +33,7 @@ std::vector<int32_t> Scene::first_face_ids() const {
 Bounds Scene::bounds() const {
   Bounds b;
   for (const Object& o : objects) {
+    if (o.kind == Object::Kind::kPlane) continue;
     const glm::dmat4 m(o.transform);
     if (o.kind == Object::Kind::kSphere) {
       const glm::dvec3 c = glm::dvec3(m * glm::dvec4(glm::dvec3(o.sphere.center), 1.0));
@@ -52,6 +53,11 @@ Bounds Scene::bounds() const {
 bool Scene::has_spheres() const {
   return std::any_of(objects.begin(), objects.end(),
                      [](const Object& o) { return o.kind == Object::Kind::kSphere; });
+}
+
+bool Scene::has_planes() const {
+  return std::any_of(objects.begin(), objects.end(),
+                     [](const Object& o) { return o.kind == Object::Kind::kPlane; });
 }
 
 }  // namespace vsd

@@ -109,6 +109,10 @@ void validate(const Scene& scene) {
                     std::to_string(o.sphere.radius) + ")");
       }
     }
+    if (o.kind == Object::Kind::kPlane &&
+        (!finite(o.plane.point) || !finite(o.plane.normal) || o.plane.normal == glm::vec3(0.0f))) {
+      throw Error(name + "plane point and normal must be finite, and the normal not zero");
+    }
     for (int c = 0; c < 4; ++c) {
       if (!finite(glm::vec3(o.transform[c])) || !std::isfinite(o.transform[c][3])) {
         throw Error(name + "transform is not finite");

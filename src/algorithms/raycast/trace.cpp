@@ -92,7 +92,7 @@ void Tracer::build(const Scene& scene) {
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     const auto f0 = size_t(first[o]);
-    if (obj.kind == Object::Kind::kSphere) {
+    if (obj.kind != Object::Kind::kMesh) {  // one face
       face_surface_[f0] = surface(obj.material.value_or(0));
       continue;
     }

@@ -240,14 +240,19 @@ class SceneReader {
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string w = item(where, i);
       const Json& o = j[i];
-      object(o, w, {"mesh", "sphere", "transform", "material"});
+      object(o, w, {"mesh", "sphere", "plane", "transform", "material"});
       Object object;
-      if (o.contains("mesh") == o.contains("sphere")) {
-        fail(w, o.contains("mesh") ? "give either 'mesh' or 'sphere', not both"
-                                   : "missing required field 'mesh' or 'sphere'");
+      const int shapes =
+          int(o.contains("mesh")) + int(o.contains("sphere")) + int(o.contains("plane"));
+      if (shapes != 1) {
+        fail(w, shapes > 1 ? "give exactly one of 'mesh', 'sphere', 'plane'"
+                           : "missing required field 'mesh', 'sphere' or 'plane'");
       }
       if (o.contains("mesh")) {
         object.mesh = lookup(mesh_index_, o["mesh"], w + ".mesh", "mesh");
+      } else if (o.contains("plane")) {
+        object.kind = Object::Kind::kPlane;
+        object.plane = plane(o["plane"], w + ".plane");
       } else {
         const std::string ws = w + ".sphere";
         const Json& s = o["sphere"];
@@ -265,6 +270,22 @@ class SceneReader {
       }
       scene_.objects.push_back(object);
     }
+  }
+
+  // {"point": [x, y, z], "normal": [x, y, z]}, both optional (the origin, +y).
+  InfinitePlane plane(const Json& j, const std::string& where) {
+    object(j, where, {"point", "normal"});
+    InfinitePlane p;
+    if (j.contains("point")) p.point = glm::vec3(vec3(j["point"], where + ".point"));
+    if (j.contains("normal")) {
+      // Checked as the float the scene keeps: 1e-50 is zero there, 1e50 infinite.
+      p.normal = glm::vec3(vec3(j["normal"], where + ".normal"));
+      if (p.normal == glm::vec3(0.0f) || !std::isfinite(p.normal.x) || !std::isfinite(p.normal.y) ||
+          !std::isfinite(p.normal.z)) {
+        fail(where + ".normal", "must be finite and not zero");
+      }
+    }
+    return p;
   }
 
   // An object {translate, rotate, scale} applied as scale, then rotate, then translate; or

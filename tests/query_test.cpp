@@ -41,9 +41,7 @@ TEST(RayCastQuery, FirstHitReportsFacePointNormalAndBarycentrics) {
   EXPECT_NEAR(h.t, 2.0, 1e-6);  // in units of the direction's length
   EXPECT_NEAR(glm::length(h.point - glm::dvec3(0.25, -0.5, 1)), 0.0, 1e-6);
   EXPECT_NEAR(glm::length(h.normal - glm::dvec3(0, 0, 1)), 0.0, 1e-6);
-  EXPECT_GE(h.barycentric.x, 0.0);
-  EXPECT_GE(h.barycentric.y, 0.0);
-  EXPECT_LE(h.barycentric.x + h.barycentric.y, 1.0);
+  EXPECT_EQ(h.barycentric, glm::dvec2(0.0));  // a quad has none (triangles: the next test)
   // From inside, the far wall; beyond tmax, nothing.
   const RayHit inside = q.first_hit({{0, 0, 0}, {1, 0, 0}});
   EXPECT_EQ(inside.face, 5);

@@ -33,9 +33,12 @@ struct RayHit {
   int32_t face = -1;  // -1: no hit
   double t = std::numeric_limits<double>::infinity();
   glm::dvec3 point{0.0};   // origin + t * direction
-  glm::dvec3 normal{0.0};  // unit geometric normal: (b - a) x (c - a) of the triangle hit (so
-                           // it faces the viewer of a counter-clockwise face), outward on a sphere
-  glm::dvec2 barycentric{0.0};  // (u, v): point = (1 - u - v) a + u b + v c; 0 on a sphere
+  glm::dvec3 normal{0.0};  // unit geometric normal: (b - a) x (c - a) of the triangle hit, the
+                           // Newell normal of a polygon (so it faces the viewer of a
+                           // counter-clockwise face), outward on a sphere
+  // (u, v): point = (1 - u - v) a + u b + v c on the triangle hit; (0, 0) on a polygon of more than
+  // three corners (which has no two-number barycentrics) or a sphere.
+  glm::dvec2 barycentric{0.0};
   bool hit() const { return face >= 0; }
 };
 

@@ -1,5 +1,5 @@
-// Ray/primitive tests for the ray caster: the watertight ray/triangle test, an analytic sphere test
-// and the ray/box slab test of the BVH traversal.
+// Ray/primitive tests for the ray caster: the watertight ray/triangle test and its extension to
+// planar polygons, an analytic sphere test and the ray/box slab test of the BVH traversal.
 //
 // This work is based on: S. Woop, C. Benthin, I. Wald, "Watertight Ray/Triangle Intersection",
 // Journal of Computer Graphics Techniques 2(1), 2013 — the ray is translated to the origin, its
@@ -15,6 +15,13 @@
 // sheared plane (symbolic perturbation: the same for every triangle of one ray, so neighbours on
 // either side of an edge always decide oppositely, and a fan around a vertex has exactly one
 // winner).
+//
+// Planar polygons of more than three corners: the same sheared space and the same edge functions,
+// tie rule included, then the point-in-polygon question as a winding number counted by signed
+// crossings of a half-line from the ray (K. Hormann, A. Agathos, "The point in polygon problem for
+// arbitrary polygons", Computational Geometry 20(3), 2001), every decision taken exactly for the
+// perturbed ray (symbolic perturbation in the sense of H. Edelsbrunner, E. P. Mücke, "Simulation of
+// Simplicity", ACM TOG 9(1), 1990); t from the polygon's Newell plane in double.
 //
 // Spheres: the quadratic in the numerically stable form of E. Haines, J. Guenther,
 // T. Akenine-Möller, "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems, 2019,
@@ -92,7 +99,7 @@ inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cul
 }
 
 // The kinds of primitive other than triangles; each is kept in a side list of its own.
-enum class Shape : uint32_t { kSphere = 1 };
+enum class Shape : uint32_t { kSphere = 1, kPolygon = 2 };
 // A primitive's shape reference: kTriangle, or the kind in the top 4 bits and the index into that
 // kind's list below them.
 constexpr uint32_t kTriangle = 0xffffffffu;
@@ -122,6 +129,14 @@ struct SpherePrim {
   double radius;
 };
 
+// A planar polygon of more than three corners: corners [first, first + count) of the RayScene's
+// corner array (world space, in the face's order), and its plane, in double: the unit Newell
+// normal through the corners' centroid.
+struct PolygonPrim {
+  uint32_t first, count;
+  glm::dvec3 normal, center;
+};
+
 struct Hit {
   float t = std::numeric_limits<float>::infinity();
   uint32_t prim = kTriangle;  // index in leaf order; kTriangle: no hit
@@ -137,21 +152,23 @@ inline bool accept_zero_edge(float px, float py, float qx, float qy, float s) {
   return ey > 0 || (ey == 0 && ex > 0);
 }
 
+// The edge function e = p q - r t, given as computed in float, recomputed in double when it is 0.
+inline float exact_edge(float e, float p, float q, float r, float t) {
+  if (e != 0.0f) return e;
+  const double d = double(p) * double(q) - double(r) * double(t);
+  const auto f = static_cast<float>(d);  // keeps a nonzero sign from underflowing to 0
+  return f == 0.0f && d != 0.0 ? std::copysign(std::numeric_limits<float>::denorm_min(), f) : f;
+}
+
 // Edge functions that are exactly 0 in float are recomputed in double, where products of floats
 // are exact, so their signs are exact; edges still 0 go to the tie rule. Each edge's value thus
 // depends on that edge alone (never on whether another edge of the triangle was 0), so the two
 // triangles sharing it always see opposite values. Rare, so kept out of line. False for a miss.
 [[gnu::noinline]] inline bool exact_edges(float ax, float ay, float bx, float by, float cx,
                                           float cy, float& u, float& v, float& w) {
-  auto exact = [](float e, float p, float q, float r, float t) {
-    if (e != 0.0f) return e;
-    const double d = double(p) * double(q) - double(r) * double(t);
-    const auto f = static_cast<float>(d);  // keeps a nonzero sign from underflowing to 0
-    return f == 0.0f && d != 0.0 ? std::copysign(std::numeric_limits<float>::denorm_min(), f) : f;
-  };
-  u = exact(u, cx, by, cy, bx);
-  v = exact(v, ax, cy, ay, cx);
-  w = exact(w, bx, ay, by, ax);
+  u = exact_edge(u, cx, by, cy, bx);
+  v = exact_edge(v, ax, cy, ay, cx);
+  w = exact_edge(w, bx, ay, by, ax);
   if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) return false;
   if (u + v + w == 0.0f) return false;  // degenerate, or seen exactly edge-on
   const float s = u + v + w > 0 ? 1.0f : -1.0f;
@@ -159,6 +176,14 @@ inline bool accept_zero_edge(float px, float py, float qx, float qy, float s) {
   if (v == 0.0f && !accept_zero_edge(cx, cy, ax, ay, s)) return false;
   if (w == 0.0f && !accept_zero_edge(ax, ay, bx, by, s)) return false;
   return true;
+}
+
+// Whether the edge function qx py - qy px of the edge p -> q is positive for the perturbed ray: the
+// float value's sign, else the exact double's, else the tie rule (with s = 1, accept_zero_edge is
+// exactly "positive under the perturbation"). Never 0 for an edge of nonzero length.
+inline bool edge_positive(float px, float py, float qx, float qy) {
+  const float e = exact_edge(qx * py - qy * px, qx, py, qy, px);
+  return e != 0.0f ? e > 0 : accept_zero_edge(px, py, qx, qy, 1.0f);
 }
 
 }  // namespace detail
@@ -193,6 +218,64 @@ inline bool intersect_triangle(const Ray& ray, const Prim& p, uint32_t index, Hi
   return true;
 }
 
+// The polygon test: the corners are sheared exactly as intersect_triangle shears a triangle's, and
+// the ray is moved by the same infinitesimal (+e, -e^2), so it passes through no corner and along
+// no edge. From the moved ray, the half-line to +x at height -e^2 has each corner strictly above it
+// (y >= 0) or below it (y < 0), and an edge between the two sides crosses it to the right exactly
+// when the edge's perturbed edge function is negative for an upward edge (+1 to the winding
+// number) or positive for a downward one (-1). The edge function is the float expression
+// intersect_triangle uses for the same two corners, its sign made exact (rounding of a nonzero
+// float difference never flips a sign; a 0 is recomputed in double; a 0 there goes to the tie rule)
+// — so the winding number is the exact winding number of the perturbed ray about the polygon of
+// the sheared float corners, which a neighbour shares bit for bit:
+//  - across an edge shared with a neighbour (polygon or triangle), the neighbour computes the same
+//    value negated, so the moved ray is on one side of it for both and exactly one of the two
+//    (consistently oriented, seen from the same side) claims a ray through the edge;
+//  - at a shared vertex, the moved ray lies off the vertex, inside exactly one of the faces around
+//    it (where they do not fold over each other as seen);
+//  - for a triangle, winding number != 0 means all three perturbed edge functions share a sign,
+//    which is what intersect_triangle accepts: a polygon and a triangle agree on any edge or
+//    vertex.
+// The polygon is hit where its winding number is nonzero (for a simple polygon: inside, convex or
+// not). A clockwise winding in the sheared plane (winding number < 0) is a front face, the sign of
+// the projected area Woop's determinant gives a triangle; culling uses it, exactly. t comes from
+// the Newell plane in double (the same t as Woop's for a triangle, but not the same rounding).
+template <int KX, int KY, int KZ>
+inline bool intersect_polygon(const Ray& ray, const PolygonPrim& poly, const glm::vec3* corners,
+                              uint32_t index, Hit& hit) {
+  const glm::vec3* c = corners + poly.first;
+  const auto shear = [&](const glm::vec3& p, float& x, float& y) {
+    const glm::vec3 A = p - ray.org;
+    x = A[KX] - ray.sx * A[KZ];
+    y = A[KY] - ray.sy * A[KZ];
+  };
+  float px, py;
+  shear(c[poly.count - 1], px, py);
+  int winding = 0;
+  for (uint32_t i = 0; i < poly.count; ++i) {
+    float qx, qy;
+    shear(c[i], qx, qy);
+    const bool p_above = py >= 0, q_above = qy >= 0;
+    if (p_above != q_above) {
+      const bool positive = detail::edge_positive(px, py, qx, qy);
+      if (q_above && !positive) ++winding;
+      if (!q_above && positive) --winding;
+    }
+    px = qx;
+    py = qy;
+  }
+  if (winding == 0) return false;
+  if (ray.keep_sign != 0 && (winding < 0) != (ray.keep_sign > 0)) return false;
+  const glm::dvec3 o(ray.org), d(ray.dir);
+  const auto t =
+      static_cast<float>(glm::dot(poly.normal, poly.center - o) / glm::dot(poly.normal, d));
+  if (!(t >= ray.tnear && t < hit.t)) return false;
+  hit.t = t;
+  hit.prim = index;
+  hit.u = hit.v = 0;
+  return true;
+}
+
 // Calls f.template operator()<KX, KY, KZ>() for the ray's permutation (one of six).
 template <class F>
 inline decltype(auto) with_permutation(const Ray& ray, F&& f) {
@@ -215,6 +298,13 @@ inline decltype(auto) with_permutation(const Ray& ray, F&& f) {
 inline bool intersect_triangle(const Ray& ray, const Prim& p, uint32_t index, Hit& hit) {
   return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
     return intersect_triangle<KX, KY, KZ>(ray, p, index, hit);
+  });
+}
+
+inline bool intersect_polygon(const Ray& ray, const PolygonPrim& poly, const glm::vec3* corners,
+                              uint32_t index, Hit& hit) {
+  return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
+    return intersect_polygon<KX, KY, KZ>(ray, poly, corners, index, hit);
   });
 }
 

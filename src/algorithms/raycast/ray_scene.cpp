@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/polygon.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd::raycast {
 
@@ -50,6 +50,37 @@ Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction
   return f;
 }
 
+std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners) {
+  const size_t n = corners.size();
+  glm::dvec3 center(0.0);
+  double largest = 0;
+  for (const glm::vec3& c : corners) {
+    center += glm::dvec3(c);
+    largest =
+        std::max({largest, std::fabs(double(c.x)), std::fabs(double(c.y)), std::fabs(double(c.z))});
+  }
+  center /= double(n);
+  glm::dvec3 normal(0.0);
+  double radius = 0;
+  for (size_t i = 0; i < n; ++i) {
+    // Newell's sum, relative to the centroid (smaller terms, the same normal).
+    const glm::dvec3 a = glm::dvec3(corners[i]) - center;
+    const glm::dvec3 b = glm::dvec3(corners[(i + 1) % n]) - center;
+    normal +=
+        glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    radius = std::max(radius, glm::length(a));
+  }
+  const double len = glm::length(normal);
+  // Written so that NaN (a non-finite corner) fails every test.
+  if (!(len > kDegenerate * radius * radius) || !std::isfinite(len)) return std::nullopt;
+  normal /= len;
+  const double tolerance = kPlanarity * radius + kRounding * largest;
+  for (const glm::vec3& c : corners) {
+    if (!(std::fabs(glm::dot(normal, glm::dvec3(c) - center)) <= tolerance)) return std::nullopt;
+  }
+  return PolygonPrim{0, 0, normal, center};
+}
+
 glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   const Prim& p = prims_[hit.prim];
   glm::dvec3 n;
@@ -57,12 +88,20 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
     const glm::dvec3 a(p.a), b(p.b), c(p.c);
     n = glm::cross(b - a, c - a);
   } else {
-    const SpherePrim& s = spheres_[shape_index(p.shape)];
-    const glm::dvec4 q(point, 1.0);
-    const glm::dvec3 local =
-        glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) - s.center;
-    n = glm::dvec3(s.row[0]) * local.x + glm::dvec3(s.row[1]) * local.y +
-        glm::dvec3(s.row[2]) * local.z;
+    switch (shape_kind(p.shape)) {
+      case Shape::kPolygon:
+        return polygons_[shape_index(p.shape)].normal;
+      case Shape::kSphere: {
+        const SpherePrim& s = spheres_[shape_index(p.shape)];
+        const glm::dvec4 q(point, 1.0);
+        const glm::dvec3 local =
+            glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) -
+            s.center;
+        n = glm::dvec3(s.row[0]) * local.x + glm::dvec3(s.row[1]) * local.y +
+            glm::dvec3(s.row[2]) * local.z;
+        break;
+      }
+    }
   }
   const double len = glm::length(n);
   return len > 0 ? n / len : glm::dvec3(0.0);
@@ -93,12 +132,22 @@ struct Tri {
   int32_t face;
 };
 
-// Triangles as core/triangle_scene's flatten() makes them (the same world positions, the same
-// triangulation, so results match every TriangleScene user bit for bit), appended to `tris`, but
-// without the per-face normals, and in parallel: a triangle face stays itself, a larger polygon
-// goes through triangulate_polygon, which gives corners - 2 triangles.
-void triangulate_object(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
-                        HugeVector<glm::vec3>& world, HugeVector<Tri>& tris) {
+// The primitives a run of faces becomes, or (prefix sums) where a run's primitives start.
+struct Counts {
+  size_t tris = 0, polygons = 0, corners = 0;
+};
+
+constexpr size_t kFaceBlock = 1024;
+
+// A mesh object's faces, appended in parallel: a triangle stays itself, a polygon that
+// polygon_plane() accepts becomes one polygon (its corners copied to `corners`), any other goes
+// through triangulate_polygon as core/triangle_scene's flatten() does it (the same world
+// positions, the same triangles). Two passes over blocks of faces: count, then fill from each
+// block's offsets, so the result does not depend on the thread count.
+void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
+              HugeVector<glm::vec3>& world, HugeVector<Tri>& tris,
+              std::vector<PolygonPrim>& polygons, std::vector<int32_t>& polygon_faces,
+              HugeVector<glm::vec3>& corners) {
   const glm::dmat4 m(transform);
   const auto base = uint32_t(world.size());
   world.resize(base + mesh.positions.size());
@@ -106,26 +155,69 @@ void triangulate_object(const Mesh& mesh, const glm::mat4& transform, int32_t fi
     world[base + i] = glm::vec3(m * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
   });
   const size_t faces = mesh.face_count();
-  const size_t first = tris.size();
-  tris.resize(first + mesh.indices.size() - 2 * faces);  // sum over faces of (corners - 2)
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, faces, 1024), [&](const auto& r) {
-    std::vector<glm::dvec3> corners;
-    std::vector<glm::uvec3> local;
-    for (size_t f = r.begin(); f != r.end(); ++f) {
-      const uint32_t begin = mesh.face_offsets[f], n = mesh.face_offsets[f + 1] - begin;
-      Tri* t = tris.data() + first + (begin - 2 * f);
-      const int32_t face = first_face + int32_t(f);
-      const uint32_t* idx = mesh.indices.data() + begin;
+  const size_t blocks = (faces + kFaceBlock - 1) / kFaceBlock;
+  const auto gather = [&](size_t f, std::vector<glm::vec3>& out) {
+    out.clear();
+    for (uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k) {
+      out.push_back(world[base + mesh.indices[k]]);
+    }
+  };
+  std::vector<Counts> at(blocks + 1);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t block) {
+    std::vector<glm::vec3> face;
+    Counts& c = at[block + 1];
+    for (size_t f = block * kFaceBlock, end = std::min(faces, f + kFaceBlock); f < end; ++f) {
+      const size_t n = mesh.face_size(f);
       if (n == 3) {
-        *t = Tri{{base + idx[0], base + idx[1], base + idx[2]}, face};
+        ++c.tris;
         continue;
       }
-      corners.clear();
-      for (uint32_t i = 0; i < n; ++i) corners.emplace_back(world[base + idx[i]]);
+      gather(f, face);
+      if (polygon_plane(face)) {
+        ++c.polygons;
+        c.corners += n;
+      } else {
+        c.tris += n - 2;
+      }
+    }
+  });
+  at[0] = {tris.size(), polygons.size(), corners.size()};
+  for (size_t b = 0; b < blocks; ++b) {
+    at[b + 1] = {at[b].tris + at[b + 1].tris, at[b].polygons + at[b + 1].polygons,
+                 at[b].corners + at[b + 1].corners};
+  }
+  tris.resize(at[blocks].tris);
+  polygons.resize(at[blocks].polygons);
+  polygon_faces.resize(at[blocks].polygons);
+  corners.resize(at[blocks].corners);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t block) {
+    std::vector<glm::vec3> face;
+    std::vector<glm::dvec3> exact;
+    std::vector<glm::uvec3> local;
+    Counts c = at[block];
+    for (size_t f = block * kFaceBlock, end = std::min(faces, f + kFaceBlock); f < end; ++f) {
+      const uint32_t begin = mesh.face_offsets[f], n = uint32_t(mesh.face_size(f));
+      const int32_t id = first_face + int32_t(f);
+      const uint32_t* idx = mesh.indices.data() + begin;
+      if (n == 3) {
+        tris[c.tris++] = Tri{{base + idx[0], base + idx[1], base + idx[2]}, id};
+        continue;
+      }
+      gather(f, face);
+      if (std::optional<PolygonPrim> plane = polygon_plane(face)) {
+        plane->first = uint32_t(c.corners);
+        plane->count = n;
+        std::copy(face.begin(), face.end(), corners.begin() + std::ptrdiff_t(c.corners));
+        c.corners += n;
+        polygon_faces[c.polygons] = id;
+        polygons[c.polygons++] = *plane;
+        continue;
+      }
+      exact.assign(face.begin(), face.end());
       local.clear();
-      triangulate_polygon(corners, local);
+      triangulate_polygon(exact, local);
       for (const glm::uvec3& l : local) {
-        *t++ = Tri{{base + idx[l.x], base + idx[l.y], base + idx[l.z]}, face};
+        tris[c.tris++] = Tri{{base + idx[l.x], base + idx[l.y], base + idx[l.z]}, id};
       }
     }
   });
@@ -137,11 +229,15 @@ void RayScene::build(const Scene& scene) {
   const std::vector<int32_t> first_face = scene.first_face_ids();
   HugeVector<glm::vec3> world;
   HugeVector<Tri> tris;  // scene order
+  std::vector<int32_t> polygon_faces;
+  polygons_.clear();
+  corners_.clear();
   spheres_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind == Object::Kind::kMesh) {
-      triangulate_object(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris);
+      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, polygons_,
+               polygon_faces, corners_);
     }
   }
   const auto finite_tri = [&](const Tri& t) {
@@ -187,24 +283,38 @@ void RayScene::build(const Scene& scene) {
     spheres_.push_back(s);
   }
 
-  // Primitive i < triangles_ is tris[i]; the others are the spheres.
-  bvh_ = build_bvh(tris.size() + spheres_.size(), [&](size_t i) {
-    if (i >= tris.size()) return sphere_boxes[i - tris.size()];
+  if (std::max(polygons_.size(), spheres_.size()) > shape_index(kTriangle)) {
+    throw Error("raycast: more polygons or spheres than a shape reference can index (2^28)");
+  }
+  // Primitive i < triangles_ is tris[i], then come the polygons, then the spheres.
+  const size_t tri_polys = tris.size() + polygons_.size();
+  bvh_ = build_bvh(tri_polys + spheres_.size(), [&](size_t i) {
     Box b;
+    if (i >= tri_polys) return sphere_boxes[i - tri_polys];
+    if (i >= tris.size()) {
+      const PolygonPrim& p = polygons_[i - tris.size()];
+      for (uint32_t k = p.first; k < p.first + p.count; ++k) b.grow(corners_[k]);
+      return b;
+    }
     for (uint32_t v : tris[i].v) b.grow(world[v]);
     return b;
   });
   prims_.resize(bvh_.order.size());
+  const auto other = [](int32_t face, uint32_t shape) {
+    return Prim{glm::vec3(0.0f), face, glm::vec3(0.0f), shape, glm::vec3(0.0f)};
+  };
   tbb::parallel_for(size_t(0), prims_.size(), [&](size_t i) {
     const uint32_t src = bvh_.order[i];
-    if (src >= tris.size()) {
-      const uint32_t k = src - uint32_t(tris.size());
-      prims_[i] = Prim{glm::vec3(0.0f), sphere_faces[k], glm::vec3(0.0f),
-                       shape_ref(Shape::kSphere, k), glm::vec3(0.0f)};
-      return;
+    if (src >= tri_polys) {
+      const auto k = uint32_t(src - tri_polys);
+      prims_[i] = other(sphere_faces[k], shape_ref(Shape::kSphere, k));
+    } else if (src >= tris.size()) {
+      const auto k = uint32_t(src - tris.size());
+      prims_[i] = other(polygon_faces[k], shape_ref(Shape::kPolygon, k));
+    } else {
+      const Tri& t = tris[src];
+      prims_[i] = Prim{world[t.v[0]], t.face, world[t.v[1]], kTriangle, world[t.v[2]]};
     }
-    const Tri& t = tris[src];
-    prims_[i] = Prim{world[t.v[0]], t.face, world[t.v[1]], kTriangle, world[t.v[2]]};
   });
 }
 

@@ -1,8 +1,10 @@
-// The scene as the ray caster sees it: every triangle (and sphere) in one BVH, the primitives
-// stored in leaf order next to each other, and the ordered traversal.
+// The scene as the ray caster sees it: every triangle, planar polygon and sphere in one BVH, the
+// primitives stored in leaf order next to each other, and the ordered traversal.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -53,11 +55,25 @@ class PixelRays {
   glm::dvec3 org_, dir_, ox_, oy_, dx_, dy_;
 };
 
+// A polygon is one primitive when it is planar: no corner farther from its Newell plane than
+// kPlanarity x its radius (the largest distance of a corner from the centroid) plus kRounding x its
+// largest coordinate (what rounding to float can move a corner), and not degenerate: a Newell
+// normal longer than kDegenerate x radius^2 (as the loaders' degenerate-face count measures it).
+constexpr double kPlanarity = 1e-6;
+constexpr double kRounding = 0x1p-22;  // 4 half-ulps of float
+constexpr double kDegenerate = 1e-12;
+
+// The plane of a polygon with these corners (count, first left 0) when it is planar and not
+// degenerate by the rule above; nullopt otherwise (non-finite corners too).
+std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners);
+
 class RayScene {
  public:
-  // Triangulates the scene's polygons (core/triangle_scene), adds its spheres, builds the BVH.
-  // Triangles or spheres with non-finite coordinates (and spheres with radius <= 0) cannot be hit
-  // and are left out; they are counted in skipped().
+  // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
+  // primitive, and triangulates the other polygons (polygon_plane() says which) as
+  // core/triangle_scene does; adds its spheres, builds the BVH.
+  // Primitives with non-finite coordinates (and spheres with radius <= 0) cannot be hit and are
+  // left out; they are counted in skipped().
   void build(const Scene& scene);
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
@@ -72,12 +88,13 @@ class RayScene {
 
   int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
-  // (b - a) x (c - a), a sphere's outward normal (its object-space normal carried to world space
-  // by the inverse transpose). Zero for a degenerate triangle.
+  // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
+  // normal carried to world space by the inverse transpose). Zero for a degenerate triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
   size_t triangles() const { return triangles_; }
+  size_t polygons() const { return polygons_.size(); }
   size_t spheres() const { return spheres_.size(); }
   size_t skipped() const { return skipped_; }
 
@@ -91,11 +108,16 @@ class RayScene {
     switch (shape_kind(p.shape)) {
       case Shape::kSphere:
         return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
+      case Shape::kPolygon:
+        return intersect_polygon<KX, KY, KZ>(ray, polygons_[shape_index(p.shape)], corners_.data(),
+                                             i, hit);
     }
     return false;
   }
 
   HugeVector<Prim> prims_;  // leaf order
+  std::vector<PolygonPrim> polygons_;
+  HugeVector<glm::vec3> corners_;  // the polygons' corners
   std::vector<SpherePrim> spheres_;
   Bvh bvh_;
   size_t triangles_ = 0, skipped_ = 0;

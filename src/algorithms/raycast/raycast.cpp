@@ -1,8 +1,8 @@
 // Ray casting: one ray through every pixel centre, the nearest hit between the near and far planes.
 // This work is based on: A. Appel, "Some Techniques for Shading Machine Renderings of Solids",
 // AFIPS 1968 (visibility by casting a ray per pixel), with the watertight ray/triangle test of
-// Woop, Benthin and Wald (JCGT 2013, see intersect.hpp) and a binned SAH BVH (Wald 2007, see
-// bvh.hpp).
+// Woop, Benthin and Wald (JCGT 2013) and its extension to planar polygons (see intersect.hpp) and a
+// binned SAH BVH (Wald 2007, see bvh.hpp).
 //
 // The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
 // view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
@@ -137,6 +137,7 @@ class RayCast final : public Algorithm {
     const raycast::BvhStats& b = scene_.bvh().stats;
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles()));
+    s.set("polygons", double(scene_.polygons()));
     s.set("spheres", double(scene_.spheres()));
     s.set("primitives_skipped", double(scene_.skipped()));
     s.set("bvh_nodes", double(b.nodes));

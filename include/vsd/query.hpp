@@ -35,9 +35,9 @@ struct RayHit {
   glm::dvec3 point{0.0};   // origin + t * direction
   glm::dvec3 normal{0.0};  // unit geometric normal: (b - a) x (c - a) of the triangle hit, the
                            // Newell normal of a polygon (so it faces the viewer of a
-                           // counter-clockwise face), outward on a sphere
+                           // counter-clockwise face), outward on a sphere, a plane's own normal
   // (u, v): point = (1 - u - v) a + u b + v c on the triangle hit; (0, 0) on a polygon of more than
-  // three corners (which has no two-number barycentrics) or a sphere.
+  // three corners (which has no two-number barycentrics), a sphere or a plane.
   glm::dvec2 barycentric{0.0};
   bool hit() const { return face >= 0; }
 };

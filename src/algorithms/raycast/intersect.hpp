@@ -1,5 +1,5 @@
 // Ray/primitive tests for the ray caster: the watertight ray/triangle test and its extension to
-// planar polygons, an analytic sphere test and the ray/box slab test of the BVH traversal.
+// planar polygons, analytic sphere and plane tests, and the ray/box slab test of the BVH traversal.
 //
 // This work is based on: S. Woop, C. Benthin, I. Wald, "Watertight Ray/Triangle Intersection",
 // Journal of Computer Graphics Techniques 2(1), 2013 — the ray is translated to the origin, its
@@ -21,7 +21,8 @@
 // crossings of a half-line from the ray (K. Hormann, A. Agathos, "The point in polygon problem for
 // arbitrary polygons", Computational Geometry 20(3), 2001), every decision taken exactly for the
 // perturbed ray (symbolic perturbation in the sense of H. Edelsbrunner, E. P. Mücke, "Simulation of
-// Simplicity", ACM TOG 9(1), 1990); t from the polygon's Newell plane in double.
+// Simplicity", ACM TOG 9(1), 1990); t from the polygon's Newell plane in double. Infinite planes:
+// t from the plane equation in double.
 //
 // Spheres: the quadratic in the numerically stable form of E. Haines, J. Guenther,
 // T. Akenine-Möller, "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems, 2019,
@@ -99,7 +100,7 @@ inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cul
 }
 
 // The kinds of primitive other than triangles; each is kept in a side list of its own.
-enum class Shape : uint32_t { kSphere = 1, kPolygon = 2 };
+enum class Shape : uint32_t { kSphere = 1, kPolygon = 2, kPlane = 3 };
 // A primitive's shape reference: kTriangle, or the kind in the top 4 bits and the index into that
 // kind's list below them.
 constexpr uint32_t kTriangle = 0xffffffffu;
@@ -135,6 +136,11 @@ struct SpherePrim {
 struct PolygonPrim {
   uint32_t first, count;
   glm::dvec3 normal, center;
+};
+
+// An infinite plane, world space: a point on it and its unit normal, which points to the front.
+struct PlanePrim {
+  glm::dvec3 point, normal;
 };
 
 struct Hit {
@@ -269,6 +275,19 @@ inline bool intersect_polygon(const Ray& ray, const PolygonPrim& poly, const glm
   const glm::dvec3 o(ray.org), d(ray.dir);
   const auto t =
       static_cast<float>(glm::dot(poly.normal, poly.center - o) / glm::dot(poly.normal, d));
+  if (!(t >= ray.tnear && t < hit.t)) return false;
+  hit.t = t;
+  hit.prim = index;
+  hit.u = hit.v = 0;
+  return true;
+}
+
+// An infinite plane: the ray meets it once unless parallel (then t is infinite or NaN: a miss). The
+// front (normal . dir < 0) counts as a front face for culling.
+inline bool intersect_plane(const Ray& ray, const PlanePrim& plane, uint32_t index, Hit& hit) {
+  const double dn = glm::dot(plane.normal, glm::dvec3(ray.dir));
+  if (ray.keep_sign != 0 && (dn < 0) != (ray.keep_sign > 0)) return false;
+  const auto t = static_cast<float>(glm::dot(plane.normal, plane.point - glm::dvec3(ray.org)) / dn);
   if (!(t >= ray.tnear && t < hit.t)) return false;
   hit.t = t;
   hit.prim = index;

@@ -91,6 +91,8 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
     switch (shape_kind(p.shape)) {
       case Shape::kPolygon:
         return polygons_[shape_index(p.shape)].normal;
+      case Shape::kPlane:
+        return planes_[shape_index(p.shape)].normal;
       case Shape::kSphere: {
         const SpherePrim& s = spheres_[shape_index(p.shape)];
         const glm::dvec4 q(point, 1.0);
@@ -233,6 +235,7 @@ void RayScene::build(const Scene& scene) {
   polygons_.clear();
   corners_.clear();
   spheres_.clear();
+  planes_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind == Object::Kind::kMesh) {
@@ -250,9 +253,24 @@ void RayScene::build(const Scene& scene) {
   triangles_ = tris.size();
 
   std::vector<Box> sphere_boxes;
-  std::vector<int32_t> sphere_faces;
+  std::vector<int32_t> sphere_faces, plane_faces;
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
+    if (obj.kind == Object::Kind::kPlane) {
+      // The normal goes through the inverse transpose, so it stays normal to the moved plane.
+      const glm::dmat4 m(obj.transform);
+      const glm::dvec3 point(m * glm::dvec4(glm::dvec3(obj.plane.point), 1.0));
+      const glm::dvec3 normal =
+          glm::transpose(glm::inverse(glm::dmat3(m))) * glm::dvec3(obj.plane.normal);
+      const double len = glm::length(normal);
+      if (!(len > 0 && std::isfinite(len) && std::isfinite(point.x + point.y + point.z))) {
+        ++skipped_;
+        continue;
+      }
+      planes_.push_back({point, normal / len});
+      plane_faces.push_back(first_face[o]);
+      continue;
+    }
     if (obj.kind != Object::Kind::kSphere) continue;
     const glm::dmat4 m(obj.transform);
     const glm::dmat4 inv = glm::inverse(m);
@@ -283,8 +301,9 @@ void RayScene::build(const Scene& scene) {
     spheres_.push_back(s);
   }
 
-  if (std::max(polygons_.size(), spheres_.size()) > shape_index(kTriangle)) {
-    throw Error("raycast: more polygons or spheres than a shape reference can index (2^28)");
+  if (std::max({polygons_.size(), spheres_.size(), planes_.size()}) > shape_index(kTriangle)) {
+    throw Error(
+        "raycast: more polygons, spheres or planes than a shape reference can index (2^28)");
   }
   // Primitive i < triangles_ is tris[i], then come the polygons, then the spheres.
   const size_t tri_polys = tris.size() + polygons_.size();
@@ -299,11 +318,13 @@ void RayScene::build(const Scene& scene) {
     for (uint32_t v : tris[i].v) b.grow(world[v]);
     return b;
   });
-  prims_.resize(bvh_.order.size());
+  // The planes follow the BVH's primitives in prims_, so a hit on one is described like any other.
+  planes_begin_ = uint32_t(bvh_.order.size());
+  prims_.resize(bvh_.order.size() + planes_.size());
   const auto other = [](int32_t face, uint32_t shape) {
     return Prim{glm::vec3(0.0f), face, glm::vec3(0.0f), shape, glm::vec3(0.0f)};
   };
-  tbb::parallel_for(size_t(0), prims_.size(), [&](size_t i) {
+  tbb::parallel_for(size_t(0), size_t(planes_begin_), [&](size_t i) {
     const uint32_t src = bvh_.order[i];
     if (src >= tri_polys) {
       const auto k = uint32_t(src - tri_polys);
@@ -316,6 +337,9 @@ void RayScene::build(const Scene& scene) {
       prims_[i] = Prim{world[t.v[0]], t.face, world[t.v[1]], kTriangle, world[t.v[2]]};
     }
   });
+  for (size_t k = 0; k < planes_.size(); ++k) {
+    prims_[planes_begin_ + k] = other(plane_faces[k], shape_ref(Shape::kPlane, uint32_t(k)));
+  }
 }
 
 }  // namespace vsd::raycast

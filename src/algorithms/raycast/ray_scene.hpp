@@ -1,5 +1,6 @@
 // The scene as the ray caster sees it: every triangle, planar polygon and sphere in one BVH, the
-// primitives stored in leaf order next to each other, and the ordered traversal.
+// primitives stored in leaf order next to each other, and the ordered traversal; infinite planes,
+// which no finite box holds, in a short list every ray tests besides the BVH.
 #pragma once
 
 #include <cstdint>
@@ -71,14 +72,15 @@ class RayScene {
  public:
   // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
   // primitive, and triangulates the other polygons (polygon_plane() says which) as
-  // core/triangle_scene does; adds its spheres, builds the BVH.
-  // Primitives with non-finite coordinates (and spheres with radius <= 0) cannot be hit and are
-  // left out; they are counted in skipped().
+  // core/triangle_scene does; adds its spheres, builds the BVH; keeps its planes apart.
+  // Primitives with non-finite coordinates (and spheres with radius <= 0, planes with a zero
+  // normal) cannot be hit and are left out; they are counted in skipped().
   void build(const Scene& scene);
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root, or an entry_node() for a bundle the ray is in.
+  // `start` is the node to begin at: the root, or an entry_node() for a bundle the ray is in
+  // (kNoNode: none; the planes are tested all the same).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const;
 
@@ -89,13 +91,15 @@ class RayScene {
   int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
   // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
-  // normal carried to world space by the inverse transpose). Zero for a degenerate triangle.
+  // normal carried to world space by the inverse transpose), a plane's normal. Zero for a
+  // degenerate triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
   size_t triangles() const { return triangles_; }
   size_t polygons() const { return polygons_.size(); }
   size_t spheres() const { return spheres_.size(); }
+  size_t planes() const { return planes_.size(); }
   size_t skipped() const { return skipped_; }
 
  private:
@@ -111,24 +115,39 @@ class RayScene {
       case Shape::kPolygon:
         return intersect_polygon<KX, KY, KZ>(ray, polygons_[shape_index(p.shape)], corners_.data(),
                                              i, hit);
+      case Shape::kPlane:  // never in a leaf: intersect() tests the planes beside the BVH
+        break;
     }
     return false;
   }
 
-  HugeVector<Prim> prims_;  // leaf order
+  HugeVector<Prim> prims_;  // leaf order, then the planes (from index planes_begin_)
   std::vector<PolygonPrim> polygons_;
   HugeVector<glm::vec3> corners_;  // the polygons' corners
   std::vector<SpherePrim> spheres_;
+  std::vector<PlanePrim> planes_;
+  uint32_t planes_begin_ = 0;
   Bvh bvh_;
   size_t triangles_ = 0, skipped_ = 0;
 };
 
+// The planes first: a hit there shortens the traversal (a ground plane hides all below it).
 template <bool kAnyHit>
 bool RayScene::intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start) const {
-  if (!ray.valid || start >= bvh_.nodes.size()) return false;
-  return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
+  if (!ray.valid) return false;
+  bool found = false;
+  counts.tests += uint32_t(planes_.size());
+  for (uint32_t k = 0; k < planes_.size(); ++k) {
+    if (intersect_plane(ray, planes_[k], planes_begin_ + k, hit)) {
+      found = true;
+      if constexpr (kAnyHit) return true;
+    }
+  }
+  if (start >= bvh_.nodes.size()) return found;
+  const bool in_bvh = with_permutation(ray, [&]<int KX, int KY, int KZ>() {
     return traverse<kAnyHit, KX, KY, KZ>(ray, hit, counts, start);
   });
+  return in_bvh || found;
 }
 
 // Ordered traversal: both children's boxes are tested at their parent; when both are hit, the

@@ -100,7 +100,7 @@ class RayCast final : public Algorithm {
         const uint32_t start = scene_.entry_node(raycast::make_frustum(corner_org, corner_dir));
         for (int y = y0; y < y1; ++y) {
           const size_t row = frame.pixel(0, y);
-          if (start == raycast::kNoNode) {  // no ray of the tile can hit anything
+          if (start == raycast::kNoNode && scene_.planes() == 0) {  // no ray can hit anything
             std::fill(frame.face.begin() + row + x0, frame.face.begin() + row + x1, -1);
             std::fill(frame.depth.begin() + row + x0, frame.depth.begin() + row + x1,
                       std::numeric_limits<float>::infinity());
@@ -139,6 +139,7 @@ class RayCast final : public Algorithm {
     s.set("triangles", double(scene_.triangles()));
     s.set("polygons", double(scene_.polygons()));
     s.set("spheres", double(scene_.spheres()));
+    s.set("planes", double(scene_.planes()));
     s.set("primitives_skipped", double(scene_.skipped()));
     s.set("bvh_nodes", double(b.nodes));
     s.set("bvh_leaves", double(b.leaves));

@@ -1,8 +1,11 @@
-// The scene as the ray caster sees it: every triangle (and sphere) in one BVH, the primitives
-// stored in leaf order next to each other; the traversal is in traverse.cpp.
+// The scene as the ray caster sees it: every triangle, planar polygon and sphere in one BVH, the
+// primitives stored in leaf order next to each other (the traversal is in traverse.cpp); infinite
+// planes, which no finite box holds, in a short list every ray tests besides the BVH.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "algorithms/raycast/bvh.hpp"
@@ -69,21 +72,38 @@ class PixelRays {
   glm::dvec3 org_, dir_, ox_, oy_, dx_, dy_;
 };
 
+// A polygon is one primitive when it is planar: no corner farther from its Newell plane than
+// kPlanarity x its radius (the largest distance of a corner from the centroid) plus kRounding x its
+// largest coordinate (what rounding to float can move a corner), and not degenerate: a Newell
+// normal longer than kDegenerate x radius^2 (as the loaders' degenerate-face count measures it).
+constexpr double kPlanarity = 1e-6;
+constexpr double kRounding = 0x1p-22;  // 4 half-ulps of float
+constexpr double kDegenerate = 1e-12;
+
+// The plane of a polygon with these corners (count, first left 0) when it is planar and not
+// degenerate by the rule above; nullopt otherwise (non-finite corners too).
+std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners);
+
 class RayScene {
  public:
-  // Triangulates the scene's polygons (core/triangle_scene), adds its spheres, builds the BVH.
-  // Triangles or spheres with non-finite coordinates (and spheres with radius <= 0) cannot be hit
-  // and are left out; they are counted in skipped().
+  // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
+  // primitive, and triangulates the other polygons (polygon_plane() says which) as
+  // core/triangle_scene does; adds its spheres, builds the BVH; keeps its planes apart.
+  // Primitives with non-finite coordinates (and spheres with radius <= 0, planes with a zero
+  // normal) cannot be hit and are left out; they are counted in skipped().
   void build(const Scene& scene);
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root (0), or an entry_node() for a bundle the ray is in.
-  // The traversal is compiled for several instruction sets and picked at run time (traverse.cpp).
+  // `start` is the node to begin at: the root (0), or an entry_node() for a bundle the ray is in
+  // (kNoNode: none; the planes are tested all the same). The traversal is compiled for several
+  // instruction sets and picked at run time (traverse.cpp).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {
-    if (!ray.valid || wide_.nodes.empty() || start == kEmptyRef) return false;
-    return traverse(ray, hit, counts, start, kAnyHit);
+    if (!ray.valid) return false;
+    const bool on_plane = !planes_.empty() && intersect_planes<kAnyHit>(ray, hit, counts);
+    if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == kEmptyRef) return on_plane;
+    return traverse(ray, hit, counts, start, kAnyHit) || on_plane;
   }
 
   // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
@@ -99,15 +119,18 @@ class RayScene {
 
   int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
-  // (b - a) x (c - a), a sphere's outward normal (its object-space normal carried to world space
-  // by the inverse transpose). Zero for a degenerate triangle.
+  // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
+  // normal carried to world space by the inverse transpose), a plane's normal. Zero for a
+  // degenerate triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
   const WideBvh& wide_bvh() const { return wide_; }
   const Prim* prims() const { return prims_.data(); }
   size_t triangles() const { return triangles_; }
+  size_t polygons() const { return polygons_.size(); }
   size_t spheres() const { return spheres_.size(); }
+  size_t planes() const { return planes_.size(); }
   size_t skipped() const { return skipped_; }
 
   // The test of one leaf primitive (leaf-order index i), whatever its kind.
@@ -117,6 +140,11 @@ class RayScene {
     switch (shape_kind(p.shape)) {
       case Shape::kSphere:
         return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
+      case Shape::kPolygon:
+        return intersect_polygon<KX, KY, KZ>(ray, polygons_[shape_index(p.shape)], corners_.data(),
+                                             i, hit);
+      case Shape::kPlane:  // never in a leaf: intersect() tests the planes beside the BVH
+        break;
     }
     return false;
   }
@@ -124,9 +152,27 @@ class RayScene {
  private:
   bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start, bool any_hit) const;
   void traverse_packet(Packet& packet, uint32_t start) const;
+  // The planes, for one ray: before the traversal, since a hit there shortens it (a ground plane
+  // hides all below it).
+  template <bool kAnyHit>
+  bool intersect_planes(const Ray& ray, Hit& hit, RayCounts& counts) const {
+    bool found = false;
+    counts.tests += uint32_t(planes_.size());
+    for (uint32_t k = 0; k < planes_.size(); ++k) {
+      if (intersect_plane(ray, planes_[k], planes_begin_ + k, hit)) {
+        found = true;
+        if constexpr (kAnyHit) return true;
+      }
+    }
+    return found;
+  }
 
-  HugeVector<Prim> prims_;  // leaf order
+  HugeVector<Prim> prims_;  // leaf order, then the planes (from index planes_begin_)
+  std::vector<PolygonPrim> polygons_;
+  HugeVector<glm::vec3> corners_;  // the polygons' corners
   std::vector<SpherePrim> spheres_;
+  std::vector<PlanePrim> planes_;
+  uint32_t planes_begin_ = 0;
   Bvh bvh_;
   WideBvh wide_;
   size_t triangles_ = 0, skipped_ = 0;

@@ -175,8 +175,8 @@ TEST_F(SceneJsonTest, UnknownNames) {
   expect_error(scene_with_object(R"({"mesh": "tri"}, {"mesh": "tri", "material": "gold"})"),
                "objects[1].material: unknown material 'gold' (known: default)", false);
   expect_error(scene_with_object(R"({"mesh": "tri", "transfrom": {}})"),
-               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, transform, "
-               "material)",
+               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, csg, "
+               "transform, material)",
                false);
   expect_error(R"({"objects": [], "lights": {}})", "lights: unknown field");
 }
@@ -218,10 +218,10 @@ TEST_F(SceneJsonTest, BadTransforms) {
 TEST_F(SceneJsonTest, MissingRequiredFields) {
   expect_error(R"({"meshes": {}})", "missing required field 'objects'", false);
   expect_error(scene_with_object(R"({"transform": {"scale": 2}})"),
-               "objects[0]: missing required field 'mesh' or 'sphere'", false);
+               "objects[0]: missing required field 'mesh', 'sphere' or 'csg'", false);
   expect_error(
       scene_with_object(R"({"mesh": "tri", "sphere": {"center": [0, 0, 0], "radius": 1}})"),
-      "objects[0]: give either 'mesh' or 'sphere', not both", false);
+      "objects[0]: give only one of 'mesh', 'sphere', 'csg'", false);
   expect_error(scene_with_object(R"({"sphere": {"center": [0, 0, 0]}})"),
                "objects[0].sphere: missing required field 'radius'", false);
   expect_error(R"({"objects": [], "camera": {"target": [0, 0, 0]}})",

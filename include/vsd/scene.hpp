@@ -1,10 +1,11 @@
-// The scene: meshes of planar polygons, materials, objects (mesh instances and analytic spheres),
-// a directional light, point lights and a background colour.
+// The scene: meshes of planar polygons, materials, objects (mesh instances, analytic spheres and
+// CSG solids), a directional light, point lights and a background colour.
 //
 // Face ids (binding, see docs/conventions.md): faces are numbered in load order — objects in the
 // order Scene::objects lists them, and within a mesh in the mesh's own face order (the file's
 // order). A polygon keeps one id however an algorithm splits or triangulates it. A sphere is one
-// face. The background is -1.
+// face. A CSG object's faces are its leaves' faces, leaves taken depth first, left to right: a
+// sphere one, a box six (-x, +x, -y, +y, -z, +z), a mesh its faces in order. The background is -1.
 #pragma once
 
 #include <cstdint>
@@ -51,11 +52,42 @@ struct Sphere {
   float radius = 1.0f;
 };
 
-// An object places a mesh (with a transform) or a sphere in the world.
+// A node of a CSG tree: an operation on two children, or a solid leaf.
+struct CsgNode {
+  enum class Op { kUnion, kIntersection, kDifference, kSphere, kBox, kMesh } op = Op::kSphere;
+  // Operations: the children's indices in CsgTree::nodes (a difference is left minus right).
+  uint32_t left = 0, right = 0;
+  Sphere sphere;                     // kSphere
+  glm::vec3 min{-1.0f}, max{1.0f};   // kBox: the corners, min < max in every coordinate
+  uint32_t mesh = 0;                 // kMesh: Scene::meshes index; closed, consistently oriented
+  glm::mat4 transform{1.0f};         // this node's space to its parent's (the root's: the object's)
+  std::optional<uint32_t> material;  // leaves: overrides the object's material
+  bool leaf() const { return op >= Op::kSphere; }
+};
+
+// A leaf met by the walk in face-id order.
+struct CsgLeaf {
+  uint32_t node;         // index into CsgTree::nodes
+  glm::dmat4 to_object;  // the leaf's space to the object's: the transforms on the way down
+  size_t first_face;     // counted from the object's first face id
+  size_t faces;
+};
+
+// A CSG tree (the solid is the root's): nodes[0] is the root, every other node is the child of
+// exactly one node and comes after it in the list (vsd::validate checks this).
+struct CsgTree {
+  std::vector<CsgNode> nodes;
+  // The leaves depth first, left to right (face-id order). Children that break the rules above
+  // are not followed, so this terminates on any tree.
+  std::vector<CsgLeaf> leaves(const std::vector<Mesh>& meshes) const;
+};
+
+// An object places a mesh (with a transform), a sphere or a CSG solid in the world.
 struct Object {
-  enum class Kind { kMesh, kSphere } kind = Kind::kMesh;
+  enum class Kind { kMesh, kSphere, kCsg } kind = Kind::kMesh;
   uint32_t mesh = 0;                 // kMesh: index into Scene::meshes
   Sphere sphere;                     // kSphere
+  CsgTree csg;                       // kCsg
   glm::mat4 transform{1.0f};         // object to world
   std::optional<uint32_t> material;  // overrides the mesh's per-face materials
 };
@@ -82,13 +114,15 @@ struct Scene {
   glm::vec3 background{0.08f, 0.09f, 0.11f};
   std::optional<Camera> camera;  // a camera the scene file asks for; flags override it
 
-  // Number of face ids the scene uses (sum over objects; a sphere counts one).
+  // Number of face ids the scene uses (sum over objects; a sphere counts one), and one object's.
   size_t face_count() const;
+  size_t face_count(const Object& object) const;
   // First face id of each object, in object order.
   std::vector<int32_t> first_face_ids() const;
   // World-space bounds of every object; empty (min > max) for an empty scene.
   Bounds bounds() const;
   bool has_spheres() const;
+  bool has(Object::Kind kind) const;
 };
 
 }  // namespace vsd

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "vsd/scene.hpp"
 
@@ -12,10 +13,49 @@ uint32_t Mesh::add_face(std::initializer_list<uint32_t> corners, uint32_t materi
   return static_cast<uint32_t>(face_count() - 1);
 }
 
+std::vector<CsgLeaf> CsgTree::leaves(const std::vector<Mesh>& meshes) const {
+  std::vector<CsgLeaf> out;
+  if (nodes.empty()) return out;
+  std::vector<std::pair<uint32_t, glm::dmat4>> todo{{0u, glm::dmat4(nodes[0].transform)}};
+  size_t face = 0;
+  while (!todo.empty()) {
+    const auto [i, m] = todo.back();
+    todo.pop_back();
+    const CsgNode& n = nodes[i];
+    if (n.leaf()) {
+      const size_t count = n.op == CsgNode::Op::kSphere ? 1
+                           : n.op == CsgNode::Op::kBox  ? 6
+                           : n.mesh < meshes.size()     ? meshes[n.mesh].face_count()
+                                                        : 0;
+      out.push_back({i, m, face, count});
+      face += count;
+      continue;
+    }
+    // Right first, so the left subtree's leaves come out first.
+    for (const uint32_t c : {n.right, n.left}) {
+      if (c > i && c < nodes.size()) todo.emplace_back(c, m * glm::dmat4(nodes[c].transform));
+    }
+  }
+  return out;
+}
+
+size_t Scene::face_count(const Object& o) const {
+  switch (o.kind) {
+    case Object::Kind::kMesh:
+      return meshes[o.mesh].face_count();
+    case Object::Kind::kSphere:
+      return 1;
+    case Object::Kind::kCsg: {
+      const std::vector<CsgLeaf> leaves = o.csg.leaves(meshes);
+      return leaves.empty() ? 0 : leaves.back().first_face + leaves.back().faces;
+    }
+  }
+  return 0;
+}
+
 size_t Scene::face_count() const {
   size_t n = 0;
-  for (const Object& o : objects)
-    n += o.kind == Object::Kind::kSphere ? 1 : meshes[o.mesh].face_count();
+  for (const Object& o : objects) n += face_count(o);
   return n;
 }
 
@@ -25,7 +65,7 @@ std::vector<int32_t> Scene::first_face_ids() const {
   size_t n = 0;
   for (const Object& o : objects) {
     first.push_back(static_cast<int32_t>(n));
-    n += o.kind == Object::Kind::kSphere ? 1 : meshes[o.mesh].face_count();
+    n += face_count(o);
   }
   return first;
 }
@@ -42,6 +82,31 @@ Bounds Scene::bounds() const {
       b.add(c + glm::dvec3(o.sphere.radius * s));
       continue;
     }
+    if (o.kind == Object::Kind::kCsg) {
+      // Every leaf's box (a loose bound of the result, which lies inside their union).
+      for (const CsgLeaf& leaf : o.csg.leaves(meshes)) {
+        const CsgNode& n = o.csg.nodes[leaf.node];
+        const glm::dmat4 to_world = m * leaf.to_object;
+        if (n.op == CsgNode::Op::kMesh) {
+          if (n.mesh >= meshes.size()) continue;
+          for (const glm::vec3& p : meshes[n.mesh].positions) {
+            b.add(glm::dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
+          }
+          continue;
+        }
+        const glm::dvec3 lo = n.op == CsgNode::Op::kBox
+                                  ? glm::dvec3(n.min)
+                                  : glm::dvec3(n.sphere.center) - double(n.sphere.radius);
+        const glm::dvec3 hi = n.op == CsgNode::Op::kBox
+                                  ? glm::dvec3(n.max)
+                                  : glm::dvec3(n.sphere.center) + double(n.sphere.radius);
+        for (int k = 0; k < 8; ++k) {
+          const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+          b.add(glm::dvec3(to_world * glm::dvec4(corner, 1.0)));
+        }
+      }
+      continue;
+    }
     for (const glm::vec3& p : meshes[o.mesh].positions) {
       b.add(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
     }
@@ -49,9 +114,11 @@ Bounds Scene::bounds() const {
   return b;
 }
 
-bool Scene::has_spheres() const {
+bool Scene::has_spheres() const { return has(Object::Kind::kSphere); }
+
+bool Scene::has(Object::Kind kind) const {
   return std::any_of(objects.begin(), objects.end(),
-                     [](const Object& o) { return o.kind == Object::Kind::kSphere; });
+                     [kind](const Object& o) { return o.kind == kind; });
 }
 
 }  // namespace vsd

@@ -52,6 +52,11 @@ class ZBuffer final : public Algorithm {
           "zbuffer: the scene has an analytic sphere, which the z-buffer cannot scan-convert "
           "(tessellate it into a mesh first)");
     }
+    if (scene.has(Object::Kind::kCsg)) {
+      throw Error(
+          "zbuffer: the scene has a CSG object, which the z-buffer cannot scan-convert (render it "
+          "with --algo raycast)");
+    }
     scene_ = flatten(scene);
     planes_.resize(scene_.triangles.size());
     for (size_t t = 0; t < planes_.size(); ++t) {

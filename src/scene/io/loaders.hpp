@@ -32,4 +32,9 @@ void count_degenerate_faces(Mesh& mesh);
 // Defined in src/scene/validate.cpp.
 void validate_mesh(const Mesh& mesh, size_t material_count, const std::string& prefix);
 
+// Why `mesh` does not bound a solid (a CSG leaf needs every edge used exactly twice, once in each
+// direction): the first bad edge in face order, a zero-length edge, or no faces; "" when it does.
+// Defined in src/scene/validate.cpp.
+std::string closed_mesh_problem(const Mesh& mesh);
+
 }  // namespace vsd::io

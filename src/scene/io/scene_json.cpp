@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include <glm/gtc/matrix_access.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -240,22 +241,22 @@ class SceneReader {
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string w = item(where, i);
       const Json& o = j[i];
-      object(o, w, {"mesh", "sphere", "transform", "material"});
+      object(o, w, {"mesh", "sphere", "csg", "transform", "material"});
       Object object;
-      if (o.contains("mesh") == o.contains("sphere")) {
-        fail(w, o.contains("mesh") ? "give either 'mesh' or 'sphere', not both"
-                                   : "missing required field 'mesh' or 'sphere'");
+      const int kinds =
+          int(o.contains("mesh")) + int(o.contains("sphere")) + int(o.contains("csg"));
+      if (kinds != 1) {
+        fail(w, kinds == 0 ? "missing required field 'mesh', 'sphere' or 'csg'"
+                           : "give only one of 'mesh', 'sphere', 'csg'");
       }
       if (o.contains("mesh")) {
         object.mesh = lookup(mesh_index_, o["mesh"], w + ".mesh", "mesh");
-      } else {
-        const std::string ws = w + ".sphere";
-        const Json& s = o["sphere"];
-        this->object(s, ws, {"center", "radius"});
+      } else if (o.contains("sphere")) {
         object.kind = Object::Kind::kSphere;
-        object.sphere.center = glm::vec3(vec3(required(s, ws, "center"), ws + ".center"));
-        object.sphere.radius =
-            static_cast<float>(positive(required(s, ws, "radius"), ws + ".radius"));
+        object.sphere = sphere(o["sphere"], w + ".sphere");
+      } else {
+        object.kind = Object::Kind::kCsg;
+        read_csg(object.csg, o["csg"], w + ".csg");
       }
       if (o.contains("transform")) {
         object.transform = glm::mat4(transform(o["transform"], w + ".transform"));
@@ -265,6 +266,110 @@ class SceneReader {
       }
       scene_.objects.push_back(object);
     }
+  }
+
+  Sphere sphere(const Json& j, const std::string& where) {
+    object(j, where, {"center", "radius"});
+    return {glm::vec3(vec3(required(j, where, "center"), where + ".center")),
+            static_cast<float>(positive(required(j, where, "radius"), where + ".radius"))};
+  }
+
+  // A CSG node: exactly one of "union", "intersection", "difference" (an array of two or more
+  // operands, combined left to right: a − b − c is (a − b) − c) or "sphere", "box", "mesh"; an
+  // optional "transform"; on leaves an optional "material". Appends the node's subtree to `tree`
+  // parents first, so the leaves' depth-first order is the order they are written in.
+  void read_csg(CsgTree& tree, const Json& j, const std::string& where) {
+    static constexpr std::pair<const char*, CsgNode::Op> kKinds[] = {
+        {"union", CsgNode::Op::kUnion},
+        {"intersection", CsgNode::Op::kIntersection},
+        {"difference", CsgNode::Op::kDifference},
+        {"sphere", CsgNode::Op::kSphere},
+        {"box", CsgNode::Op::kBox},
+        {"mesh", CsgNode::Op::kMesh}};
+    if (!j.is_object()) fail(where, std::string("expected an object, got ") + j.type_name());
+    const char* key = nullptr;
+    CsgNode node;
+    for (const auto& [k, op] : kKinds) {
+      if (!j.contains(k)) continue;
+      if (key != nullptr) fail(where, std::string("give only one of '") + key + "', '" + k + "'");
+      key = k;
+      node.op = op;
+    }
+    if (key == nullptr) {
+      object(j, where,
+             {"union", "intersection", "difference", "sphere", "box", "mesh", "transform",
+              "material"});
+      fail(where,
+           "missing required field: one of 'union', 'intersection', 'difference', 'sphere', "
+           "'box', 'mesh'");
+    }
+    if (node.leaf()) {
+      object(j, where, {key, "transform", "material"});
+    } else {
+      object(j, where, {key, "transform"});
+    }
+    const std::string w = child(where, key);
+    if (j.contains("transform")) {
+      node.transform = glm::mat4(transform(j["transform"], where + ".transform"));
+    }
+    if (j.contains("material")) {
+      node.material = lookup(material_index_, j["material"], where + ".material", "material");
+    }
+    const Json& v = j[key];
+    switch (node.op) {
+      case CsgNode::Op::kSphere:
+        node.sphere = sphere(v, w);
+        break;
+      case CsgNode::Op::kBox: {
+        object(v, w, {"min", "max"});
+        node.min = glm::vec3(vec3(required(v, w, "min"), w + ".min"));
+        node.max = glm::vec3(vec3(required(v, w, "max"), w + ".max"));
+        for (int k = 0; k < 3; ++k) {
+          if (!(node.max[k] > node.min[k])) {
+            fail(item(w + ".max", size_t(k)), "must be greater than min[" + std::to_string(k) +
+                                                  "] (" + std::to_string(node.min[k]) + ")");
+          }
+        }
+        break;
+      }
+      case CsgNode::Op::kMesh: {
+        node.mesh = lookup(mesh_index_, v, w, "mesh");
+        const std::string problem = closed_mesh_problem(scene_.meshes[node.mesh]);
+        if (!problem.empty()) {
+          fail(w, "mesh '" + v.get<std::string>() + "' does not bound a solid: " + problem);
+        }
+        break;
+      }
+      default: {
+        array(v, w, "operands");
+        if (v.size() < 2) {
+          fail(w, "needs at least 2 operands (got " + std::to_string(v.size()) + ")");
+        }
+        // n operands make n − 1 binary nodes, outermost first: node first + m has node
+        // first + m + 1 on its left and operand n − 1 − m on its right; the innermost has
+        // operands 0 and 1.
+        const auto first = uint32_t(tree.nodes.size());
+        const auto inner = uint32_t(v.size() - 1);
+        for (uint32_t m = 0; m < inner; ++m) {
+          CsgNode fold;
+          fold.op = node.op;
+          if (m == 0) fold.transform = node.transform;
+          fold.left = first + m + 1;
+          tree.nodes.push_back(fold);
+        }
+        for (uint32_t k = 0; k < v.size(); ++k) {
+          const auto at = uint32_t(tree.nodes.size());
+          read_csg(tree, v[k], item(w, k));
+          if (k == 0) {
+            tree.nodes[first + inner - 1].left = at;
+          } else {
+            tree.nodes[first + inner - k].right = at;
+          }
+        }
+        return;
+      }
+    }
+    tree.nodes.push_back(node);
   }
 
   // An object {translate, rotate, scale} applied as scale, then rotate, then translate; or

@@ -15,7 +15,7 @@ struct TriangleScene {
   std::vector<glm::vec3> positions;   // world space, shared by the triangles
   std::vector<glm::uvec3> triangles;  // indices into positions
   std::vector<int32_t> tri_face;      // face id of each triangle
-  // Indexed by face id (spheres included, with a zero normal):
+  // Indexed by face id (spheres included, with a zero normal; CSG faces too):
   std::vector<glm::vec3> face_normal;  // unit Newell normal in world space, zero if degenerate
   std::vector<glm::vec3> face_point;   // a corner of the face
   std::vector<uint32_t> face_material;

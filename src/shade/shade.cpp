@@ -76,8 +76,9 @@ void shade_depth(Frame& frame) {
   }
 }
 
-// Spheres have no face plane: their normal comes from each pixel's hit point, taken back into the
-// sphere's object space (so a scaled sphere shades as the ellipsoid it is).
+// Spheres (CSG sphere leaves too) have no face plane: their normal comes from each pixel's hit
+// point, taken back into the sphere's object space (so a scaled sphere shades as the ellipsoid it
+// is).
 struct SphereFace {
   glm::dmat4 to_object;
   glm::dmat3 normal_to_world;
@@ -114,13 +115,22 @@ void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
   std::vector<int32_t> sphere_of(faces, -1);  // index into `spheres`
   std::vector<SphereFace> spheres;
   const std::vector<int32_t> first = scene.first_face_ids();
+  auto add_sphere = [&](size_t face, const glm::dmat4& m, const Sphere& s) {
+    sphere_of[face] = static_cast<int32_t>(spheres.size());
+    spheres.push_back(
+        {glm::inverse(m), glm::inverse(glm::transpose(glm::dmat3(m))), glm::dvec3(s.center)});
+  };
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    if (obj.kind != Object::Kind::kSphere) continue;
     const glm::dmat4 m(obj.transform);
-    sphere_of[static_cast<size_t>(first[o])] = static_cast<int32_t>(spheres.size());
-    spheres.push_back({glm::inverse(m), glm::inverse(glm::transpose(glm::dmat3(m))),
-                       glm::dvec3(obj.sphere.center)});
+    if (obj.kind == Object::Kind::kSphere) add_sphere(static_cast<size_t>(first[o]), m, obj.sphere);
+    if (obj.kind != Object::Kind::kCsg) continue;
+    for (const CsgLeaf& leaf : obj.csg.leaves(scene.meshes)) {
+      const CsgNode& n = obj.csg.nodes[leaf.node];
+      if (n.op == CsgNode::Op::kSphere) {
+        add_sphere(static_cast<size_t>(first[o]) + leaf.first_face, m * leaf.to_object, n.sphere);
+      }
+    }
   }
   for (size_t f = 0; f < faces; ++f) {
     const glm::dvec3 n(ts.face_normal[f]);

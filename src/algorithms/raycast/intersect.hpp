@@ -86,7 +86,7 @@ inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cul
 }
 
 // The kinds of primitive other than triangles; each is kept in a side list of its own.
-enum class Shape : uint32_t { kSphere = 1 };
+enum class Shape : uint32_t { kSphere = 1, kCsg = 2 };
 // A primitive's shape reference: kTriangle, or the kind in the top 4 bits and the index into that
 // kind's list below them.
 constexpr uint32_t kTriangle = 0xffffffffu;
@@ -120,6 +120,7 @@ struct Hit {
   float t = std::numeric_limits<float>::infinity();
   uint32_t prim = kTriangle;  // index in leaf order; kTriangle: no hit
   float u = 0, v = 0;         // barycentrics of corners b and c (triangles)
+  uint32_t sub = 0;           // CSG: the surface hit within the solid (csg.hpp)
 };
 
 namespace detail {
@@ -212,9 +213,9 @@ inline bool intersect_triangle(const Ray& ray, const Prim& p, uint32_t index, Hi
   });
 }
 
-// The nearest root of the sphere in [ray.tnear, hit.t), honouring culling (the entering root is the
-// front face).
-inline bool intersect_sphere(const Ray& ray, const SpherePrim& s, uint32_t index, Hit& hit) {
+// Where the ray's line meets the sphere, t0 <= t1 (equal for a tangent line); false if it
+// misses.
+inline bool sphere_roots(const Ray& ray, const SpherePrim& s, double& t0, double& t1) {
   const glm::dvec4 o4(glm::dvec3(ray.org), 1.0), d4(glm::dvec3(ray.dir), 0.0);
   const glm::dvec3 o(glm::dot(s.row[0], o4), glm::dot(s.row[1], o4), glm::dot(s.row[2], o4));
   const glm::dvec3 d(glm::dot(s.row[0], d4), glm::dot(s.row[1], d4), glm::dot(s.row[2], d4));
@@ -227,9 +228,17 @@ inline bool intersect_sphere(const Ray& ray, const SpherePrim& s, uint32_t index
   const double disc = s.radius * s.radius - glm::dot(l, l);
   if (disc < 0) return false;
   const double q = b + std::copysign(std::sqrt(a * disc), b);
-  double t0 = c / q, t1 = q / a;
+  t0 = c / q, t1 = q / a;
   if (q == 0) t0 = t1 = 0;  // the line touches the sphere exactly at the ray origin
   if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+// The nearest root of the sphere in [ray.tnear, hit.t), honouring culling (the entering root is the
+// front face).
+inline bool intersect_sphere(const Ray& ray, const SpherePrim& s, uint32_t index, Hit& hit) {
+  double t0, t1;
+  if (!sphere_roots(ray, s, t0, t1)) return false;
   const double roots[2] = {t0, t1};
   for (int i = 0; i < 2; ++i) {
     const int8_t sign = i == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);

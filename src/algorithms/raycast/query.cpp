@@ -46,7 +46,7 @@ struct SceneQuery::Impl {
   RayHit describe(const Ray& ray, const Hit& h) const {
     const raycast::Prim& p = scene.prim(h.prim);
     RayHit r;
-    r.face = p.face;
+    r.face = scene.face_of(h);
     r.t = h.t;
     r.point = ray.origin + r.t * ray.direction;
     r.normal = scene.normal(h, r.point);

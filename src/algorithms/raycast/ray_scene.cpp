@@ -56,6 +56,8 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   if (p.shape == kTriangle) {
     const glm::dvec3 a(p.a), b(p.b), c(p.c);
     n = glm::cross(b - a, c - a);
+  } else if (shape_kind(p.shape) == Shape::kCsg) {
+    n = csg_.normal(shape_index(p.shape), hit.sub, point);
   } else {
     const SpherePrim& s = spheres_[shape_index(p.shape)];
     const glm::dvec4 q(point, 1.0);
@@ -187,8 +189,25 @@ void RayScene::build(const Scene& scene) {
     spheres_.push_back(s);
   }
 
-  // Primitive i < triangles_ is tris[i]; the others are the spheres.
-  bvh_ = build_bvh(tris.size() + spheres_.size(), [&](size_t i) {
+  std::vector<Box> csg_boxes;
+  std::vector<int32_t> csg_faces;
+  csg_.clear();
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    if (obj.kind != Object::Kind::kCsg) continue;
+    Box b;
+    bool skipped = false;
+    if (csg_.add(scene, obj, first_face[o], b, skipped)) {
+      csg_boxes.push_back(b);
+      csg_faces.push_back(first_face[o]);
+    }
+    skipped_ += skipped;
+  }
+
+  // Primitive i < triangles_ is tris[i]; then come the spheres, then the CSG solids.
+  const size_t csg_first = tris.size() + spheres_.size();
+  bvh_ = build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
+    if (i >= csg_first) return csg_boxes[i - csg_first];
     if (i >= tris.size()) return sphere_boxes[i - tris.size()];
     Box b;
     for (uint32_t v : tris[i].v) b.grow(world[v]);
@@ -197,6 +216,12 @@ void RayScene::build(const Scene& scene) {
   prims_.resize(bvh_.order.size());
   tbb::parallel_for(size_t(0), prims_.size(), [&](size_t i) {
     const uint32_t src = bvh_.order[i];
+    if (src >= csg_first) {
+      const auto k = uint32_t(src - csg_first);
+      prims_[i] = Prim{glm::vec3(0.0f), csg_faces[k], glm::vec3(0.0f), shape_ref(Shape::kCsg, k),
+                       glm::vec3(0.0f)};
+      return;
+    }
     if (src >= tris.size()) {
       const uint32_t k = src - uint32_t(tris.size());
       prims_[i] = Prim{glm::vec3(0.0f), sphere_faces[k], glm::vec3(0.0f),

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algorithms/raycast/bvh.hpp"
+#include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
@@ -55,9 +56,9 @@ class PixelRays {
 
 class RayScene {
  public:
-  // Triangulates the scene's polygons (core/triangle_scene), adds its spheres, builds the BVH.
-  // Triangles or spheres with non-finite coordinates (and spheres with radius <= 0) cannot be hit
-  // and are left out; they are counted in skipped().
+  // Triangulates the scene's polygons (core/triangle_scene), adds its spheres and CSG solids (one
+  // primitive each), builds the BVH. Triangles, spheres or CSG solids with non-finite coordinates
+  // (and spheres with radius <= 0) cannot be hit and are left out; they are counted in skipped().
   void build(const Scene& scene);
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
@@ -70,15 +71,23 @@ class RayScene {
   // only one child's box meets the frustum), or kNoNode when it reaches none.
   uint32_t entry_node(const Frustum& frustum) const;
 
-  int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
+  int32_t face_of(const Hit& hit) const {
+    const Prim& p = prims_[hit.prim];
+    if (p.shape != kTriangle && shape_kind(p.shape) == Shape::kCsg) {
+      return csg_.face_of(shape_index(p.shape), hit.sub);
+    }
+    return p.face;
+  }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
   // (b - a) x (c - a), a sphere's outward normal (its object-space normal carried to world space
-  // by the inverse transpose). Zero for a degenerate triangle.
+  // by the inverse transpose), a CSG solid's outward normal there (a subtracted solid's surface
+  // turned inside out). Zero for a degenerate triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
   size_t triangles() const { return triangles_; }
   size_t spheres() const { return spheres_.size(); }
+  const CsgSolids& csg() const { return csg_; }
   size_t skipped() const { return skipped_; }
 
  private:
@@ -91,12 +100,15 @@ class RayScene {
     switch (shape_kind(p.shape)) {
       case Shape::kSphere:
         return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
+      case Shape::kCsg:
+        return csg_.intersect(ray, shape_index(p.shape), i, hit);
     }
     return false;
   }
 
   HugeVector<Prim> prims_;  // leaf order
   std::vector<SpherePrim> spheres_;
+  CsgSolids csg_;
   Bvh bvh_;
   size_t triangles_ = 0, skipped_ = 0;
 };

@@ -138,6 +138,7 @@ class RayCast final : public Algorithm {
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles()));
     s.set("spheres", double(scene_.spheres()));
+    s.set("csg_objects", double(scene_.csg().size()));
     s.set("primitives_skipped", double(scene_.skipped()));
     s.set("bvh_nodes", double(b.nodes));
     s.set("bvh_leaves", double(b.leaves));

@@ -96,6 +96,19 @@ void Tracer::build(const Scene& scene) {
       face_surface_[f0] = surface(obj.material.value_or(0));
       continue;
     }
+    if (obj.kind == Object::Kind::kCsg) {
+      // A leaf's material, else the object's, else a mesh leaf's own.
+      for (const CsgLeaf& leaf : obj.csg.leaves(scene.meshes)) {
+        const CsgNode& n = obj.csg.nodes[leaf.node];
+        for (size_t f = 0; f < leaf.faces; ++f) {
+          const uint32_t own =
+              n.op == CsgNode::Op::kMesh ? scene.meshes[n.mesh].face_material[f] : 0;
+          face_surface_[f0 + leaf.first_face + f] =
+              surface(n.material.value_or(obj.material.value_or(own)));
+        }
+      }
+      continue;
+    }
     const Mesh& mesh = scene.meshes[obj.mesh];
     for (size_t f = 0; f < mesh.face_count(); ++f) {
       face_surface_[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));

@@ -1,0 +1,513 @@
+// CSG in the ray caster (Roth 1982): see csg.hpp.
+#include "algorithms/raycast/csg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "core/polygon.hpp"
+
+namespace vsd::raycast {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Op = CsgNode::Op;
+
+bool finite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(m[c][r])) return false;
+    }
+  }
+  return true;
+}
+
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// The world box of the leaf-space box [lo, hi] under m.
+Box world_box(const glm::dmat4& m, const glm::dvec3& lo, const glm::dvec3& hi) {
+  Box b;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    b.grow(glm::vec3(m * glm::dvec4(corner, 1.0)));
+  }
+  return b;
+}
+
+// Widens the box by a few float ulps of its coordinates, which rounding its corners to float may
+// have taken off.
+void pad(Box& b) {
+  const glm::vec3 m = glm::max(glm::abs(b.lo), glm::abs(b.hi));
+  const float e = 8 * std::numeric_limits<float>::epsilon() * std::max({m.x, m.y, m.z});
+  b.lo -= e;
+  b.hi += e;
+}
+
+Box intersection(const Box& a, const Box& b) {
+  Box r;
+  r.lo = glm::max(a.lo, b.lo);
+  r.hi = glm::min(a.hi, b.hi);
+  if (r.lo.x > r.hi.x || r.lo.y > r.hi.y || r.lo.z > r.hi.z) return Box{};
+  return r;
+}
+
+// Whether the line o + t d (any t) meets the box: the slab test in double, with slack far above
+// its rounding, so a box the line touches is never lost.
+bool line_meets(const glm::dvec3& o, const glm::dvec3& d, const float* lo, const float* hi) {
+  double enter = -kInf, leave = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < lo[k] || o[k] > hi[k]) return false;
+      continue;
+    }
+    double t0 = (lo[k] - o[k]) / d[k], t1 = (hi[k] - o[k]) / d[k];
+    if (t0 > t1) std::swap(t0, t1);
+    enter = std::max(enter, t0);
+    leave = std::min(leave, t1);
+  }
+  return enter <= leave + 1e-9 * (std::fabs(enter) + std::fabs(leave));
+}
+
+bool line_meets(const glm::dvec3& o, const glm::dvec3& d, const Box& b) {
+  return !b.empty() && line_meets(o, d, &b.lo.x, &b.hi.x);
+}
+
+bool is_leaf(Op op) { return op >= Op::kSphere; }
+
+bool inside(Op op, bool a, bool b) {
+  switch (op) {
+    case Op::kUnion:
+      return a || b;
+    case Op::kIntersection:
+      return a && b;
+    default:  // kDifference
+      return a && !b;
+  }
+}
+
+// The result of `op` on two interval lists: one sweep over both lists' bounds in t order. Bounds
+// of both at the same t are taken together, and the result gets a bound only where its inside
+// changes: from the left operand's bound if it has one there, else from the right's, whose
+// surfaces a difference turns inside out (kFlip).
+void combine(Op op, const std::vector<CsgBound>& a, const std::vector<CsgBound>& b,
+             std::vector<CsgBound>& out) {
+  out.clear();
+  if (a.empty() || b.empty()) {
+    if (op == Op::kUnion) {
+      out = a.empty() ? b : a;
+    } else if (op == Op::kDifference) {
+      out = a;
+    }
+    return;
+  }
+  const uint32_t flip = op == Op::kDifference ? kFlip : 0;
+  size_t i = 0, j = 0;
+  bool in = false;
+  while (i < a.size() || j < b.size()) {
+    const double t = std::min(i < a.size() ? a[i].t : kInf, j < b.size() ? b[j].t : kInf);
+    const bool at_a = i < a.size() && a[i].t == t, at_b = j < b.size() && b[j].t == t;
+    const uint32_t sub = at_a ? a[i].sub : b[j].sub ^ flip;
+    i += at_a;
+    j += at_b;
+    // A list is inside after an odd number of its bounds.
+    const bool now = inside(op, i % 2 == 1, j % 2 == 1);
+    if (now != in) {
+      out.push_back({t, sub});
+      in = now;
+    }
+  }
+}
+
+// A crossing of a line with a mesh triangle: +1 entering the solid, -1 leaving it.
+struct Crossing {
+  double t;
+  uint32_t sub;
+  int step;
+};
+
+// Every crossing of `line` (tnear = -inf) with the mesh's triangles: a plain stack walk over the
+// BVH nodes the line meets. A crossing enters where the triangle faces the ray (the watertight
+// test's determinant has the front sign; mirrored: the other sign).
+template <int KX, int KY, int KZ>
+void collect_crossings(const Ray& line, const Bvh& bvh, const std::vector<Prim>& prims,
+                       uint32_t surface, bool mirrored, std::vector<Crossing>& out) {
+  const Node* nodes = bvh.nodes.data();
+  const glm::dvec3 o(line.org), d(line.dir);
+  auto meets = [&](const Node& n) { return line_meets(o, d, n.box, n.box + 3); };
+  if (bvh.nodes.empty() || !meets(nodes[0])) return;
+  Ray front = line;
+  front.keep_sign = kFrontSign;
+  uint32_t stack[kMaxDepth];
+  int sp = 0;
+  uint32_t index = 0;
+  for (;;) {
+    const Node& n = nodes[index];
+    if (n.count == 0) {
+      const uint32_t left = index + 1, right = n.offset;
+      const bool l = meets(nodes[left]), r = meets(nodes[right]);
+      if (l && r) stack[sp++] = right;
+      if (l || r) {
+        index = l ? left : right;
+        continue;
+      }
+    } else {
+      for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
+        Hit h;
+        if (!intersect_triangle<KX, KY, KZ>(line, prims[i], i, h)) continue;
+        Hit facing;
+        const bool front_face = intersect_triangle<KX, KY, KZ>(front, prims[i], i, facing);
+        out.push_back({double(h.t), surface + i, front_face != mirrored ? 1 : -1});
+      }
+    }
+    if (sp == 0) return;
+    index = stack[--sp];
+  }
+}
+
+struct Scratch {
+  std::vector<std::vector<CsgBound>> lists;  // per part of the solid being tested
+  std::vector<uint8_t> live;                 // per part: its box meets the line
+  std::vector<Crossing> crossings;
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
+
+void CsgSolids::clear() {
+  parts_.clear();
+  leaves_.clear();
+  meshes_.clear();
+  solids_.clear();
+}
+
+bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face, Box& box,
+                    bool& skipped) {
+  skipped = false;
+  const CsgTree& tree = object.csg;
+  if (tree.nodes.empty()) {
+    skipped = true;
+    return false;
+  }
+  const std::vector<CsgLeaf> leaves = tree.leaves(scene.meshes);
+  const size_t parts0 = parts_.size(), leaves0 = leaves_.size(), meshes0 = meshes_.size();
+  auto give_up = [&](bool skip) {
+    parts_.resize(parts0);
+    leaves_.resize(leaves0);
+    meshes_.resize(meshes0);
+    skipped = skip;
+    return false;
+  };
+  const glm::dmat4 world(object.transform);
+  std::vector<Box> leaf_box;
+  std::vector<uint32_t> leaf_index(tree.nodes.size(), 0);
+  uint32_t surface = 0;
+  for (const CsgLeaf& l : leaves) {
+    const CsgNode& n = tree.nodes[l.node];
+    const glm::dmat4 m = world * l.to_object;
+    const glm::dmat4 inv = glm::inverse(m);
+    if (!finite(m) || !finite(inv)) return give_up(true);
+    Leaf leaf{};
+    leaf.kind = n.op;
+    for (int i = 0; i < 3; ++i) {
+      leaf.space.row[i] = glm::dvec4(inv[0][i], inv[1][i], inv[2][i], inv[3][i]);
+    }
+    leaf.face = first_face + int32_t(l.first_face);
+    leaf.surface = surface;
+    Box b;
+    if (n.op == Op::kSphere) {
+      leaf.space.center = glm::dvec3(n.sphere.center);
+      leaf.space.radius = n.sphere.radius;
+      b = world_box(m, leaf.space.center - leaf.space.radius,
+                    leaf.space.center + leaf.space.radius);
+      surface += 1;
+    } else if (n.op == Op::kBox) {
+      leaf.lo = glm::dvec3(n.min);
+      leaf.hi = glm::dvec3(n.max);
+      b = world_box(m, leaf.lo, leaf.hi);
+      surface += 6;
+    } else {
+      if (n.mesh >= scene.meshes.size()) return give_up(true);
+      const Mesh& mesh = scene.meshes[n.mesh];
+      std::vector<glm::vec3> at(mesh.positions.size());
+      for (size_t v = 0; v < at.size(); ++v) {
+        at[v] = glm::vec3(m * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0));
+        if (!finite(at[v])) return give_up(true);
+      }
+      // Triangulated as core/triangle_scene does it, so its triangles are the mesh object's.
+      std::vector<Prim> tris;
+      std::vector<glm::dvec3> corners;
+      std::vector<glm::uvec3> local;
+      for (size_t f = 0; f < mesh.face_count(); ++f) {
+        const uint32_t* idx = mesh.indices.data() + mesh.face_offsets[f];
+        const uint32_t count = uint32_t(mesh.face_size(f));
+        const int32_t face = leaf.face + int32_t(f);
+        corners.clear();
+        for (uint32_t k = 0; k < count; ++k) corners.emplace_back(at[idx[k]]);
+        local.clear();
+        if (count == 3) {
+          local.emplace_back(0, 1, 2);
+        } else {
+          triangulate_polygon(corners, local);
+        }
+        for (const glm::uvec3& t : local) {
+          tris.push_back({at[idx[t.x]], face, at[idx[t.y]], kTriangle, at[idx[t.z]]});
+        }
+      }
+      LeafMesh lm;
+      lm.bvh = build_bvh(tris.size(), [&](size_t i) {
+        Box tb;
+        tb.grow(tris[i].a);
+        tb.grow(tris[i].b);
+        tb.grow(tris[i].c);
+        return tb;
+      });
+      lm.prims.resize(lm.bvh.order.size());
+      for (size_t i = 0; i < lm.prims.size(); ++i) lm.prims[i] = tris[lm.bvh.order[i]];
+      if (!lm.bvh.nodes.empty()) b = Box{lm.bvh.nodes[0].lo(), lm.bvh.nodes[0].hi()};
+      // Wound inside out (a mirroring transform, or a mesh facing inwards): the triangles face
+      // into the solid they enclose, so entering and leaving swap.
+      double volume = 0;
+      for (const Prim& t : tris) {
+        volume += glm::dot(glm::dvec3(t.a), glm::cross(glm::dvec3(t.b), glm::dvec3(t.c)));
+      }
+      leaf.mesh = uint32_t(meshes_.size());
+      leaf.mirrored = volume < 0;
+      surface += uint32_t(lm.prims.size());
+      meshes_.push_back(std::move(lm));
+    }
+    if (!b.empty()) pad(b);
+    leaf_index[l.node] = uint32_t(leaf_box.size());
+    leaf_box.push_back(b);
+    leaves_.push_back(leaf);
+  }
+
+  // The tree in pre-order, so children follow their parents.
+  const auto base = uint32_t(parts_.size());
+  struct Todo {
+    uint32_t node, parent;
+    bool right;
+  };
+  std::vector<Todo> todo{{0u, 0u, false}};
+  while (!todo.empty()) {
+    const Todo t = todo.back();
+    todo.pop_back();
+    const CsgNode& n = tree.nodes[t.node];
+    const auto k = uint32_t(parts_.size()) - base;
+    if (k > 0) (t.right ? parts_[base + t.parent].right : parts_[base + t.parent].left) = k;
+    Part p{n.op, 0, 0, 0, Box{}};
+    if (n.leaf()) {
+      p.leaf = uint32_t(leaves0) + leaf_index[t.node];
+      p.box = leaf_box[leaf_index[t.node]];
+    } else {
+      for (const uint32_t c : {n.left, n.right}) {
+        if (c <= t.node || c >= tree.nodes.size()) return give_up(true);  // not a valid tree
+      }
+      todo.push_back({n.right, k, true});
+      todo.push_back({n.left, k, false});
+    }
+    parts_.push_back(p);
+  }
+  const auto count = uint32_t(parts_.size()) - base;
+  for (uint32_t k = count; k-- > 0;) {
+    Part& p = parts_[base + k];
+    if (p.op == Op::kUnion) {
+      p.box = parts_[base + p.left].box;
+      p.box.grow(parts_[base + p.right].box);
+    } else if (p.op == Op::kIntersection) {
+      p.box = intersection(parts_[base + p.left].box, parts_[base + p.right].box);
+    } else if (p.op == Op::kDifference) {
+      p.box = parts_[base + p.left].box;
+    }
+  }
+  box = parts_[base].box;
+  if (box.empty()) return give_up(false);
+  solids_.push_back({base,
+                     count,
+                     uint32_t(leaves0),
+                     uint32_t(leaves.size()),
+                     {box.lo.x, box.lo.y, box.lo.z, box.hi.x, box.hi.y, box.hi.z}});
+  return true;
+}
+
+void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, std::vector<CsgBound>& out) const {
+  out.clear();
+  if (leaf.kind == Op::kSphere) {
+    double t0, t1;
+    if (sphere_roots(ray, leaf.space, t0, t1) && t0 < t1) {
+      out.push_back({t0, leaf.surface});
+      out.push_back({t1, leaf.surface});
+    }
+    return;
+  }
+  if (leaf.kind == Op::kBox) {
+    const glm::dvec4 o4(glm::dvec3(ray.org), 1.0), d4(glm::dvec3(ray.dir), 0.0);
+    double enter = -kInf, leave = kInf;
+    uint32_t face_in = 0, face_out = 0;
+    for (uint32_t k = 0; k < 3; ++k) {
+      const double o = glm::dot(leaf.space.row[k], o4), d = glm::dot(leaf.space.row[k], d4);
+      if (d == 0) {
+        // Parallel to the slab: inside it or never (a line in a face plane touches no inside).
+        if (!(o > leaf.lo[k] && o < leaf.hi[k])) return;
+        continue;
+      }
+      double t_lo = (leaf.lo[k] - o) / d, t_hi = (leaf.hi[k] - o) / d;
+      uint32_t f_lo = 2 * k, f_hi = 2 * k + 1;
+      if (d < 0) {
+        std::swap(t_lo, t_hi);
+        std::swap(f_lo, f_hi);
+      }
+      if (t_lo > enter) {
+        enter = t_lo;
+        face_in = f_lo;
+      }
+      if (t_hi < leave) {
+        leave = t_hi;
+        face_out = f_hi;
+      }
+    }
+    if (enter < leave) {
+      out.push_back({enter, leaf.surface + face_in});
+      out.push_back({leave, leaf.surface + face_out});
+    }
+    return;
+  }
+  const LeafMesh& mesh = meshes_[leaf.mesh];
+  std::vector<Crossing>& cross = scratch().crossings;
+  cross.clear();
+  Ray line = ray;
+  line.tnear = -std::numeric_limits<float>::infinity();
+  line.keep_sign = 0;
+  with_permutation(line, [&]<int KX, int KY, int KZ>() {
+    collect_crossings<KX, KY, KZ>(line, mesh.bvh, mesh.prims, leaf.surface, leaf.mirrored, cross);
+  });
+  std::sort(cross.begin(), cross.end(), [](const Crossing& a, const Crossing& b) {
+    return a.t < b.t || (a.t == b.t && a.sub < b.sub);
+  });
+  // Inside where the winding count is > 0; crossings at the same t are taken together.
+  int winding = 0;
+  for (size_t i = 0; i < cross.size();) {
+    const double t = cross[i].t;
+    const bool was = winding > 0;
+    uint32_t in = 0, outward = 0;
+    for (; i < cross.size() && cross[i].t == t; ++i) {
+      winding += cross[i].step;
+      (cross[i].step > 0 ? in : outward) = cross[i].sub;
+    }
+    if ((winding > 0) != was) out.push_back({t, winding > 0 ? in : outward});
+  }
+  if (out.size() % 2 == 1) out.pop_back();  // unbalanced crossings (rounding): keep lists paired
+}
+
+void CsgSolids::evaluate(const Ray& ray, const Solid& s,
+                         std::vector<std::vector<CsgBound>>& lists) const {
+  Scratch& sc = scratch();
+  if (lists.size() < s.parts) lists.resize(s.parts);
+  sc.live.assign(s.parts, 0);
+  const Part* parts = parts_.data() + s.part;
+  const glm::dvec3 o(ray.org), d(ray.dir);
+  // Top down: a part is tested only if its parent's box meets the line.
+  sc.live[0] = line_meets(o, d, parts[0].box);
+  for (uint32_t k = 0; k < s.parts; ++k) {
+    if (!sc.live[k] || is_leaf(parts[k].op)) continue;
+    sc.live[parts[k].left] = line_meets(o, d, parts[parts[k].left].box);
+    sc.live[parts[k].right] = line_meets(o, d, parts[parts[k].right].box);
+  }
+  // Bottom up: children come after their parents.
+  for (uint32_t k = s.parts; k-- > 0;) {
+    std::vector<CsgBound>& out = lists[k];
+    const Part& p = parts[k];
+    if (!sc.live[k]) {
+      out.clear();
+    } else if (is_leaf(p.op)) {
+      leaf_intervals(ray, leaves_[p.leaf], out);
+    } else {
+      combine(p.op, lists[p.left], lists[p.right], out);
+    }
+  }
+}
+
+void CsgSolids::intervals(const Ray& ray, uint32_t solid, std::vector<CsgBound>& out) const {
+  out.clear();
+  if (!ray.valid) return;
+  std::vector<std::vector<CsgBound>>& lists = scratch().lists;
+  evaluate(ray, solids_[solid], lists);
+  out = lists[0];
+}
+
+bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hit) const {
+  const Solid& s = solids_[solid];
+  float enter;
+  // The whole line is needed only when the segment [tnear, hit.t) can reach the solid.
+  if (!hit_box(s.box, ray, hit.t, enter)) return false;
+  std::vector<std::vector<CsgBound>>& lists = scratch().lists;
+  evaluate(ray, s, lists);
+  const std::vector<CsgBound>& result = lists[0];
+  for (size_t k = 0; k < result.size(); ++k) {
+    const auto t = static_cast<float>(result[k].t);
+    if (t < ray.tnear) continue;
+    if (!(t < hit.t)) return false;
+    // Even bounds enter the result: front faces.
+    const int8_t sign = k % 2 == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);
+    if (ray.keep_sign != 0 && sign != ray.keep_sign) continue;
+    hit.t = t;
+    hit.prim = prim;
+    hit.u = hit.v = 0;
+    hit.sub = result[k].sub;
+    return true;
+  }
+  return false;
+}
+
+const CsgSolids::Leaf& CsgSolids::leaf_of(const Solid& s, uint32_t surface) const {
+  const Leaf* first = leaves_.data() + s.leaf;
+  const Leaf* last = first + s.leaves;
+  const Leaf* it = std::upper_bound(first, last, surface,
+                                    [](uint32_t v, const Leaf& l) { return v < l.surface; });
+  return *(it - 1);
+}
+
+int32_t CsgSolids::face_of(uint32_t solid, uint32_t sub) const {
+  const uint32_t surface = sub & ~kFlip;
+  const Leaf& leaf = leaf_of(solids_[solid], surface);
+  switch (leaf.kind) {
+    case Op::kSphere:
+      return leaf.face;
+    case Op::kBox:
+      return leaf.face + int32_t(surface - leaf.surface);
+    default:
+      return meshes_[leaf.mesh].prims[surface - leaf.surface].face;
+  }
+}
+
+glm::dvec3 CsgSolids::normal(uint32_t solid, uint32_t sub, const glm::dvec3& point) const {
+  const uint32_t surface = sub & ~kFlip;
+  const Leaf& leaf = leaf_of(solids_[solid], surface);
+  const glm::dvec4* row = leaf.space.row;
+  glm::dvec3 n;
+  if (leaf.kind == Op::kSphere) {
+    // The object-space normal through the inverse transpose.
+    const glm::dvec4 q(point, 1.0);
+    const glm::dvec3 local =
+        glm::dvec3(glm::dot(row[0], q), glm::dot(row[1], q), glm::dot(row[2], q)) -
+        leaf.space.center;
+    n = glm::dvec3(row[0]) * local.x + glm::dvec3(row[1]) * local.y + glm::dvec3(row[2]) * local.z;
+  } else if (leaf.kind == Op::kBox) {
+    const uint32_t face = surface - leaf.surface;
+    n = glm::dvec3(row[face / 2]) * (face % 2 == 1 ? 1.0 : -1.0);
+  } else {
+    const Prim& p = meshes_[leaf.mesh].prims[surface - leaf.surface];
+    const glm::dvec3 a(p.a), b(p.b), c(p.c);
+    n = glm::cross(b - a, c - a) * (leaf.mirrored ? -1.0 : 1.0);
+  }
+  return sub & kFlip ? -n : n;
+}
+
+}  // namespace vsd::raycast

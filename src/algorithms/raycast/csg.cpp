@@ -55,26 +55,29 @@ Box intersection(const Box& a, const Box& b) {
   return r;
 }
 
-// Whether the line o + t d (any t) meets the box: the slab test in double, with slack far above
-// its rounding, so a box the line touches is never lost.
-bool line_meets(const glm::dvec3& o, const glm::dvec3& d, const float* lo, const float* hi) {
-  double enter = -kInf, leave = kInf;
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] == 0) {
-      if (o[k] < lo[k] || o[k] > hi[k]) return false;
-      continue;
-    }
-    double t0 = (lo[k] - o[k]) / d[k], t1 = (hi[k] - o[k]) / d[k];
-    if (t0 > t1) std::swap(t0, t1);
-    enter = std::max(enter, t0);
-    leave = std::min(leave, t1);
-  }
-  return enter <= leave + 1e-9 * (std::fabs(enter) + std::fabs(leave));
-}
+// A ray's whole line in double, with 1 / direction (inf for a zero component) for slab tests.
+struct Line {
+  glm::dvec3 o, d, inv;
+  explicit Line(const Ray& r) : o(r.org), d(r.dir), inv(1.0 / d.x, 1.0 / d.y, 1.0 / d.z) {}
 
-bool line_meets(const glm::dvec3& o, const glm::dvec3& d, const Box& b) {
-  return !b.empty() && line_meets(o, d, &b.lo.x, &b.hi.x);
-}
+  // Whether the line meets the box (any t): the slab test in double, with slack far above its
+  // rounding, so a box the line touches is never lost.
+  bool meets(const float* lo, const float* hi) const {
+    double enter = -kInf, leave = kInf;
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] == 0) {
+        if (o[k] < lo[k] || o[k] > hi[k]) return false;
+        continue;
+      }
+      double t0 = (lo[k] - o[k]) * inv[k], t1 = (hi[k] - o[k]) * inv[k];
+      if (t0 > t1) std::swap(t0, t1);
+      enter = std::max(enter, t0);
+      leave = std::min(leave, t1);
+    }
+    return enter <= leave + 1e-9 * (std::fabs(enter) + std::fabs(leave));
+  }
+  bool meets(const Box& b) const { return !b.empty() && meets(&b.lo.x, &b.hi.x); }
+};
 
 bool is_leaf(Op op) { return op >= Op::kSphere; }
 
@@ -136,8 +139,8 @@ template <int KX, int KY, int KZ>
 void collect_crossings(const Ray& line, const Bvh& bvh, const std::vector<Prim>& prims,
                        uint32_t surface, bool mirrored, std::vector<Crossing>& out) {
   const Node* nodes = bvh.nodes.data();
-  const glm::dvec3 o(line.org), d(line.dir);
-  auto meets = [&](const Node& n) { return line_meets(o, d, n.box, n.box + 3); };
+  const Line whole(line);
+  auto meets = [&](const Node& n) { return whole.meets(n.box, n.box + 3); };
   if (bvh.nodes.empty() || !meets(nodes[0])) return;
   Ray front = line;
   front.keep_sign = kFrontSign;
@@ -168,18 +171,18 @@ void collect_crossings(const Ray& line, const Bvh& bvh, const std::vector<Prim>&
   }
 }
 
-struct Scratch {
+}  // namespace
+
+struct CsgSolids::Scratch {
   std::vector<std::vector<CsgBound>> lists;  // per part of the solid being tested
   std::vector<uint8_t> live;                 // per part: its box meets the line
   std::vector<Crossing> crossings;
 };
 
-Scratch& scratch() {
+CsgSolids::Scratch& CsgSolids::scratch() {
   thread_local Scratch s;
   return s;
 }
-
-}  // namespace
 
 void CsgSolids::clear() {
   parts_.clear();
@@ -337,7 +340,8 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
   return true;
 }
 
-void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, std::vector<CsgBound>& out) const {
+void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, Scratch& sc,
+                               std::vector<CsgBound>& out) const {
   out.clear();
   if (leaf.kind == Op::kSphere) {
     double t0, t1;
@@ -380,7 +384,7 @@ void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, std::vector<Csg
     return;
   }
   const LeafMesh& mesh = meshes_[leaf.mesh];
-  std::vector<Crossing>& cross = scratch().crossings;
+  std::vector<Crossing>& cross = sc.crossings;
   cross.clear();
   Ray line = ray;
   line.tnear = -std::numeric_limits<float>::infinity();
@@ -406,30 +410,28 @@ void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, std::vector<Csg
   if (out.size() % 2 == 1) out.pop_back();  // unbalanced crossings (rounding): keep lists paired
 }
 
-void CsgSolids::evaluate(const Ray& ray, const Solid& s,
-                         std::vector<std::vector<CsgBound>>& lists) const {
-  Scratch& sc = scratch();
-  if (lists.size() < s.parts) lists.resize(s.parts);
+void CsgSolids::evaluate(const Ray& ray, const Solid& s, Scratch& sc) const {
+  if (sc.lists.size() < s.parts) sc.lists.resize(s.parts);
   sc.live.assign(s.parts, 0);
   const Part* parts = parts_.data() + s.part;
-  const glm::dvec3 o(ray.org), d(ray.dir);
+  const Line line(ray);
   // Top down: a part is tested only if its parent's box meets the line.
-  sc.live[0] = line_meets(o, d, parts[0].box);
+  sc.live[0] = line.meets(parts[0].box);
   for (uint32_t k = 0; k < s.parts; ++k) {
     if (!sc.live[k] || is_leaf(parts[k].op)) continue;
-    sc.live[parts[k].left] = line_meets(o, d, parts[parts[k].left].box);
-    sc.live[parts[k].right] = line_meets(o, d, parts[parts[k].right].box);
+    sc.live[parts[k].left] = line.meets(parts[parts[k].left].box);
+    sc.live[parts[k].right] = line.meets(parts[parts[k].right].box);
   }
   // Bottom up: children come after their parents.
   for (uint32_t k = s.parts; k-- > 0;) {
-    std::vector<CsgBound>& out = lists[k];
+    std::vector<CsgBound>& out = sc.lists[k];
     const Part& p = parts[k];
     if (!sc.live[k]) {
       out.clear();
     } else if (is_leaf(p.op)) {
-      leaf_intervals(ray, leaves_[p.leaf], out);
+      leaf_intervals(ray, leaves_[p.leaf], sc, out);
     } else {
-      combine(p.op, lists[p.left], lists[p.right], out);
+      combine(p.op, sc.lists[p.left], sc.lists[p.right], out);
     }
   }
 }
@@ -437,9 +439,9 @@ void CsgSolids::evaluate(const Ray& ray, const Solid& s,
 void CsgSolids::intervals(const Ray& ray, uint32_t solid, std::vector<CsgBound>& out) const {
   out.clear();
   if (!ray.valid) return;
-  std::vector<std::vector<CsgBound>>& lists = scratch().lists;
-  evaluate(ray, solids_[solid], lists);
-  out = lists[0];
+  Scratch& sc = scratch();
+  evaluate(ray, solids_[solid], sc);
+  out = sc.lists[0];
 }
 
 bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hit) const {
@@ -447,9 +449,9 @@ bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hi
   float enter;
   // The whole line is needed only when the segment [tnear, hit.t) can reach the solid.
   if (!hit_box(s.box, ray, hit.t, enter)) return false;
-  std::vector<std::vector<CsgBound>>& lists = scratch().lists;
-  evaluate(ray, s, lists);
-  const std::vector<CsgBound>& result = lists[0];
+  Scratch& sc = scratch();
+  evaluate(ray, s, sc);
+  const std::vector<CsgBound>& result = sc.lists[0];
   for (size_t k = 0; k < result.size(); ++k) {
     const auto t = static_cast<float>(result[k].t);
     if (t < ray.tnear) continue;

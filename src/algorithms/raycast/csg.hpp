@@ -87,10 +87,14 @@ class CsgSolids {
     float box[6];  // the root's box, for the slab test of the ray's segment
   };
 
+  struct Scratch;  // per-thread lists, reused from ray to ray
+  static Scratch& scratch();
+
   const Leaf& leaf_of(const Solid& s, uint32_t surface) const;
-  // Fills lists[0] with the solid's intervals (lists: per-part scratch).
-  void evaluate(const Ray& ray, const Solid& s, std::vector<std::vector<CsgBound>>& lists) const;
-  void leaf_intervals(const Ray& ray, const Leaf& leaf, std::vector<CsgBound>& out) const;
+  // Leaves the solid's intervals in scratch.lists[0].
+  void evaluate(const Ray& ray, const Solid& s, Scratch& scratch) const;
+  void leaf_intervals(const Ray& ray, const Leaf& leaf, Scratch& scratch,
+                      std::vector<CsgBound>& out) const;
 
   std::vector<Part> parts_;
   std::vector<Leaf> leaves_;

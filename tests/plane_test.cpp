@@ -298,7 +298,7 @@ TEST(Plane, SceneCountsOneFaceAndLeavesPlanesOutOfTheBounds) {
   s.objects.push_back(plane_object());
   EXPECT_TRUE(s.bounds().empty());
   EXPECT_EQ(s.face_count(), 1u);
-  EXPECT_TRUE(s.has_planes());
+  EXPECT_TRUE(s.has(Object::Kind::kPlane));
   Object ball;
   ball.kind = Object::Kind::kSphere;
   s.objects.push_back(ball);

@@ -175,7 +175,7 @@ TEST_F(SceneJsonTest, UnknownNames) {
   expect_error(scene_with_object(R"({"mesh": "tri"}, {"mesh": "tri", "material": "gold"})"),
                "objects[1].material: unknown material 'gold' (known: default)", false);
   expect_error(scene_with_object(R"({"mesh": "tri", "transfrom": {}})"),
-               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, plane, "
+               "objects[0].transfrom: unknown field (expected one of: mesh, sphere, plane, csg, "
                "transform, material)",
                false);
   expect_error(R"({"objects": [], "lights": {}})", "lights: unknown field");
@@ -218,10 +218,10 @@ TEST_F(SceneJsonTest, BadTransforms) {
 TEST_F(SceneJsonTest, MissingRequiredFields) {
   expect_error(R"({"meshes": {}})", "missing required field 'objects'", false);
   expect_error(scene_with_object(R"({"transform": {"scale": 2}})"),
-               "objects[0]: missing required field 'mesh', 'sphere' or 'plane'", false);
+               "objects[0]: missing required field 'mesh', 'sphere', 'plane' or 'csg'", false);
   expect_error(
       scene_with_object(R"({"mesh": "tri", "sphere": {"center": [0, 0, 0], "radius": 1}})"),
-      "objects[0]: give exactly one of 'mesh', 'sphere', 'plane'", false);
+      "objects[0]: give exactly one of 'mesh', 'sphere', 'plane', 'csg'", false);
   expect_error(scene_with_object(R"({"sphere": {"center": [0, 0, 0]}})"),
                "objects[0].sphere: missing required field 'radius'", false);
   expect_error(R"({"objects": [], "camera": {"target": [0, 0, 0]}})",
@@ -374,7 +374,7 @@ TEST_F(SceneJsonTest, BadPlanes) {
        "objects[0].plane.nromal: unknown field (expected one of: point, normal)"},
       {R"({"plane": 1})", "objects[0].plane: expected an object, got number"},
       {R"({"plane": {}, "mesh": "tri"})",
-       "objects[0]: give exactly one of 'mesh', 'sphere', 'plane'"},
+       "objects[0]: give exactly one of 'mesh', 'sphere', 'plane', 'csg'"},
   };
   for (const auto& [object, expected] : cases) {
     expect_error(scene_with_object(object), expected, false);

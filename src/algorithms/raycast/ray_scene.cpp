@@ -89,6 +89,9 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
     n = glm::cross(b - a, c - a);
   } else {
     switch (shape_kind(p.shape)) {
+      case Shape::kCsg:
+        n = csg_.normal(shape_index(p.shape), hit.sub, point);
+        break;
       case Shape::kPolygon:
         return polygons_[shape_index(p.shape)].normal;
       case Shape::kPlane:
@@ -338,13 +341,32 @@ void RayScene::build(const Scene& scene) {
     spheres_.push_back(s);
   }
 
-  if (std::max({polygons_.size(), spheres_.size(), planes_.size()}) > shape_index(kTriangle)) {
-    throw Error(
-        "raycast: more polygons, spheres or planes than a shape reference can index (2^28)");
+  std::vector<Box> csg_boxes;
+  std::vector<int32_t> csg_faces;
+  csg_.clear();
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    if (obj.kind != Object::Kind::kCsg) continue;
+    Box b;
+    bool skipped = false;
+    if (csg_.add(scene, obj, first_face[o], b, skipped)) {
+      csg_boxes.push_back(b);
+      csg_faces.push_back(first_face[o]);
+    }
+    skipped_ += skipped;
   }
-  // Primitive i < triangles_ is tris[i], then come the polygons, then the spheres.
+
+  if (std::max({polygons_.size(), spheres_.size(), planes_.size(), csg_boxes.size()}) >
+      shape_index(kTriangle)) {
+    throw Error(
+        "raycast: more polygons, spheres, planes or CSG solids than a shape reference can index "
+        "(2^28)");
+  }
+  // Primitive i < triangles_ is tris[i], then come the polygons, the spheres and the CSG solids.
   const size_t tri_polys = tris.size() + polygons_.size();
-  bvh_ = build_bvh(tri_polys + spheres_.size(), [&](size_t i) {
+  const size_t csg_first = tri_polys + spheres_.size();
+  bvh_ = build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
+    if (i >= csg_first) return csg_boxes[i - csg_first];
     Box b;
     if (i >= tri_polys) return sphere_boxes[i - tri_polys];
     if (i >= tris.size()) {
@@ -364,7 +386,10 @@ void RayScene::build(const Scene& scene) {
   };
   tbb::parallel_for(size_t(0), size_t(planes_begin_), [&](size_t i) {
     const uint32_t src = bvh_.order[i];
-    if (src >= tri_polys) {
+    if (src >= csg_first) {
+      const auto k = uint32_t(src - csg_first);
+      prims_[i] = other(csg_faces[k], shape_ref(Shape::kCsg, k));
+    } else if (src >= tri_polys) {
       const auto k = uint32_t(src - tri_polys);
       prims_[i] = other(sphere_faces[k], shape_ref(Shape::kSphere, k));
     } else if (src >= tris.size()) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "algorithms/raycast/bvh.hpp"
+#include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
 #include "algorithms/raycast/wide_bvh.hpp"
 #include "core/ray_generator.hpp"
@@ -88,9 +89,10 @@ class RayScene {
  public:
   // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
   // primitive, and triangulates the other polygons (polygon_plane() says which) as
-  // core/triangle_scene does; adds its spheres, builds the BVH; keeps its planes apart.
-  // Primitives with non-finite coordinates (and spheres with radius <= 0, planes with a zero
-  // normal) cannot be hit and are left out; they are counted in skipped().
+  // core/triangle_scene does; adds its spheres and CSG solids (one primitive each), builds the
+  // BVH; keeps its planes apart. Primitives with non-finite coordinates (and spheres with radius
+  // <= 0, planes with a zero normal) cannot be hit and are left out; they are counted in
+  // skipped().
   void build(const Scene& scene);
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
@@ -117,11 +119,18 @@ class RayScene {
   // box meets it); kNoNode in both when it reaches none.
   Entry entry_node(const Frustum& frustum) const;
 
-  int32_t face_of(const Hit& hit) const { return prims_[hit.prim].face; }
+  int32_t face_of(const Hit& hit) const {
+    const Prim& p = prims_[hit.prim];
+    if (p.shape != kTriangle && shape_kind(p.shape) == Shape::kCsg) {
+      return csg_.face_of(shape_index(p.shape), hit.sub);
+    }
+    return p.face;
+  }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
   // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
-  // normal carried to world space by the inverse transpose), a plane's normal. Zero for a
-  // degenerate triangle.
+  // normal carried to world space by the inverse transpose), a plane's normal, a CSG solid's
+  // outward normal there (a subtracted solid's surface turned inside out). Zero for a degenerate
+  // triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const Bvh& bvh() const { return bvh_; }
@@ -131,6 +140,7 @@ class RayScene {
   size_t polygons() const { return polygons_.size(); }
   size_t spheres() const { return spheres_.size(); }
   size_t planes() const { return planes_.size(); }
+  const CsgSolids& csg() const { return csg_; }
   size_t skipped() const { return skipped_; }
 
   // The test of one leaf primitive (leaf-order index i), whatever its kind.
@@ -145,6 +155,8 @@ class RayScene {
                                              i, hit);
       case Shape::kPlane:  // never in a leaf: intersect() tests the planes beside the BVH
         break;
+      case Shape::kCsg:
+        return csg_.intersect(ray, shape_index(p.shape), i, hit);
     }
     return false;
   }
@@ -173,6 +185,7 @@ class RayScene {
   std::vector<SpherePrim> spheres_;
   std::vector<PlanePrim> planes_;
   uint32_t planes_begin_ = 0;
+  CsgSolids csg_;
   Bvh bvh_;
   WideBvh wide_;
   size_t triangles_ = 0, skipped_ = 0;

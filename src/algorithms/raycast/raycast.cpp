@@ -99,6 +99,7 @@ class RayCast final : public Algorithm {
     s.set("polygons", double(scene_.polygons()));
     s.set("spheres", double(scene_.spheres()));
     s.set("planes", double(scene_.planes()));
+    s.set("csg_objects", double(scene_.csg().size()));
     s.set("primitives_skipped", double(scene_.skipped()));
     s.set("bvh_nodes", double(b.nodes));
     s.set("bvh_leaves", double(b.leaves));

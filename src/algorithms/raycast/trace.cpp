@@ -97,7 +97,20 @@ void Tracer::build(const Scene& scene) {
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     const auto f0 = size_t(first[o]);
-    if (obj.kind != Object::Kind::kMesh) {  // one face
+    if (obj.kind == Object::Kind::kCsg) {
+      // A leaf's material, else the object's, else a mesh leaf's own.
+      for (const CsgLeaf& leaf : obj.csg.leaves(scene.meshes)) {
+        const CsgNode& n = obj.csg.nodes[leaf.node];
+        for (size_t f = 0; f < leaf.faces; ++f) {
+          const uint32_t own =
+              n.op == CsgNode::Op::kMesh ? scene.meshes[n.mesh].face_material[f] : 0;
+          face_surface_[f0 + leaf.first_face + f] =
+              surface(n.material.value_or(obj.material.value_or(own)));
+        }
+      }
+      continue;
+    }
+    if (obj.kind != Object::Kind::kMesh) {  // a sphere or a plane: one face
       face_surface_[f0] = surface(obj.material.value_or(0));
       continue;
     }

@@ -128,7 +128,7 @@ done:
 struct alignas(64) PacketSoA {
   float org[3][kPacket], inv[3][kPacket], s[3][kPacket], tnear[kPacket];
   float t[kPacket], u[kPacket], v[kPacket];
-  uint32_t prim[kPacket];
+  uint32_t prim[kPacket], sub[kPacket];  // sub: as Hit::sub (only a CSG hit reads it)
 };
 
 // Woop's test of one triangle against every lane, the same float operations in the same order as
@@ -184,9 +184,9 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
   }
   for (exact &= lanes_in; exact != 0; exact &= exact - 1) {
     const int l = std::countr_zero(exact);
-    Hit h{p.t[l], p.prim[l], p.u[l], p.v[l]};
+    Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
     if (intersect_triangle<KX, KY, KZ>(packet.ray[l], tri, index, h)) {
-      p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v;
+      p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
     }
   }
 }
@@ -216,6 +216,7 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
     p.prim[l] = in ? packet.hit[l].prim : kTriangle;
     p.u[l] = in ? packet.hit[l].u : 0;
     p.v[l] = in ? packet.hit[l].v : 0;
+    p.sub[l] = in ? packet.hit[l].sub : 0;
   }
   const Node* nodes = scene.bvh().nodes.data();
   const Prim* prims = scene.prims();
@@ -259,9 +260,9 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
         }
         for (uint32_t b = bits; b != 0; b &= b - 1) {
           const int l = std::countr_zero(b);
-          Hit h{p.t[l], p.prim[l], p.u[l], p.v[l]};
+          Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
           if (scene.intersect_prim<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
-            p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v;
+            p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
           }
         }
       }
@@ -270,7 +271,7 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
     index = stack[--sp];
   }
   for (int l = 0; l < packet.size; ++l) {
-    packet.hit[l] = Hit{p.t[l], p.prim[l], p.u[l], p.v[l]};
+    packet.hit[l] = Hit{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
     packet.counts[l].nodes += visited[l];
     packet.counts[l].tests += tested[l];
   }

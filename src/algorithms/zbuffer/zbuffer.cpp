@@ -47,15 +47,21 @@ class ZBuffer final : public Algorithm {
   std::string_view name() const override { return "zbuffer"; }
 
   void build(const Scene& scene) override {
-    if (scene.has_spheres()) {
-      throw Error(
-          "zbuffer: the scene has an analytic sphere, which the z-buffer cannot scan-convert "
-          "(tessellate it into a mesh first)");
-    }
-    if (scene.has_planes()) {
-      throw Error(
-          "zbuffer: the scene has an infinite plane, which the z-buffer cannot scan-convert "
-          "(use a large quad instead, or --algo raycast)");
+    // What the z-buffer cannot scan-convert, and what to do instead.
+    struct Refused {
+      Object::Kind kind;
+      const char* what;
+      const char* instead;
+    };
+    static constexpr Refused kRefused[] = {
+        {Object::Kind::kSphere, "an analytic sphere", "tessellate it into a mesh first"},
+        {Object::Kind::kPlane, "an infinite plane", "use a large quad instead, or --algo raycast"},
+        {Object::Kind::kCsg, "a CSG object", "render it with --algo raycast"}};
+    for (const Refused& r : kRefused) {
+      if (scene.has(r.kind)) {
+        throw Error(std::string("zbuffer: the scene has ") + r.what +
+                    ", which the z-buffer cannot scan-convert (" + r.instead + ")");
+      }
     }
     scene_ = flatten(scene);
     planes_.resize(scene_.triangles.size());

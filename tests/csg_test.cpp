@@ -31,10 +31,8 @@ using raycast::Hit;
 using raycast::kFlip;
 using raycast::make_ray;
 
-Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
-  auto rc = make_algorithm("raycast");
-  rc->build(s);
-  return rc->render(v, o);
+Frame render(const Scene& s, const View& v, const RenderOptions& o = {}) {
+  return test::render_with("raycast", s, v, o);
 }
 
 CsgNode sphere_leaf(glm::vec3 c, float r, const glm::mat4& t = glm::mat4(1.0f)) {
@@ -81,23 +79,6 @@ Object csg(std::vector<CsgNode> nodes, const glm::mat4& t = glm::mat4(1.0f)) {
 // Two leaves combined: nodes {op, left, right}.
 Object csg2(Op o, CsgNode left, CsgNode right, const glm::mat4& t = glm::mat4(1.0f)) {
   return csg({op(o, 1, 2), std::move(left), std::move(right)}, t);
-}
-
-// The cube [lo, hi] as a closed mesh of outward quads, in a box leaf's face order: -x, +x, -y,
-// +y, -z, +z.
-Mesh cube_mesh(glm::vec3 lo = glm::vec3(-1), glm::vec3 hi = glm::vec3(1)) {
-  Mesh m;
-  m.name = "cube";
-  for (int i = 0; i < 8; ++i) {
-    m.positions.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-  }
-  m.add_face({0, 4, 6, 2});
-  m.add_face({1, 3, 7, 5});
-  m.add_face({0, 1, 5, 4});
-  m.add_face({2, 6, 7, 3});
-  m.add_face({0, 2, 3, 1});
-  m.add_face({4, 5, 7, 6});
-  return m;
 }
 
 // A rectangle facing +z at depth z, in image coordinates (pixel_view), as one mesh object.
@@ -366,7 +347,7 @@ TEST(Csg, ClosedMeshLeafMatchesTheAnalyticBox) {
     SCOPED_TRACE(variant);
     auto scene = [&](bool mesh) {
       Scene s;
-      s.meshes.push_back(cube_mesh());
+      s.meshes.push_back(test::box_mesh());
       if (inside_out) {
         Mesh& m = s.meshes[0];
         for (size_t f = 0; f < m.face_count(); ++f) {
@@ -484,7 +465,7 @@ TEST(Csg, IntervalsFollowTheCombinationTable) {
 // once out (the watertight test's tie rule), so the cube is one interval.
 TEST(Csg, MeshLeafLinesThroughEdgesAndVerticesCountOnce) {
   Scene s;
-  s.meshes.push_back(cube_mesh());
+  s.meshes.push_back(test::box_mesh());
   s.objects.push_back(csg({mesh_leaf(0)}));
   raycast::RayScene rs;
   rs.build(s);
@@ -633,7 +614,7 @@ TEST(Csg, RefractionThroughACsgSlabMatchesTheMesh) {
       s.objects.push_back(csg2(Op::kDifference, box_leaf({5, -25, -4}, {35, -5, 0}),
                                box_leaf({0, -30, -1}, {40, 0, 5})));
     } else {
-      s.meshes.push_back(cube_mesh({5, -25, -4}, {35, -5, -1}));
+      s.meshes.push_back(test::box_mesh({5, -25, -4}, {35, -5, -1}));
       Object o;
       o.mesh = uint32_t(s.meshes.size() - 1);
       s.objects.push_back(o);
@@ -662,8 +643,8 @@ TEST(Csg, FaceIdsCountLeavesAcrossObjects) {
   test::MeshBuilder two;
   two.face({two.vertex(1, 1), two.vertex(1, 4), two.vertex(4, 4), two.vertex(4, 1)});
   two.face({two.vertex(5, 1), two.vertex(5, 4), two.vertex(8, 4), two.vertex(8, 1)});
-  test::add_mesh_object(s, two.mesh);  // faces 0, 1
-  s.meshes.push_back(cube_mesh());     // mesh 1
+  test::add_mesh_object(s, two.mesh);    // faces 0, 1
+  s.meshes.push_back(test::box_mesh());  // mesh 1
   // union(box, difference(cube mesh, sphere)): box 2..7, cube 8..13, sphere 14.
   s.objects.push_back(csg({op(Op::kUnion, 1, 2), box_leaf({-8, -1.5f, -1}, {-4, 1.5f, 0}),
                            op(Op::kDifference, 3, 4), mesh_leaf(1), sphere_leaf({0, 0, 5}, 0.5f)},
@@ -689,20 +670,6 @@ TEST(Csg, FaceIdsCountLeavesAcrossObjects) {
   EXPECT_EQ(f.stats.get("csg_objects"), 1.0);
 }
 
-TEST(Csg, ZBufferRefusesCsgClearly) {
-  Scene s;
-  s.objects.push_back(csg({sphere_leaf({0, 0, 0}, 1)}));
-  auto zb = make_algorithm("zbuffer");
-  try {
-    zb->build(s);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "zbuffer: the scene has a CSG object, which the z-buffer cannot scan-convert (render "
-              "it with --algo raycast)");
-  }
-}
-
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -714,7 +681,7 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(Csg, ValidationNamesTheObjectNodeAndReason) {
   auto open_mesh = [] {
-    Mesh m = cube_mesh();
+    Mesh m = test::box_mesh();
     m.name = "open";
     m.indices.resize(m.face_offsets[5]);
     m.face_offsets.pop_back();
@@ -783,7 +750,7 @@ TEST(Csg, ValidationNamesTheObjectNodeAndReason) {
     SCOPED_TRACE(c.expected);
     Scene s;
     add_rect(s, 0, 0, 1, 1, 0);
-    s.meshes.push_back(cube_mesh());
+    s.meshes.push_back(test::box_mesh());
     s.objects.push_back(
         csg2(Op::kDifference, box_leaf(glm::vec3(-1), glm::vec3(1)), sphere_leaf({0, 0, 1}, 0.5f)));
     EXPECT_EQ(error_of([&] { validate(s); }), "(no error)");

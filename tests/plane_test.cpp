@@ -21,10 +21,8 @@
 namespace vsd {
 namespace {
 
-Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
-  auto rc = make_algorithm("raycast");
-  rc->build(s);
-  return rc->render(v, o);
+Frame render(const Scene& s, const View& v, const RenderOptions& o = {}) {
+  return test::render_with("raycast", s, v, o);
 }
 
 Object plane_object(glm::vec3 point = glm::vec3(0.0f), glm::vec3 normal = {0, 1, 0},
@@ -34,21 +32,6 @@ Object plane_object(glm::vec3 point = glm::vec3(0.0f), glm::vec3 normal = {0, 1,
   o.plane = {point, normal};
   o.transform = transform;
   return o;
-}
-
-// The cube [-1, 1]^3 of outward quads, moved by `transform`.
-void add_cube(Scene& s, const glm::mat4& transform) {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) {
-    m.positions.emplace_back(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f);
-  }
-  m.add_face({0, 2, 3, 1});
-  m.add_face({4, 5, 7, 6});
-  m.add_face({0, 1, 5, 4});
-  m.add_face({2, 6, 7, 3});
-  m.add_face({0, 4, 6, 2});
-  m.add_face({1, 3, 7, 5});
-  test::add_mesh_object(s, m, transform);
 }
 
 View tilted_view() {
@@ -158,13 +141,14 @@ TEST(Plane, OccludesAndIsOccludedByMeshes) {
   // way round.
   Scene s;
   s.objects.push_back(plane_object());
-  add_cube(s, glm::translate(glm::mat4(1.0f), {0, 1.5f, -2}));
-  add_cube(s, glm::translate(glm::mat4(1.0f), {0.5f, -2.5f, -2}));
+  test::add_mesh_object(s, test::box_mesh(), glm::translate(glm::mat4(1.0f), {0, 1.5f, -2}));
+  test::add_mesh_object(s, test::box_mesh(), glm::translate(glm::mat4(1.0f), {0.5f, -2.5f, -2}));
   ASSERT_EQ(s.face_count(), 13u);
   ASSERT_EQ(s.first_face_ids(), (std::vector<int32_t>{0, 1, 7}));
   Scene cubes;  // the same cubes, alone: their ids are 6 less
-  add_cube(cubes, glm::translate(glm::mat4(1.0f), {0, 1.5f, -2}));
-  add_cube(cubes, glm::translate(glm::mat4(1.0f), {0.5f, -2.5f, -2}));
+  test::add_mesh_object(cubes, test::box_mesh(), glm::translate(glm::mat4(1.0f), {0, 1.5f, -2}));
+  test::add_mesh_object(cubes, test::box_mesh(),
+                        glm::translate(glm::mat4(1.0f), {0.5f, -2.5f, -2}));
   View above = tilted_view(), below = tilted_view();
   above.camera.target = below.camera.target = {0, 0, -2};
   below.camera.eye = {0.5, -5.0, 3.0};

@@ -33,10 +33,8 @@ using raycast::make_ray;
 using raycast::PolygonPrim;
 using raycast::Prim;
 
-Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
-  auto a = make_algorithm("raycast");
-  a->build(s);
-  return a->render(v, o);
+Frame render(const Scene& s, const View& v, const RenderOptions& o = {}) {
+  return test::render_with("raycast", s, v, o);
 }
 
 Scene one_mesh(Mesh m, const glm::mat4& transform = glm::mat4(1.0f)) {

@@ -15,20 +15,10 @@
 namespace vsd {
 namespace {
 
-// The cube [-1, 1]^3, outward-facing quads; face 1 is +z.
+// The cube [-1, 1]^3, outward-facing quads; face 1 is +x, face 5 is +z.
 Scene cube() {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) {
-    m.positions.emplace_back(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f);
-  }
-  m.add_face({0, 2, 3, 1});
-  m.add_face({4, 5, 7, 6});
-  m.add_face({0, 1, 5, 4});
-  m.add_face({2, 6, 7, 3});
-  m.add_face({0, 4, 6, 2});
-  m.add_face({1, 3, 7, 5});
   Scene s;
-  test::add_mesh_object(s, m);
+  test::add_mesh_object(s, test::box_mesh());
   return s;
 }
 
@@ -37,14 +27,14 @@ TEST(RayCastQuery, FirstHitReportsFacePointNormalAndBarycentrics) {
   const SceneQuery q(s);
   const RayHit h = q.first_hit({{0.25, -0.5, 5}, {0, 0, -2}});
   ASSERT_TRUE(h.hit());
-  EXPECT_EQ(h.face, 1);
+  EXPECT_EQ(h.face, 5);
   EXPECT_NEAR(h.t, 2.0, 1e-6);  // in units of the direction's length
   EXPECT_NEAR(glm::length(h.point - glm::dvec3(0.25, -0.5, 1)), 0.0, 1e-6);
   EXPECT_NEAR(glm::length(h.normal - glm::dvec3(0, 0, 1)), 0.0, 1e-6);
   EXPECT_EQ(h.barycentric, glm::dvec2(0.0));  // a quad has none (triangles: the next test)
   // From inside, the far wall; beyond tmax, nothing.
   const RayHit inside = q.first_hit({{0, 0, 0}, {1, 0, 0}});
-  EXPECT_EQ(inside.face, 5);
+  EXPECT_EQ(inside.face, 1);
   EXPECT_NEAR(inside.t, 1.0, 1e-6);
   EXPECT_FALSE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}}, 3.9).hit());
   EXPECT_TRUE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}}, 4.0).hit());  // tmax is inclusive

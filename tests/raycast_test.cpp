@@ -28,25 +28,8 @@ using raycast::Hit;
 using raycast::make_ray;
 using raycast::Prim;
 
-Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
-  auto rc = make_algorithm("raycast");
-  rc->build(s);
-  return rc->render(v, o);
-}
-
-// A unit cube around the origin, outward-facing quads (counter-clockwise seen from outside).
-Mesh cube_mesh() {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) {
-    m.positions.emplace_back(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f);
-  }
-  m.add_face({0, 2, 3, 1});  // -z
-  m.add_face({4, 5, 7, 6});  // +z
-  m.add_face({0, 1, 5, 4});  // -y
-  m.add_face({2, 6, 7, 3});  // +y
-  m.add_face({0, 4, 6, 2});  // -x
-  m.add_face({1, 3, 7, 5});  // +x
-  return m;
+Frame render(const Scene& s, const View& v, const RenderOptions& o = {}) {
+  return test::render_with("raycast", s, v, o);
 }
 
 // An icosahedron subdivided `levels` times, projected onto the unit sphere, outward-facing.
@@ -172,10 +155,10 @@ void expect_watertight(const Scene& s, size_t stride) {
 }
 
 TEST(RayCast, WatertightOnACubeAtEdgesAndVertices) {
-  expect_watertight(one_mesh(cube_mesh()), 1);
+  expect_watertight(one_mesh(test::box_mesh()), 1);
   // Rays exactly along the axes through a grid that includes the quads' diagonals and edges: in
   // the cube, two hits (enter and leave), never one or three.
-  const Scene s = one_mesh(cube_mesh());
+  const Scene s = one_mesh(test::box_mesh());
   const TriangleScene ts = flatten(s);
   for (float x = -0.875f; x < 1.0f; x += 0.125f) {
     for (float y = -0.875f; y < 1.0f; y += 0.125f) {
@@ -230,7 +213,8 @@ TEST(RayCast, PacketsFindWhatSingleRaysFind) {
 // The frame is the same bit for bit whichever instruction set the traversal runs on.
 TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
   Scene s = one_mesh(icosphere(4));
-  test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
+  test::add_mesh_object(s, test::box_mesh(),
+                        glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
   View v;
   v.width = 160, v.height = 120;
   v.camera.eye = {2.5, 1.5, 3.0};
@@ -285,7 +269,8 @@ TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
 
 void expect_packets_match_single_rays() {
   Scene s = one_mesh(icosphere(4), glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0, 0)));
-  test::add_mesh_object(s, cube_mesh(), glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
+  test::add_mesh_object(s, test::box_mesh(),
+                        glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0.5f, -1)));
   Object ball;
   ball.kind = Object::Kind::kSphere;
   ball.sphere = {{1.2f, -0.4f, 0.5f}, 0.6f};
@@ -335,7 +320,7 @@ void expect_packets_match_single_rays() {
 // Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one
 // triangle takes it.
 TEST(RayCast, RayThroughAVertexHitsOneTriangle) {
-  const TriangleScene ts = flatten(one_mesh(cube_mesh()));
+  const TriangleScene ts = flatten(one_mesh(test::box_mesh()));
   const raycast::Ray ray = make_ray({-3, -3, -3}, {1, 1, 1}, 0.0f, Cull::kNone);
   EXPECT_EQ(count_hits(ts, ray), 2);  // in at (-1, -1, -1), out at (1, 1, 1)
 }

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "vsd/algorithm.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::test {
@@ -69,5 +71,30 @@ class ScratchDirTest : public ::testing::Test {
 
   std::filesystem::path dir_;
 };
+
+// The box [lo, hi] as a closed mesh of outward quads (counter-clockwise seen from outside), faces
+// in a CSG box leaf's order: -x, +x, -y, +y, -z, +z.
+inline Mesh box_mesh(glm::vec3 lo = glm::vec3(-1), glm::vec3 hi = glm::vec3(1)) {
+  Mesh m;
+  m.name = "cube";
+  for (int i = 0; i < 8; ++i) {
+    m.positions.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  }
+  m.add_face({0, 4, 6, 2});
+  m.add_face({1, 3, 7, 5});
+  m.add_face({0, 1, 5, 4});
+  m.add_face({2, 6, 7, 3});
+  m.add_face({0, 2, 3, 1});
+  m.add_face({4, 5, 7, 6});
+  return m;
+}
+
+// The frame the named algorithm renders of the scene, built for it.
+inline Frame render_with(std::string_view algo, const Scene& s, const View& v,
+                         const RenderOptions& o = {}) {
+  auto a = make_algorithm(algo);
+  a->build(s);
+  return a->render(v, o);
+}
 
 }  // namespace vsd::test

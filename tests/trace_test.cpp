@@ -21,9 +21,7 @@ namespace {
 using test::MeshBuilder;
 
 Frame render(const Scene& s, const View& v, const RenderOptions& o) {
-  auto rc = make_algorithm("raycast");
-  rc->build(s);
-  return rc->render(v, o);
+  return test::render_with("raycast", s, v, o);
 }
 
 RenderOptions traced(int samples, int max_depth, int threads = 0) {

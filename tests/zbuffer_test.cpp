@@ -13,10 +13,8 @@
 namespace vsd {
 namespace {
 
-Frame render(const Scene& s, const View& v, RenderOptions o = {}) {
-  auto zb = make_algorithm("zbuffer");
-  zb->build(s);
-  return zb->render(v, o);
+Frame render(const Scene& s, const View& v, const RenderOptions& o = {}) {
+  return test::render_with("zbuffer", s, v, o);
 }
 
 // Two overlapping squares at different depths, the nearer one listed second.
@@ -133,31 +131,26 @@ TEST(ZBuffer, DepthFormatsShowZFighting) {
   EXPECT_GT(wrong_pixels(0.1, DepthFormat::kUnorm16), 64 * 64 / 4);
 }
 
-TEST(ZBuffer, SpheresAreRefusedClearly) {
-  Scene s;
-  Object o;
-  o.kind = Object::Kind::kSphere;
-  s.objects.push_back(o);
-  auto zb = make_algorithm("zbuffer");
-  try {
-    zb->build(s);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("sphere"), std::string::npos);
-  }
-}
-
-TEST(ZBuffer, PlanesAreRefusedClearly) {
-  Scene s;
-  Object o;
-  o.kind = Object::Kind::kPlane;
-  s.objects.push_back(o);
-  auto zb = make_algorithm("zbuffer");
-  try {
-    zb->build(s);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("infinite plane"), std::string::npos) << e.what();
+// Analytic objects the z-buffer cannot scan-convert are refused in one line that says which.
+TEST(ZBuffer, AnalyticObjectsAreRefusedClearly) {
+  const std::pair<Object::Kind, std::string> kinds[] = {
+      {Object::Kind::kSphere, "an analytic sphere"},
+      {Object::Kind::kPlane, "an infinite plane"},
+      {Object::Kind::kCsg, "a CSG object"}};
+  for (const auto& [kind, what] : kinds) {
+    Scene s;
+    Object o;
+    o.kind = kind;
+    if (kind == Object::Kind::kCsg) o.csg.nodes.push_back(CsgNode{});  // a sphere leaf
+    s.objects.push_back(o);
+    auto zb = make_algorithm("zbuffer");
+    try {
+      zb->build(s);
+      ADD_FAILURE() << what << ": expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("zbuffer: the scene has " + what), std::string::npos)
+          << e.what();
+    }
   }
 }
 

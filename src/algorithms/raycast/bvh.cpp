@@ -23,7 +23,6 @@ namespace vsd::raycast {
 
 namespace {
 
-constexpr float kTraversalCost = 2.0f, kIntersectionCost = 1.0f;
 constexpr uint32_t kParallelSubtree = 4096;  // smaller subtrees build on one thread
 constexpr uint32_t kParallelBinning = 16384;
 
@@ -36,7 +35,7 @@ inline V4 v4(const glm::vec3& v) { return V4{v.x, v.y, v.z, 0.0f}; }
 inline glm::vec3 vec3(V4 v) { return {v[0], v[1], v[2]}; }
 inline float half_area(V4 lo, V4 hi) {
   const V4 e = hi - lo;
-  return e[0] > 0 ? e[0] * e[1] + e[1] * e[2] + e[2] * e[0] : 0.0f;  // 0 for an empty box
+  return e[0] >= 0 ? e[0] * e[1] + e[1] * e[2] + e[2] * e[0] : 0.0f;  // 0 for an empty box
 }
 constexpr float kInf = std::numeric_limits<float>::infinity();
 

@@ -49,9 +49,12 @@ struct alignas(32) Node {
 };
 static_assert(sizeof(Node) == 32);
 
+// The SAH's costs: of traversing an inner node, and of testing one primitive.
+constexpr float kTraversalCost = 2.0f, kIntersectionCost = 1.0f;
+
 struct BvhStats {
   size_t nodes = 0, leaves = 0, max_depth = 0, max_leaf = 0;
-  double sah_cost = 0;  // with traversal cost 1 and intersection cost 1 per primitive
+  double sah_cost = 0;  // expected cost of a random ray (kTraversalCost, kIntersectionCost)
   double build_ms = 0;
 };
 

@@ -1,0 +1,174 @@
+// The ray caster's BVH build: the tree's invariants, known SAH costs, the depth limit, and
+// independence of the thread count.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include "algorithms/raycast/bvh.hpp"
+
+namespace vsd::raycast {
+namespace {
+
+Bvh build(const std::vector<Box>& boxes) {
+  return build_bvh(boxes.size(), [&](size_t i) { return boxes[i]; });
+}
+
+Box cube(float x, float y, float z, float size) {
+  Box b;
+  b.grow(glm::vec3(x, y, z));
+  b.grow(glm::vec3(x + size, y + size, z + size));
+  return b;
+}
+
+// Small random boxes in the unit cube, some of them stacked on the same spot (equal centroids).
+std::vector<Box> random_boxes(size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> pos(0.0f, 1.0f), size(0.0f, 0.01f);
+  std::vector<Box> boxes;
+  while (boxes.size() < n) {
+    const glm::vec3 p(pos(rng), pos(rng), pos(rng));
+    const glm::vec3 e(size(rng), size(rng), size(rng));
+    Box b;
+    b.grow(p);
+    b.grow(p + e);
+    for (int k = boxes.size() % 97 == 0 ? 9 : 1; k > 0 && boxes.size() < n; --k) boxes.push_back(b);
+  }
+  return boxes;
+}
+
+bool same_box(const Node& n, const Box& b) { return n.lo() == b.lo && n.hi() == b.hi; }
+
+// Walks the tree: every node's box is exactly its content's bounds, leaves hold 1 to
+// kMaxLeafSize primitives, right children and leaf ranges lie where the depth-first layout puts
+// them, every primitive appears exactly once in `order`, and the statistics are those of the tree.
+void expect_valid(const Bvh& bvh, const std::vector<Box>& boxes) {
+  ASSERT_EQ(bvh.order.size(), boxes.size());
+  std::vector<uint32_t> sorted(bvh.order.begin(), bvh.order.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i) << "order is no permutation";
+  ASSERT_FALSE(bvh.nodes.empty());
+  const double root_area = Box{bvh.nodes[0].lo(), bvh.nodes[0].hi()}.half_area();
+  size_t next = 0, leaves = 0, max_depth = 0, max_leaf = 0;
+  uint32_t next_prim = 0;
+  double sah = 0;
+  // Returns the subtree's bounds; `next` is the index the depth-first layout gives the node.
+  auto walk = [&](auto&& self, uint32_t index, size_t depth) -> Box {
+    EXPECT_EQ(index, next);
+    ++next;
+    const Node& n = bvh.nodes[index];
+    max_depth = std::max(max_depth, depth);
+    const double rel = root_area > 0 ? Box{n.lo(), n.hi()}.half_area() / root_area : 1.0;
+    Box b;
+    if (n.count > 0) {
+      EXPECT_LE(n.count, kMaxLeafSize);
+      EXPECT_EQ(n.offset, next_prim);
+      next_prim += n.count;
+      for (uint32_t i = n.offset; i < n.offset + n.count; ++i) b.grow(boxes[bvh.order[i]]);
+      ++leaves;
+      max_leaf = std::max<size_t>(max_leaf, n.count);
+      sah += rel * kIntersectionCost * n.count;
+    } else {
+      EXPECT_LT(n.axis, 3);
+      sah += rel * kTraversalCost;
+      b.grow(self(self, index + 1, depth + 1));
+      b.grow(self(self, n.offset, depth + 1));
+    }
+    EXPECT_TRUE(same_box(n, b)) << "node " << index;
+    return b;
+  };
+  walk(walk, 0, 0);
+  EXPECT_EQ(next, bvh.nodes.size());
+  EXPECT_EQ(next_prim, boxes.size());
+  EXPECT_LE(max_depth, size_t(kMaxDepth - 1));
+  EXPECT_EQ(bvh.stats.nodes, bvh.nodes.size());
+  EXPECT_EQ(bvh.stats.leaves, leaves);
+  EXPECT_EQ(bvh.stats.max_depth, max_depth);
+  EXPECT_EQ(bvh.stats.max_leaf, max_leaf);
+  EXPECT_NEAR(bvh.stats.sah_cost, sah, 1e-9 * sah);
+}
+
+TEST(Bvh, TwoSeparateClustersSplitBetweenThem) {
+  // Four unit cubes at the origin and four at x = 10: the root splits the clusters apart, and
+  // each cluster (equal centroids, which no split can separate) is a leaf. SAH cost: the root's
+  // traversal 2, plus each leaf's 4 tests times its area relative to the root's, 3 / 23.
+  std::vector<Box> boxes;
+  for (int i = 0; i < 4; ++i) boxes.push_back(cube(0, 0, 0, 1));
+  for (int i = 0; i < 4; ++i) boxes.push_back(cube(10, 0, 0, 1));
+  const Bvh bvh = build(boxes);
+  expect_valid(bvh, boxes);
+  EXPECT_EQ(bvh.stats.nodes, 3u);
+  EXPECT_EQ(bvh.stats.leaves, 2u);
+  EXPECT_EQ(bvh.nodes[0].axis, 0);
+  EXPECT_NEAR(bvh.stats.sah_cost, 2.0 + 2 * 4 * 3.0 / 23.0, 1e-6);
+}
+
+TEST(Bvh, FlatBoxesHaveTheirArea) {
+  // As above, but every box flat in x (triangles in a plane x = const): the boxes' areas are
+  // their y-z faces, 1 for a leaf's, 11 for the root's, not 0.
+  std::vector<Box> boxes;
+  for (int i = 0; i < 8; ++i) {
+    Box b;
+    b.grow(glm::vec3(0, i < 4 ? 0 : 10, 0));
+    b.grow(glm::vec3(0, i < 4 ? 1 : 11, 1));
+    boxes.push_back(b);
+  }
+  const Bvh bvh = build(boxes);
+  expect_valid(bvh, boxes);
+  EXPECT_EQ(bvh.stats.nodes, 3u);
+  EXPECT_NEAR(bvh.stats.sah_cost, 2.0 + 2 * 4 * 1.0 / 11.0, 1e-6);
+}
+
+TEST(Bvh, SinglePrimitiveAndEmptyInput) {
+  const std::vector<Box> one = {cube(1, 2, 3, 0.5f)};
+  const Bvh bvh = build(one);
+  expect_valid(bvh, one);
+  EXPECT_EQ(bvh.stats.nodes, 1u);
+  EXPECT_DOUBLE_EQ(bvh.stats.sah_cost, 1.0);
+  EXPECT_TRUE(build({}).nodes.empty());
+}
+
+TEST(Bvh, ExponentialSpacingGivesADeepValidTree) {
+  // Unit cubes at (4^i, 4^j, 4^k): SAH splits peel off a few slabs at a time, so the tree is
+  // deep; far out, the cubes round to points, lines and flat boxes.
+  std::vector<Box> boxes;
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 30; ++j) {
+      for (int k = 0; k < 30; ++k) {
+        boxes.push_back(
+            cube(std::ldexp(1.0f, 2 * i), std::ldexp(1.0f, 2 * j), std::ldexp(1.0f, 2 * k), 1));
+      }
+    }
+  }
+  const Bvh bvh = build(boxes);
+  expect_valid(bvh, boxes);
+  EXPECT_GT(bvh.stats.max_depth, 40u);
+}
+
+TEST(Bvh, TreeIsIdenticalForEveryThreadCount) {
+  // Large enough for the parallel binning and the parallel subtrees.
+  const std::vector<Box> boxes = random_boxes(300000, 11);
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  Bvh one;
+  tbb::task_arena(1).execute([&] { one = build(boxes); });
+  expect_valid(one, boxes);
+  for (int threads : {2, 3, 8}) {
+    Bvh many;
+    tbb::task_arena(threads).execute([&] { many = build(boxes); });
+    ASSERT_EQ(many.nodes.size(), one.nodes.size()) << threads << " threads";
+    EXPECT_EQ(std::memcmp(many.nodes.data(), one.nodes.data(), one.nodes.size() * sizeof(Node)), 0)
+        << threads << " threads";
+    EXPECT_TRUE(std::equal(many.order.begin(), many.order.end(), one.order.begin()))
+        << threads << " threads";
+    EXPECT_EQ(many.stats.sah_cost, one.stats.sah_cost);
+  }
+}
+
+}  // namespace
+}  // namespace vsd::raycast

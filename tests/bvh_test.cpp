@@ -1,10 +1,12 @@
-// The ray caster's BVH build: the tree's invariants, known SAH costs, the depth limit, and
-// independence of the thread count.
+// The ray caster's BVH build: the tree's invariants, known SAH costs, the exact sweep of small
+// nodes against a brute-force reference, a deep tree, and independence of the thread count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -132,6 +134,74 @@ TEST(Bvh, SinglePrimitiveAndEmptyInput) {
   EXPECT_EQ(bvh.stats.nodes, 1u);
   EXPECT_DOUBLE_EQ(bvh.stats.sah_cost, 1.0);
   EXPECT_TRUE(build({}).nodes.empty());
+}
+
+// The greedy top-down SAH tree with every split position considered (centroids sorted on each
+// axis, ties by input index) and the builder's leaf rule, in the builder's float arithmetic:
+// the SAH cost of that tree.
+double reference_sah(const std::vector<Box>& boxes) {
+  const float root_area = [&] {
+    Box b;
+    for (const Box& x : boxes) b.grow(x);
+    return b.half_area();
+  }();
+  auto rec = [&](auto&& self, std::vector<uint32_t> ids) -> double {
+    Box node;
+    for (uint32_t i : ids) node.grow(boxes[i]);
+    const float area = node.half_area();
+    const double rel = root_area > 0 ? double(area) / root_area : 1.0;
+    const size_t n = ids.size();
+    if (n == 1) return rel * kIntersectionCost;
+    float best = std::numeric_limits<float>::infinity();
+    std::vector<uint32_t> best_order;
+    size_t best_k = 0;
+    for (int a = 0; a < 3; ++a) {
+      std::vector<uint32_t> s = ids;
+      std::sort(s.begin(), s.end(), [&](uint32_t p, uint32_t q) {
+        const float cp = boxes[p].lo[a] + boxes[p].hi[a], cq = boxes[q].lo[a] + boxes[q].hi[a];
+        return cp < cq || (cp == cq && p < q);
+      });
+      for (size_t k = 1; k < n; ++k) {
+        Box l, r;
+        for (size_t i = 0; i < k; ++i) l.grow(boxes[s[i]]);
+        for (size_t i = k; i < n; ++i) r.grow(boxes[s[i]]);
+        const float cost = l.half_area() * float(k) + r.half_area() * float(n - k);
+        if (cost < best) best = cost, best_order = s, best_k = k;
+      }
+    }
+    const float split_cost =
+        kTraversalCost + kIntersectionCost * (area > 0 ? best / area : float(n));
+    if (n <= size_t(kMaxLeafSize) && float(n) * kIntersectionCost <= split_cost) {
+      return rel * kIntersectionCost * double(n);
+    }
+    return rel * kTraversalCost +
+           self(self, std::vector<uint32_t>(best_order.begin(), best_order.begin() + best_k)) +
+           self(self, std::vector<uint32_t>(best_order.begin() + best_k, best_order.end()));
+  };
+  std::vector<uint32_t> all(boxes.size());
+  std::iota(all.begin(), all.end(), 0u);
+  return rec(rec, all);
+}
+
+TEST(Bvh, SmallNodesTakeTheExactSahSplit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> pos(-1.0f, 1.0f), size(0.0f, 0.5f);
+  for (int trial = 0; trial < 200; ++trial) {
+    const size_t n = 2 + size_t(trial) % (kSweepMaxSize - 1);
+    std::vector<Box> boxes;
+    for (size_t i = 0; i < n; ++i) {
+      const glm::vec3 p(pos(rng), pos(rng), pos(rng));
+      Box b;
+      b.grow(p);
+      b.grow(p + glm::vec3(size(rng), size(rng), size(rng)));
+      boxes.push_back(b);
+    }
+    const Bvh bvh = build(boxes);
+    expect_valid(bvh, boxes);
+    const double want = reference_sah(boxes);
+    EXPECT_NEAR(bvh.stats.sah_cost, want, 1e-6 * want)
+        << "trial " << trial << ", " << n << " boxes";
+  }
 }
 
 TEST(Bvh, ExponentialSpacingGivesADeepValidTree) {

@@ -1,301 +1,648 @@
 // Binned SAH BVH build (Wald 2007, see bvh.hpp).
 //
-// Each node bins its primitives' centroids into kBins equal slots per axis, keeping per bin the
-// primitive bounds and the count, in one sequential pass; the sweep over bin borders gives the SAH
-// cost of every candidate split; a partition and one more pass give the children their bounds.
-// Large nodes bin in parallel (parallel_reduce) and the two subtrees of a node build in parallel
-// (parallel_invoke). The build writes temporary nodes in any order; a depth-first pass then lays
-// them out (left child next, right child by index), so the result is the same for every thread
-// count.
+// A node of more than kSweepMaxSize primitives bins its primitives' centroids into kBins equal
+// slots per axis, keeping per bin the primitive bounds and the count, in one pass (in parallel for
+// large nodes); the sweep over bin borders gives the SAH cost of every candidate split. The
+// partition is in place and branch free (S. Edelkamp, A. Weiss, "BlockQuicksort: Avoiding Branch
+// Mispredictions in Quicksort", ESA 2016: below the top levels, which side a primitive goes to is
+// close to random) and gathers the children's centroid bounds on the way; their boxes are the
+// unions of the bins on either side, so a node reads its primitives twice.
+// A subtree of at most kSweepMaxSize primitives sorts their centroids on each axis once and sweeps
+// the SAH over every split position: the exact SAH split, for about the cost of binning there.
+// The two subtrees of a large node build in parallel (parallel_invoke). A subtree of fewer than
+// kParallelSubtree primitives (a piece) builds on one thread, depth first and in final form, into
+// that thread's chunk of node memory; the depth-first layout then copies the pieces into place in
+// parallel. The chunks' order depends on the scheduling, the layout does not: the tree is the same
+// for every thread count.
 #include "algorithms/raycast/bvh.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <chrono>
+#include <memory>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 namespace vsd::raycast {
 
 namespace {
 
-constexpr uint32_t kParallelSubtree = 4096;  // smaller subtrees build on one thread
-constexpr uint32_t kParallelBinning = 16384;
+static_assert(kSweepMaxSize >= kMaxLeafSize && kSweepMaxSize + 4 >= kBins && kSweepMaxSize <= 256,
+              "binned nodes use all kBins bins and cannot be leaves; sweep indices fit a byte");
 
-// Four floats in one register (GCC/Clang vector extension, portable across targets): box
-// arithmetic on x, y, z at once; lane 3 is ignored.
+constexpr uint32_t kParallelSubtree = 4096;   // smaller subtrees (pieces) build on one thread
+constexpr uint32_t kParallelBinning = 16384;  // larger nodes bin in parallel
+constexpr uint32_t kChunk = 65536;            // nodes (2 MiB) a thread takes for its pieces at once
+
+// Four floats (or ints) in one register (GCC/Clang vector extension, portable across targets):
+// box arithmetic on x, y, z at once; lane 3 is ignored.
 using V4 = float __attribute__((vector_size(16)));
+using V4i = int32_t __attribute__((vector_size(16)));
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr V4 kEmptyLo = {kInf, kInf, kInf, kInf}, kEmptyHi = {-kInf, -kInf, -kInf, -kInf};
+constexpr V4i kXyz = {-1, -1, -1, 0};
 inline V4 vmin(V4 a, V4 b) { return a < b ? a : b; }
 inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
+inline V4 select(V4i mask, V4 a, V4 b) {
+  return std::bit_cast<V4>((std::bit_cast<V4i>(a) & mask) | (std::bit_cast<V4i>(b) & ~mask));
+}
 inline V4 v4(const glm::vec3& v) { return V4{v.x, v.y, v.z, 0.0f}; }
 inline glm::vec3 vec3(V4 v) { return {v[0], v[1], v[2]}; }
 inline float half_area(V4 lo, V4 hi) {
   const V4 e = hi - lo;
   return e[0] >= 0 ? e[0] * e[1] + e[1] * e[2] + e[2] * e[0] : 0.0f;  // 0 for an empty box
 }
-constexpr float kInf = std::numeric_limits<float>::infinity();
+// The same for a box known not to be empty.
+inline float half_area_of_some(V4 lo, V4 hi) {
+  const V4 e = hi - lo;
+  return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+}
 
 // A primitive's box and index, moved (not indexed) by the partitions so every pass is sequential.
-// Centroids are kept doubled (lo + hi), which saves a multiply and bins the same.
 struct Ref {
-  V4 lo, hi;
+  V4 lo, hi;  // lane 3 of lo holds the index, lane 3 of hi is 0
   uint32_t id() const { return std::bit_cast<uint32_t>(lo[3]); }
-  V4 centroid2() const { return lo + hi; }
+  // lo + hi: the centroid doubled, which bins the same and saves a multiply; lane 3 is 0.
+  V4 centroid2() const { return std::bit_cast<V4>(std::bit_cast<V4i>(lo) & kXyz) + hi; }
 };
 static_assert(sizeof(Ref) == 32);
 
-// Trivial, so the array of them (sized for the worst case) is left untouched beyond the nodes made.
-struct TmpNode {
-  glm::vec3 lo, hi;
-  uint32_t left;   // inner node: the children are left and left + 1 in the temporary array
-  uint32_t begin;  // leaf
-  uint32_t count;  // > 0: leaf
-  int axis;
+// Primitive bounds and (doubled) centroid bounds.
+struct Bounds {
+  V4 lo = kEmptyLo, hi = kEmptyHi, clo = kEmptyLo, chi = kEmptyHi;
+  void grow(const Ref& r) {
+    lo = vmin(lo, r.lo), hi = vmax(hi, r.hi);
+    const V4 c = r.centroid2();
+    clo = vmin(clo, c), chi = vmax(chi, c);
+  }
+  void grow(const Bounds& b) {
+    lo = vmin(lo, b.lo), hi = vmax(hi, b.hi);
+    clo = vmin(clo, b.clo), chi = vmax(chi, b.chi);
+  }
 };
 
-struct Bin {
-  V4 lo, hi;
-  uint32_t count;
-};
-
-// Only the n bins per axis a node uses are initialised.
 struct Bins {
-  int n;
-  Bin bin[3][kBins];
-  explicit Bins(int bins) : n(bins) {
+  V4 lo[3][kBins], hi[3][kBins];
+  uint32_t count[3][kBins];
+  Bins() {
     for (int a = 0; a < 3; ++a) {
-      for (int k = 0; k < n; ++k)
-        bin[a][k] = {V4{kInf, kInf, kInf, kInf}, -V4{kInf, kInf, kInf, kInf}, 0};
+      for (int k = 0; k < kBins; ++k) lo[a][k] = kEmptyLo, hi[a][k] = kEmptyHi, count[a][k] = 0;
     }
   }
   void merge(const Bins& o) {
     for (int a = 0; a < 3; ++a) {
-      for (int k = 0; k < n; ++k) {
-        bin[a][k].lo = vmin(bin[a][k].lo, o.bin[a][k].lo);
-        bin[a][k].hi = vmax(bin[a][k].hi, o.bin[a][k].hi);
-        bin[a][k].count += o.bin[a][k].count;
+      for (int k = 0; k < kBins; ++k) {
+        lo[a][k] = vmin(lo[a][k], o.lo[a][k]);
+        hi[a][k] = vmax(hi[a][k], o.hi[a][k]);
+        count[a][k] += o.count[a][k];
       }
     }
   }
 };
 
-// Maps a (doubled) centroid to its bin on each axis; small nodes use fewer bins than kBins.
+// Maps a (doubled) centroid to its bin on each axis.
 struct Binner {
   V4 lo, scale;
-  int n;
-  Binner(V4 centroid_lo, V4 centroid_hi, uint32_t count)
-      : lo(centroid_lo), scale{0, 0, 0, 0}, n(int(std::min<uint32_t>(kBins, count + 4))) {
-    const V4 extent = centroid_hi - centroid_lo;
+  explicit Binner(const Bounds& b) : lo(b.clo), scale{0, 0, 0, 0} {
+    const V4 extent = b.chi - b.clo;
     for (int a = 0; a < 3; ++a) {
-      scale[a] = extent[a] > 0 ? float(n) * (1.0f - 1e-6f) / extent[a] : 0.0f;
+      scale[a] = extent[a] > 0 ? float(kBins) * (1.0f - 1e-6f) / extent[a] : 0.0f;
     }
   }
-  int bin(float c, int a) const { return std::clamp(int((c - lo[a]) * scale[a]), 0, n - 1); }
+  // Where c lies, in bins (0 up to kBins; the last bin's far border rounds either way).
+  V4 position(V4 c) const { return (c - lo) * scale; }
+  V4i bins(V4 c) const {
+    const V4i k = __builtin_convertvector(position(c), V4i);
+    const V4i last = {kBins - 1, kBins - 1, kBins - 1, kBins - 1};
+    return k < last ? k : last;  // k >= 0, as c >= lo
+  }
+};
+
+// What the depth-first layout counts, per subtree.
+struct TreeStats {
+  size_t leaves = 0, max_depth = 0, max_leaf = 0;
+  double area_cost = 0, cost = 0;  // sums of half area x cost, and of cost
+
+  void add(const TreeStats& o) {
+    leaves += o.leaves;
+    max_depth = std::max(max_depth, o.max_depth);
+    max_leaf = std::max(max_leaf, o.max_leaf);
+    area_cost += o.area_cost;
+    cost += o.cost;
+  }
+};
+
+Node make_node(const V4& lo, const V4& hi, uint32_t offset, uint32_t count, uint32_t axis) {
+  return Node{{lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]}, offset, uint16_t(count), uint16_t(axis)};
+}
+
+// A subtree built on one thread: its nodes depth first and final, but for the inner nodes'
+// right-child indices, which count from the piece's root until the layout puts it in place.
+struct Piece {
+  Node* nodes = nullptr;
+  uint32_t size = 0;
+};
+
+// A subtree: a piece, or a node of kParallelSubtree primitives or more and its two subtrees.
+struct Subtree {
+  struct Top;
+  std::unique_ptr<Top> top;
+  Piece piece;
+  uint32_t size = 0;
+  TreeStats stats;
+};
+struct Subtree::Top {
+  Node node;  // box and axis
+  Subtree child[2];
+};
+
+// A thread's chunk of node memory for its pieces. One per arena slot (a piece builds without a
+// scheduling point, so no other thread takes the slot meanwhile), and one for a calling thread
+// outside the arena.
+struct alignas(64) Cursor {
+  Node* next = nullptr;
+  Node* end = nullptr;
+  std::vector<Node*> chunks;  // to free
+};
+
+// A node's split: its children's refs [begin, mid) and [mid, end), their bounds.
+struct Split {
+  uint32_t mid;
+  int axis;
+  Bounds left, right;
 };
 
 class Builder {
  public:
   Builder(size_t count, const std::function<Box(size_t)>& box_of)
-      : refs_(count), nodes_(std::max<size_t>(1, 2 * count)) {
-    tbb::parallel_for(size_t(0), count, [&](size_t i) {
-      const Box b = box_of(i);
-      const glm::vec3 lo = b.lo, hi = b.hi;
-      refs_[i] = Ref{V4{lo.x, lo.y, lo.z, std::bit_cast<float>(uint32_t(i))}, v4(hi)};
-    });
+      : count_(count),
+        refs_(count),
+        chunk_(uint32_t(std::min<size_t>(kChunk, 2 * count))),
+        cursors_(size_t(tbb::this_task_arena::max_concurrency()) + 1) {
+    root_ = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, count, 4096), Bounds(),
+        [&](const tbb::blocked_range<size_t>& r, Bounds acc) {
+          for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Box b = box_of(i);
+            refs_[i] = Ref{V4{b.lo.x, b.lo.y, b.lo.z, std::bit_cast<float>(uint32_t(i))}, v4(b.hi)};
+            acc.grow(refs_[i]);
+          }
+          return acc;
+        },
+        [](Bounds a, const Bounds& b) {
+          a.grow(b);
+          return a;
+        });
   }
+  ~Builder() {
+    for (Cursor& c : cursors_) {
+      for (Node* p : c.chunks) HugePageAllocator<Node>().deallocate(p, chunk_);
+    }
+  }
+  Builder(const Builder&) = delete;
+  Builder& operator=(const Builder&) = delete;
 
   Bvh run() {
     Bvh bvh;
-    if (refs_.empty()) return bvh;
-    V4 lo = V4{kInf, kInf, kInf, kInf}, hi = -lo, clo = lo, chi = hi;
-    for (const Ref& r : refs_) {
-      lo = vmin(lo, r.lo), hi = vmax(hi, r.hi);
-      clo = vmin(clo, r.centroid2()), chi = vmax(chi, r.centroid2());
-    }
-    next_ = 1;
-    build(0, 0, uint32_t(refs_.size()), lo, hi, clo, chi, 0);
-    bvh.nodes.reserve(next_.load());
-    root_area_ = half_area(v4(nodes_[0].lo), v4(nodes_[0].hi));
-    flatten(0, 0, bvh);
-    bvh.order.resize(refs_.size());
-    for (size_t i = 0; i < refs_.size(); ++i) bvh.order[i] = refs_[i].id();
+    if (count_ == 0) return bvh;
+    order_ = &bvh.order;
+    bvh.order.resize(count_);
+    const Subtree tree = build(0, uint32_t(count_), root_, 0);
+    refs_.release();  // before the nodes are allocated, which may reuse its pages
+    bvh.nodes.resize(tree.size);
+    std::vector<std::pair<Piece, uint32_t>> pieces;  // and where each goes
+    place(tree, 0, bvh.nodes.data(), pieces);
+    tbb::parallel_for(size_t(0), pieces.size(), [&](size_t i) {
+      const auto [piece, at] = pieces[i];
+      Node* out = bvh.nodes.data() + at;
+      for (uint32_t k = 0; k < piece.size; ++k) {
+        out[k] = piece.nodes[k];
+        if (out[k].count == 0) out[k].offset += at;
+      }
+    });
+    const double root_area = half_area(root_.lo, root_.hi);
     bvh.stats.nodes = bvh.nodes.size();
+    bvh.stats.leaves = tree.stats.leaves;
+    bvh.stats.max_depth = tree.stats.max_depth;
+    bvh.stats.max_leaf = tree.stats.max_leaf;
+    bvh.stats.sah_cost = root_area > 0 ? tree.stats.area_cost / root_area : tree.stats.cost;
     return bvh;
   }
 
  private:
-  void bin_range(uint32_t begin, uint32_t end, const Binner& binner, Bins& bins) const {
-    for (uint32_t i = begin; i < end; ++i) {
-      const Ref& r = refs_[i];
-      const V4 c = r.centroid2();
-      for (int a = 0; a < 3; ++a) {
-        Bin& b = bins.bin[a][binner.bin(c[a], a)];
-        b.lo = vmin(b.lo, r.lo);
-        b.hi = vmax(b.hi, r.hi);
-        ++b.count;
-      }
+  // Writes the top nodes of `t` depth first from out[index] and lists its pieces with their
+  // places.
+  static void place(const Subtree& t, uint32_t index, Node* out,
+                    std::vector<std::pair<Piece, uint32_t>>& pieces) {
+    if (!t.top) {
+      pieces.emplace_back(t.piece, index);
+      return;
     }
+    const Subtree* child = t.top->child;
+    out[index] = t.top->node;
+    out[index].offset = index + 1 + child[0].size;
+    place(child[0], index + 1, out, pieces);
+    place(child[1], out[index].offset, out, pieces);
   }
 
-  // [lo, hi]: the primitives' bounds; [clo, chi]: their (doubled) centroids' bounds.
-  void build(uint32_t node, uint32_t begin, uint32_t end, V4 lo, V4 hi, V4 clo, V4 chi, int depth) {
-    TmpNode& n = nodes_[node];
-    n.lo = vec3(lo);
-    n.hi = vec3(hi);
-    n.count = 0;
+  // The subtree over refs [begin, end): a piece when small, else a top node whose children build
+  // in parallel.
+  Subtree build(uint32_t begin, uint32_t end, const Bounds& b, int depth) {
+    Subtree t;
     const uint32_t count = end - begin;
-    const auto make_leaf = [&] {
-      n.begin = begin;
-      n.count = count;
-    };
-    if (count <= 1) return make_leaf();
+    if (count < kParallelSubtree) {
+      const int slot = tbb::this_task_arena::current_thread_index();
+      Cursor& c = cursors_[slot >= 0 && size_t(slot) + 1 < cursors_.size() ? size_t(slot)
+                                                                           : cursors_.size() - 1];
+      // Room for the worst case, 2 count - 1 nodes; what the piece leaves stays for the next.
+      if (c.end - c.next < std::ptrdiff_t(2 * count)) {
+        c.next = HugePageAllocator<Node>().allocate(chunk_);
+        c.end = c.next + chunk_;
+        c.chunks.push_back(c.next);
+      }
+      t.piece.nodes = c.next;
+      t.piece.size = t.size = node(c.next, 0, begin, end, b, depth, t.stats);
+      c.next += t.size;
+      return t;
+    }
+    const Split s = split(begin, end, b, depth);
+    t.top = std::make_unique<Subtree::Top>();
+    t.top->node = make_node(b.lo, b.hi, 0, 0, uint32_t(s.axis));
+    Subtree* child = t.top->child;
+    tbb::parallel_invoke([&] { child[0] = build(begin, s.mid, s.left, depth + 1); },
+                         [&] { child[1] = build(s.mid, end, s.right, depth + 1); });
+    t.size = 1 + child[0].size + child[1].size;
+    const double area = half_area(b.lo, b.hi);
+    t.stats = {0, 0, 0, area * kTraversalCost, kTraversalCost};
+    t.stats.add(child[0].stats);
+    t.stats.add(child[1].stats);
+    return t;
+  }
 
+  // The node over refs [begin, end) at out[index] in a piece, and its subtree after it; returns
+  // the subtree's size.
+  uint32_t node(Node* out, uint32_t index, uint32_t begin, uint32_t end, const Bounds& b, int depth,
+                TreeStats& stats) {
+    const uint32_t count = end - begin;
+    if (count <= 1) {
+      (*order_)[begin] = refs_[begin].id();
+      return leaf(out, index, b.lo, b.hi, begin, count, depth, stats);
+    }
+    if (count <= uint32_t(kSweepMaxSize))
+      return build_swept(out, index, begin, end, b, depth, stats);
+    const Split s = split(begin, end, b, depth);
+    const uint32_t left = node(out, index + 1, begin, s.mid, s.left, depth + 1, stats);
+    const uint32_t right = node(out, index + 1 + left, s.mid, end, s.right, depth + 1, stats);
+    out[index] = make_node(b.lo, b.hi, index + 1 + left, 0, uint32_t(s.axis));
+    add_inner(b.lo, b.hi, stats);
+    return 1 + left + right;
+  }
+
+  static void add_inner(const V4& lo, const V4& hi, TreeStats& stats) {
+    stats.area_cost += double(half_area(lo, hi)) * kTraversalCost;
+    stats.cost += kTraversalCost;
+  }
+
+  // A leaf of the primitives [first, first + count) of the leaf order at out[index].
+  static uint32_t leaf(Node* out, uint32_t index, const V4& lo, const V4& hi, uint32_t first,
+                       uint32_t count, int depth, TreeStats& stats) {
+    out[index] = make_node(lo, hi, first, count, 0);
+    const double cost = double(kIntersectionCost) * count;
+    stats.add({1, size_t(depth), count, double(half_area(lo, hi)) * cost, cost});
+    return 1;
+  }
+
+  void bin_range(uint32_t begin, uint32_t end, const Binner& binner, Bins& bins) const {
+    const auto add = [&](const Ref& r, Bins& to) {
+      const V4i k = binner.bins(r.centroid2());
+      for (int a = 0; a < 3; ++a) {
+        to.lo[a][k[a]] = vmin(to.lo[a][k[a]], r.lo);
+        to.hi[a][k[a]] = vmax(to.hi[a][k[a]], r.hi);
+        ++to.count[a][k[a]];
+      }
+    };
+    // Neighbours mostly fall into the same bins; two sets of bins, for the even and the odd
+    // refs, halve the chains of updates to one bin.
+    if (end - begin >= 256) {
+      Bins odd;
+      for (; begin + 1 < end; begin += 2) add(refs_[begin], bins), add(refs_[begin + 1], odd);
+      bins.merge(odd);
+    }
+    for (; begin < end; ++begin) add(refs_[begin], bins);
+  }
+
+  // The binned SAH split of refs [begin, end) (more than kSweepMaxSize of them), partitioned.
+  Split split(uint32_t begin, uint32_t end, const Bounds& b, int depth) {
+    const uint32_t count = end - begin;
     // Near the depth limit, split at the median instead, which bounds the remaining depth.
     const bool median = depth + int(std::bit_width(count)) + 1 >= kMaxDepth;
-    const Binner binner(clo, chi, count);
-    const int nb = binner.n;
-    int axis = -1, split = 0;
+    const Binner binner(b);
+    Split s{begin, -1, {}, {}};
+    int split = 0;
     float best = kInf;
+    Bins bins;
     if (!median) {
-      Bins bins(nb);
       if (count >= kParallelBinning) {
         bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(begin, end, 4096), Bins(nb),
+            tbb::blocked_range<uint32_t>(begin, end, 4096), Bins(),
             [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
               bin_range(r.begin(), r.end(), binner, acc);
               return acc;
             },
-            [](Bins a, const Bins& b) {
-              a.merge(b);
-              return a;
+            [](Bins x, const Bins& y) {
+              x.merge(y);
+              return x;
             });
       } else {
         bin_range(begin, end, binner, bins);
       }
-      for (int a = 0; a < 3; ++a) {
-        if (!(chi[a] > clo[a])) continue;
-        // Sweep from the right, keeping the right side's area * count, then from the left; empty
-        // bins change neither side.
-        float right_cost[kBins];
-        V4 acc_lo = V4{kInf, kInf, kInf, kInf}, acc_hi = -acc_lo;
-        uint32_t c = 0;
-        float cost_here = 0;
-        for (int k = nb - 1; k > 0; --k) {
-          const Bin& b = bins.bin[a][k];
-          if (b.count > 0) {
-            acc_lo = vmin(acc_lo, b.lo), acc_hi = vmax(acc_hi, b.hi);
-            c += b.count;
-            cost_here = half_area(acc_lo, acc_hi) * float(c);
-          }
-          right_cost[k] = cost_here;
+      // Sweep from the right, keeping the right side's area * count, then from the left, the
+      // three axes side by side (an empty bin changes neither side, and recomputes the same
+      // cost).
+      float right_cost[3][kBins], cost[3][kBins];
+      uint32_t left_count[3][kBins];
+      V4 acc_lo[3] = {kEmptyLo, kEmptyLo, kEmptyLo}, acc_hi[3] = {kEmptyHi, kEmptyHi, kEmptyHi};
+      uint32_t c[3] = {0, 0, 0};
+      for (int k = kBins - 1; k > 0; --k) {
+        for (int a = 0; a < 3; ++a) {
+          acc_lo[a] = vmin(acc_lo[a], bins.lo[a][k]), acc_hi[a] = vmax(acc_hi[a], bins.hi[a][k]);
+          c[a] += bins.count[a][k];
+          right_cost[a][k] = half_area(acc_lo[a], acc_hi[a]) * float(c[a]);
         }
-        acc_lo = V4{kInf, kInf, kInf, kInf}, acc_hi = -acc_lo;
-        c = 0;
-        cost_here = 0;
-        for (int k = 1; k < nb; ++k) {
-          const Bin& b = bins.bin[a][k - 1];
-          if (b.count > 0) {
-            acc_lo = vmin(acc_lo, b.lo), acc_hi = vmax(acc_hi, b.hi);
-            c += b.count;
-            cost_here = half_area(acc_lo, acc_hi) * float(c);
-          }
-          const float cost = cost_here + right_cost[k];
-          if (c > 0 && c < count && cost < best) best = cost, axis = a, split = k;
+      }
+      for (int a = 0; a < 3; ++a) acc_lo[a] = kEmptyLo, acc_hi[a] = kEmptyHi, c[a] = 0;
+      for (int k = 1; k < kBins; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          acc_lo[a] = vmin(acc_lo[a], bins.lo[a][k - 1]);
+          acc_hi[a] = vmax(acc_hi[a], bins.hi[a][k - 1]);
+          c[a] += bins.count[a][k - 1];
+          left_count[a][k] = c[a];
+          cost[a][k] = half_area(acc_lo[a], acc_hi[a]) * float(c[a]) + right_cost[a][k];
+        }
+      }
+      for (int a = 0; a < 3; ++a) {
+        if (!(b.chi[a] > b.clo[a])) continue;
+        for (int k = 1; k < kBins; ++k) {
+          // Selects, not branches: which candidate wins is unpredictable.
+          const bool better = left_count[a][k] > 0 && left_count[a][k] < count && cost[a][k] < best;
+          best = better ? cost[a][k] : best;
+          s.axis = better ? a : s.axis;
+          split = better ? k : split;
         }
       }
     }
-    const float area = half_area(lo, hi);
-    const float split_cost =
-        kTraversalCost + kIntersectionCost * (area > 0 ? best / area : float(count));
-    if (axis >= 0 && count <= kMaxLeafSize && float(count) * kIntersectionCost <= split_cost) {
-      return make_leaf();
+    if (s.axis >= 0) {
+      // The children's boxes are the unions of their bins; the centroid bounds come from the
+      // partition.
+      for (int k = 0; k < kBins; ++k) {
+        Bounds& side = k < split ? s.left : s.right;
+        side.lo = vmin(side.lo, bins.lo[s.axis][k]), side.hi = vmax(side.hi, bins.hi[s.axis][k]);
+      }
+      Ref* const first = refs_.data() + begin;
+      Ref* const last = refs_.data() + end;
+      const auto border = float(split);
+      Ref* m;
+      switch (s.axis) {
+        case 0:
+          m = partition<0>(first, last, binner, border, s.left, s.right);
+          break;
+        case 1:
+          m = partition<1>(first, last, binner, border, s.left, s.right);
+          break;
+        default:
+          m = partition<2>(first, last, binner, border, s.left, s.right);
+      }
+      s.mid = uint32_t(m - refs_.data());
+      return s;
     }
-    const auto first = refs_.begin() + begin, last = refs_.begin() + end;
-    uint32_t mid;
-    if (axis >= 0) {
-      mid = uint32_t(std::partition(first, last,
-                                    [&](const Ref& r) {
-                                      return binner.bin(r.centroid2()[axis], axis) < split;
-                                    }) -
-                     refs_.begin());
-    } else {
-      if (count <= kMaxLeafSize) return make_leaf();  // all centroids equal: SAH cannot split
-      // The object median along the longest centroid axis.
-      const V4 e = chi - clo;
-      axis = e[0] >= e[1] && e[0] >= e[2] ? 0 : (e[1] >= e[2] ? 1 : 2);
-      mid = begin + count / 2;
-      std::nth_element(first, refs_.begin() + mid, last, [&](const Ref& p, const Ref& q) {
-        const float cp = p.centroid2()[axis], cq = q.centroid2()[axis];
-        return cp < cq || (cp == cq && p.id() < q.id());
-      });
-    }
-    const V4 inf = V4{kInf, kInf, kInf, kInf};
-    V4 llo = inf, lhi = -inf, lclo = inf, lchi = -inf;
-    V4 rlo = inf, rhi = -inf, rclo = inf, rchi = -inf;
-    for (uint32_t i = begin; i < mid; ++i) {
-      const Ref& r = refs_[i];
-      llo = vmin(llo, r.lo), lhi = vmax(lhi, r.hi);
-      lclo = vmin(lclo, r.centroid2()), lchi = vmax(lchi, r.centroid2());
-    }
-    for (uint32_t i = mid; i < end; ++i) {
-      const Ref& r = refs_[i];
-      rlo = vmin(rlo, r.lo), rhi = vmax(rhi, r.hi);
-      rclo = vmin(rclo, r.centroid2()), rchi = vmax(rchi, r.centroid2());
-    }
-    n.axis = axis;
-    n.left = next_.fetch_add(2);
-    const uint32_t left = n.left, right = n.left + 1;
-    auto build_left = [&] { build(left, begin, mid, llo, lhi, lclo, lchi, depth + 1); };
-    auto build_right = [&] { build(right, mid, end, rlo, rhi, rclo, rchi, depth + 1); };
-    if (count >= kParallelSubtree) {
-      tbb::parallel_invoke(build_left, build_right);
-    } else {
-      build_left();
-      build_right();
-    }
+    // All centroids equal (or the depth limit): the object median along the longest centroid
+    // axis.
+    const V4 e = b.chi - b.clo;
+    s.axis = e[0] >= e[1] && e[0] >= e[2] ? 0 : (e[1] >= e[2] ? 1 : 2);
+    s.mid = begin + count / 2;
+    std::nth_element(refs_.data() + begin, refs_.data() + s.mid, refs_.data() + end,
+                     [&](const Ref& p, const Ref& q) {
+                       const float cp = p.centroid2()[s.axis], cq = q.centroid2()[s.axis];
+                       return cp < cq || (cp == cq && p.id() < q.id());
+                     });
+    for (uint32_t i = begin; i < s.mid; ++i) s.left.grow(refs_[i]);
+    for (uint32_t i = s.mid; i < end; ++i) s.right.grow(refs_[i]);
+    return s;
   }
 
-  void flatten(uint32_t tmp, size_t depth, Bvh& bvh) {
-    const TmpNode& t = nodes_[tmp];
-    const size_t index = bvh.nodes.size();
-    const glm::vec3 lo = t.lo, hi = t.hi;
-    bvh.nodes.push_back(Node{{lo.x, lo.y, lo.z, hi.x, hi.y, hi.z}, 0, 0, 0});
-    BvhStats& s = bvh.stats;
-    s.max_depth = std::max(s.max_depth, depth);
-    const double rel = root_area_ > 0 ? double(half_area(v4(t.lo), v4(t.hi))) / root_area_ : 1.0;
-    if (t.count > 0) {
-      bvh.nodes[index].offset = t.begin;
-      bvh.nodes[index].count = uint16_t(t.count);
-      ++s.leaves;
-      s.max_leaf = std::max<size_t>(s.max_leaf, t.count);
-      s.sah_cost += rel * kIntersectionCost * t.count;
-      return;
+  // Moves the refs of [first, last) whose centroid lies left of `border` (in bins) on axis A to
+  // the front, in place, and returns the first of the others; grows the centroid bounds of either
+  // side. Blocks of refs are classified without branches into offsets of the misplaced ones,
+  // which are then swapped pairwise (BlockQuicksort).
+  template <int A>
+  static Ref* partition(Ref* first, Ref* last, const Binner& binner, float border, Bounds& left,
+                        Bounds& right) {
+    constexpr int kBlock = 64;
+    V4 llo = left.clo, lhi = left.chi, rlo = right.clo, rhi = right.chi;
+    const auto goes_left = [&](const Ref& r) {
+      const V4 c = r.centroid2();
+      const bool l = binner.position(c)[A] < border;
+      const V4i m = V4i{0, 0, 0, 0} - int32_t(l);
+      llo = vmin(llo, select(m, c, kEmptyLo)), lhi = vmax(lhi, select(m, c, kEmptyHi));
+      rlo = vmin(rlo, select(m, kEmptyLo, c)), rhi = vmax(rhi, select(m, kEmptyHi, c));
+      return l;
+    };
+    uint8_t off_l[kBlock], off_r[kBlock];
+    int nl = 0, nr = 0, sl = 0, sr = 0;
+    while (last - first > 2 * kBlock) {
+      if (nl == 0) {
+        sl = 0;
+        for (int i = 0; i < kBlock; ++i) {
+          off_l[nl] = uint8_t(i);
+          nl += !goes_left(first[i]);
+        }
+      }
+      if (nr == 0) {
+        sr = 0;
+        for (int i = 0; i < kBlock; ++i) {
+          off_r[nr] = uint8_t(i);
+          nr += goes_left(last[-1 - i]);
+        }
+      }
+      const int n = std::min(nl, nr);
+      for (int j = 0; j < n; ++j) std::swap(first[off_l[sl + j]], last[-1 - off_r[sr + j]]);
+      nl -= n, nr -= n, sl += n, sr += n;
+      if (nl == 0) first += kBlock;
+      if (nr == 0) last -= kBlock;
     }
-    s.sah_cost += rel * kTraversalCost;
-    bvh.nodes[index].axis = uint16_t(t.axis);
-    flatten(t.left, depth + 1, bvh);
-    bvh.nodes[index].offset = uint32_t(bvh.nodes.size());
-    flatten(t.left + 1, depth + 1, bvh);
+    // What is left, at most two partly sorted blocks (refs classified twice grow the same
+    // bounds again, which changes nothing), without branches either: [first, j) goes left,
+    // [j, i) right, and every ref is swapped to j, which advances past a left one.
+    Ref* j = first;
+    for (Ref* i = first; i < last; ++i) {
+      const bool l = goes_left(*i);
+      std::swap(*i, *j);
+      j += l;
+    }
+    left.clo = llo, left.chi = lhi, right.clo = rlo, right.chi = rhi;
+    return j;
   }
 
-  HugeVector<Ref> refs_;
-  // Sized for the worst case (2n - 1 nodes) and left uninitialised: only the nodes made are
-  // touched.
+  // The refs of a subtree of at most kSweepMaxSize, copied aside, and per axis their local
+  // indices sorted by centroid (ties by index). A node is a range of positions, the same in the
+  // three lists.
+  struct Sweep {
+    V4 lo[kSweepMaxSize], hi[kSweepMaxSize];
+    uint32_t id[kSweepMaxSize];
+    uint8_t list[3][kSweepMaxSize];
+    uint8_t left[kSweepMaxSize];  // scratch: whether a ref goes to the left child
+  };
+
+  // A subtree of 2 to kSweepMaxSize refs at out[index]: centroids sorted once per axis, then
+  // every node sweeps the SAH over every split position of its sorted lists and splits the lists
+  // stably, so its children arrive sorted.
+  uint32_t build_swept(Node* out, uint32_t index, uint32_t begin, uint32_t end, const Bounds& b,
+                       int depth, TreeStats& stats) {
+    Sweep s;
+    const int count = int(end - begin);
+    float c[3][kSweepMaxSize];
+    for (int i = 0; i < count; ++i) {
+      const Ref& r = refs_[begin + uint32_t(i)];
+      s.lo[i] = r.lo, s.hi[i] = r.hi, s.id[i] = r.id();
+      const V4 centroid = r.centroid2();
+      for (int a = 0; a < 3; ++a) c[a][i] = centroid[a];
+    }
+    // Sorted by rank (how many come before), which has no branches to mispredict.
+    for (int a = 0; a < 3; ++a) {
+      for (int i = 0; i < count; ++i) {
+        int rank = 0;
+        for (int j = 0; j < count; ++j)
+          rank += (c[a][j] < c[a][i]) | ((c[a][j] == c[a][i]) & (j < i));
+        s.list[a][rank] = uint8_t(i);
+      }
+    }
+    return sweep_node(out, index, s, 0, count, begin, b.lo, b.hi, depth, stats);
+  }
+
+  // The node over list positions [first, last) of s, with box [lo, hi], at out[index]; its refs
+  // go to [begin + first, begin + last) of the leaf order.
+  uint32_t sweep_node(Node* out, uint32_t index, Sweep& s, int first, int last, uint32_t begin,
+                      const V4& lo, const V4& hi, int depth, TreeStats& stats) {
+    const int count = last - first;
+    const auto make_leaf = [&] {
+      for (int k = first; k < last; ++k) (*order_)[begin + uint32_t(k)] = s.id[s.list[0][k]];
+      return leaf(out, index, lo, hi, begin + uint32_t(first), uint32_t(count), depth, stats);
+    };
+    if (count == 1) return make_leaf();
+    const auto centroid = [&](int a, int k) {
+      const int i = s.list[a][k];
+      return s.lo[i][a] + s.hi[i][a];
+    };
+    int axis = 0, split = count / 2;
+    // Near the depth limit, the median (as in split()).
+    if (depth + int(std::bit_width(uint32_t(count))) + 1 >= kMaxDepth) {
+      if (count <= kMaxLeafSize) return make_leaf();
+      float longest = -1;
+      for (int a = 0; a < 3; ++a) {
+        const float e = centroid(a, last - 1) - centroid(a, first);
+        if (e > longest) longest = e, axis = a;
+      }
+    } else {
+      // The three axes' sweeps side by side: independent chains of box unions.
+      float right_cost[3][kSweepMaxSize];
+      V4 acc_lo[3] = {kEmptyLo, kEmptyLo, kEmptyLo}, acc_hi[3] = {kEmptyHi, kEmptyHi, kEmptyHi};
+      for (int k = count - 1; k > 0; --k) {
+        for (int a = 0; a < 3; ++a) {
+          const int i = s.list[a][first + k];
+          acc_lo[a] = vmin(acc_lo[a], s.lo[i]), acc_hi[a] = vmax(acc_hi[a], s.hi[i]);
+          right_cost[a][k] = half_area_of_some(acc_lo[a], acc_hi[a]) * float(count - k);
+        }
+      }
+      float best = kInf;
+      for (int a = 0; a < 3; ++a) acc_lo[a] = kEmptyLo, acc_hi[a] = kEmptyHi;
+      float cost[3][kSweepMaxSize];
+      for (int k = 1; k < count; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          const int i = s.list[a][first + k - 1];
+          acc_lo[a] = vmin(acc_lo[a], s.lo[i]), acc_hi[a] = vmax(acc_hi[a], s.hi[i]);
+          cost[a][k] = half_area_of_some(acc_lo[a], acc_hi[a]) * float(k) + right_cost[a][k];
+        }
+      }
+      // In the order of axes, then positions (the first of equal costs wins).
+      for (int a = 0; a < 3; ++a) {
+        for (int k = 1; k < count; ++k) {
+          const bool better = cost[a][k] < best;  // selects, not branches (see split())
+          best = better ? cost[a][k] : best;
+          axis = better ? a : axis;
+          split = better ? k : split;
+        }
+      }
+      const float area = half_area(lo, hi);
+      const float split_cost =
+          kTraversalCost + kIntersectionCost * (area > 0 ? best / area : float(count));
+      if (count <= kMaxLeafSize && float(count) * kIntersectionCost <= split_cost) {
+        return make_leaf();
+      }
+    }
+    // The children's boxes, and the other two lists split stably (branch free: every ref is
+    // written to both sides, the side it belongs to advances).
+    const int mid = first + split;
+    V4 llo = kEmptyLo, lhi = kEmptyHi, rlo = kEmptyLo, rhi = kEmptyHi;
+    for (int k = first; k < mid; ++k) {
+      const int i = s.list[axis][k];
+      s.left[i] = 1;
+      llo = vmin(llo, s.lo[i]), lhi = vmax(lhi, s.hi[i]);
+    }
+    for (int k = mid; k < last; ++k) {
+      const int i = s.list[axis][k];
+      s.left[i] = 0;
+      rlo = vmin(rlo, s.lo[i]), rhi = vmax(rhi, s.hi[i]);
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (a == axis) continue;
+      uint8_t* list = s.list[a];
+      uint8_t right[kSweepMaxSize];
+      int nl = first, nr = 0;
+      for (int k = first; k < last; ++k) {
+        const uint8_t i = list[k];
+        list[nl] = i, right[nr] = i;
+        nl += s.left[i], nr += 1 - s.left[i];
+      }
+      std::copy(right, right + nr, list + mid);
+    }
+    const uint32_t left =
+        sweep_node(out, index + 1, s, first, mid, begin, llo, lhi, depth + 1, stats);
+    const uint32_t right =
+        sweep_node(out, index + 1 + left, s, mid, last, begin, rlo, rhi, depth + 1, stats);
+    out[index] = make_node(lo, hi, index + 1 + left, 0, uint32_t(axis));
+    add_inner(lo, hi, stats);
+    return 1 + left + right;
+  }
+
+  // Uninitialised (only what is used is touched), released early.
+  template <class T>
   struct Scratch {
-    explicit Scratch(size_t size) : n(size), p(HugePageAllocator<TmpNode>().allocate(size)) {}
-    ~Scratch() { HugePageAllocator<TmpNode>().deallocate(p, n); }
+    explicit Scratch(size_t size) : n(size), p(HugePageAllocator<T>().allocate(size)) {}
+    ~Scratch() { release(); }
     Scratch(const Scratch&) = delete;
     Scratch& operator=(const Scratch&) = delete;
-    TmpNode& operator[](size_t i) { return p[i]; }
+    void release() {
+      if (p != nullptr) HugePageAllocator<T>().deallocate(p, n);
+      p = nullptr;
+    }
+    T& operator[](size_t i) { return p[i]; }
+    const T& operator[](size_t i) const { return p[i]; }
+    T* data() { return p; }
     size_t n;
-    TmpNode* p;
-  } nodes_;
-  std::atomic<uint32_t> next_{0};
-  double root_area_ = 0;
+    T* p;
+  };
+
+  size_t count_;
+  Scratch<Ref> refs_;
+  Bounds root_;
+  uint32_t chunk_;
+  std::vector<Cursor> cursors_;
+  HugeVector<uint32_t>* order_ = nullptr;
 };
 
 }  // namespace

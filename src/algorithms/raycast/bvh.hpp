@@ -66,6 +66,9 @@ struct Bvh {
 
 constexpr int kBins = 16;
 constexpr int kMaxLeafSize = 4;
+// Nodes of at most this many primitives sweep the SAH over every split position (centroids
+// sorted per axis) instead of binning: exact, and cheaper than 16 bins at that size.
+constexpr int kSweepMaxSize = 32;
 constexpr int kMaxDepth = 64;  // a traversal stack of this size never overflows
 
 // Builds over `count` primitives, box_of(i) giving primitive i's box (finite, non-empty; called

@@ -2,11 +2,15 @@
 // 256 KiB and more are rounded up to whole 2 MiB pages and marked for transparent huge pages,
 // because first-touch page faults of 4 KiB pages otherwise cost about as much as the BVH build
 // itself (measured: ~10 us each in a VM). Smaller blocks come from operator new as usual.
+// resize() default-initialises: elements of trivial types (BVH nodes, indices, positions) are left
+// unwritten for the caller to fill, so a big array is not first zeroed on one thread and then
+// written again; its pages are first touched by the (parallel) code that fills it.
 #pragma once
 
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -36,6 +40,14 @@ struct HugePageAllocator {
     madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
 #endif
     return static_cast<T*>(p);
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      ::new (static_cast<void*>(p)) U;
+    } else {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
   }
   void deallocate(T* p, size_t n) {
     if (n * sizeof(T) < kThreshold) {

@@ -6,6 +6,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "core/polygon.hpp"
 
@@ -137,6 +138,16 @@ void RayScene::build(const Scene& scene) {
   const std::vector<int32_t> first_face = scene.first_face_ids();
   HugeVector<glm::vec3> world;
   HugeVector<Tri> tris;  // scene order
+  // Sized once: growing them object by object would copy them and touch fresh pages each time.
+  size_t positions = 0, triangles = 0;
+  for (const Object& obj : scene.objects) {
+    if (obj.kind != Object::Kind::kMesh) continue;
+    const Mesh& mesh = scene.meshes[obj.mesh];
+    positions += mesh.positions.size();
+    triangles += mesh.indices.size() - 2 * mesh.face_count();
+  }
+  world.reserve(positions);
+  tris.reserve(triangles);
   spheres_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
@@ -144,12 +155,23 @@ void RayScene::build(const Scene& scene) {
       triangulate_object(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris);
     }
   }
-  const auto finite_tri = [&](const Tri& t) {
-    return finite(world[t.v[0]]) && finite(world[t.v[1]]) && finite(world[t.v[2]]);
-  };
+  // Only when some position is not finite do the triangles need a (sequential) filtering pass.
+  const bool all_finite = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, world.size(), 16384), true,
+      [&](const tbb::blocked_range<size_t>& r, bool ok) {
+        for (size_t i = r.begin(); i != r.end() && ok; ++i) ok = finite(world[i]);
+        return ok;
+      },
+      [](bool a, bool b) { return a && b; });
   const size_t all = tris.size();
-  tris.erase(std::remove_if(tris.begin(), tris.end(), [&](const Tri& t) { return !finite_tri(t); }),
-             tris.end());
+  if (!all_finite) {
+    const auto finite_tri = [&](const Tri& t) {
+      return finite(world[t.v[0]]) && finite(world[t.v[1]]) && finite(world[t.v[2]]);
+    };
+    tris.erase(
+        std::remove_if(tris.begin(), tris.end(), [&](const Tri& t) { return !finite_tri(t); }),
+        tris.end());
+  }
   skipped_ = all - tris.size();
   triangles_ = tris.size();
 

@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "algorithms/raycast/huge_pages.hpp"
 #include "algorithms/raycast/ray_scene.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/frame.hpp"
@@ -49,7 +50,7 @@ class Tracer {
     glm::dvec3 base;
     double kr, kt, ior;
   };
-  std::vector<Surface> face_surface_;  // per face id
+  HugeVector<Surface> face_surface_;  // per face id (big: 48 bytes a face)
   DirectionalLight light_;
   std::vector<PointLight> point_lights_;
   glm::dvec3 background_{0.0};

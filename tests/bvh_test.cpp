@@ -47,6 +47,12 @@ std::vector<Box> random_boxes(size_t n, unsigned seed) {
 
 bool same_box(const Node& n, const Box& b) { return n.lo() == b.lo && n.hi() == b.hi; }
 
+// In double, as the statistics compute it (float overflows for extents beyond 1e19).
+double half_area(const glm::vec3& lo, const glm::vec3& hi) {
+  const glm::dvec3 e = glm::dvec3(hi) - glm::dvec3(lo);
+  return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+
 // Walks the tree: every node's box is exactly its content's bounds, leaves hold 1 to
 // kMaxLeafSize primitives, right children and leaf ranges lie where the depth-first layout puts
 // them, every primitive appears exactly once in `order`, and the statistics are those of the tree.
@@ -56,7 +62,7 @@ void expect_valid(const Bvh& bvh, const std::vector<Box>& boxes) {
   std::sort(sorted.begin(), sorted.end());
   for (size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i) << "order is no permutation";
   ASSERT_FALSE(bvh.nodes.empty());
-  const double root_area = Box{bvh.nodes[0].lo(), bvh.nodes[0].hi()}.half_area();
+  const double root_area = half_area(bvh.nodes[0].lo(), bvh.nodes[0].hi());
   size_t next = 0, leaves = 0, max_depth = 0, max_leaf = 0;
   uint32_t next_prim = 0;
   double sah = 0;
@@ -66,7 +72,7 @@ void expect_valid(const Bvh& bvh, const std::vector<Box>& boxes) {
     ++next;
     const Node& n = bvh.nodes[index];
     max_depth = std::max(max_depth, depth);
-    const double rel = root_area > 0 ? Box{n.lo(), n.hi()}.half_area() / root_area : 1.0;
+    const double rel = root_area > 0 ? half_area(n.lo(), n.hi()) / root_area : 1.0;
     Box b;
     if (n.count > 0) {
       EXPECT_LE(n.count, kMaxLeafSize);
@@ -219,6 +225,22 @@ TEST(Bvh, ExponentialSpacingGivesADeepValidTree) {
   const Bvh bvh = build(boxes);
   expect_valid(bvh, boxes);
   EXPECT_GT(bvh.stats.max_depth, 40u);
+}
+
+TEST(Bvh, CoordinatesNearTheFloatLimitKeepBoxesExact) {
+  // Near +-FLT_MAX a centroid (lo + hi) overflows to infinity and its position in the bins is
+  // not a number; binning and partitioning must still put every box on the same side.
+  const float big = std::numeric_limits<float>::max() * 0.9f;
+  std::vector<Box> boxes = random_boxes(2000, 5);
+  for (int i = 0; i < 200; ++i) {
+    const float x = i % 2 == 0 ? big : -big, y = float(i), z = float(i % 7);
+    boxes.push_back(cube(x, y, z, 1.0f));
+    Box wide;
+    wide.grow(glm::vec3(-big, y, z));
+    wide.grow(glm::vec3(big, y + 1, z + 1));
+    boxes.push_back(wide);
+  }
+  expect_valid(build(boxes), boxes);
 }
 
 TEST(Bvh, TreeIsIdenticalForEveryThreadCount) {

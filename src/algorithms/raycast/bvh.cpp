@@ -53,6 +53,11 @@ inline V4 select(V4i mask, V4 a, V4 b) {
 }
 inline V4 v4(const glm::vec3& v) { return V4{v.x, v.y, v.z, 0.0f}; }
 inline glm::vec3 vec3(V4 v) { return {v[0], v[1], v[2]}; }
+// In double for the statistics, where float products of extents beyond 1e19 would overflow.
+inline double half_area_double(V4 lo, V4 hi) {
+  const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
+  return x >= 0 ? x * y + y * z + z * x : 0.0;
+}
 inline float half_area(V4 lo, V4 hi) {
   const V4 e = hi - lo;
   return e[0] >= 0 ? e[0] * e[1] + e[1] * e[2] + e[2] * e[0] : 0.0f;  // 0 for an empty box
@@ -114,12 +119,13 @@ struct Binner {
       scale[a] = extent[a] > 0 ? float(kBins) * (1.0f - 1e-6f) / extent[a] : 0.0f;
     }
   }
-  // Where c lies, in bins (0 up to kBins; the last bin's far border rounds either way).
-  V4 position(V4 c) const { return (c - lo) * scale; }
+  // The binning and the partition both use this, so they always agree: a centroid that
+  // overflowed to infinity has no position (not a number), which converts to INT_MIN, bin 0.
   V4i bins(V4 c) const {
-    const V4i k = __builtin_convertvector(position(c), V4i);
-    const V4i last = {kBins - 1, kBins - 1, kBins - 1, kBins - 1};
-    return k < last ? k : last;  // k >= 0, as c >= lo
+    const V4i k = __builtin_convertvector((c - lo) * scale, V4i);
+    const V4i first = {0, 0, 0, 0}, last = {kBins - 1, kBins - 1, kBins - 1, kBins - 1};
+    const V4i above = k > first ? k : first;
+    return above < last ? above : last;
   }
 };
 
@@ -225,7 +231,7 @@ class Builder {
         if (out[k].count == 0) out[k].offset += at;
       }
     });
-    const double root_area = half_area(root_.lo, root_.hi);
+    const double root_area = half_area_double(root_.lo, root_.hi);
     bvh.stats.nodes = bvh.nodes.size();
     bvh.stats.leaves = tree.stats.leaves;
     bvh.stats.max_depth = tree.stats.max_depth;
@@ -277,8 +283,7 @@ class Builder {
     tbb::parallel_invoke([&] { child[0] = build(begin, s.mid, s.left, depth + 1); },
                          [&] { child[1] = build(s.mid, end, s.right, depth + 1); });
     t.size = 1 + child[0].size + child[1].size;
-    const double area = half_area(b.lo, b.hi);
-    t.stats = {0, 0, 0, area * kTraversalCost, kTraversalCost};
+    t.stats = {0, 0, 0, half_area_double(b.lo, b.hi) * kTraversalCost, kTraversalCost};
     t.stats.add(child[0].stats);
     t.stats.add(child[1].stats);
     return t;
@@ -304,7 +309,7 @@ class Builder {
   }
 
   static void add_inner(const V4& lo, const V4& hi, TreeStats& stats) {
-    stats.area_cost += double(half_area(lo, hi)) * kTraversalCost;
+    stats.area_cost += half_area_double(lo, hi) * kTraversalCost;
     stats.cost += kTraversalCost;
   }
 
@@ -313,7 +318,7 @@ class Builder {
                        uint32_t count, int depth, TreeStats& stats) {
     out[index] = make_node(lo, hi, first, count, 0);
     const double cost = double(kIntersectionCost) * count;
-    stats.add({1, size_t(depth), count, double(half_area(lo, hi)) * cost, cost});
+    stats.add({1, size_t(depth), count, half_area_double(lo, hi) * cost, cost});
     return 1;
   }
 
@@ -405,17 +410,16 @@ class Builder {
       }
       Ref* const first = refs_.data() + begin;
       Ref* const last = refs_.data() + end;
-      const auto border = float(split);
       Ref* m;
       switch (s.axis) {
         case 0:
-          m = partition<0>(first, last, binner, border, s.left, s.right);
+          m = partition<0>(first, last, binner, split, s.left, s.right);
           break;
         case 1:
-          m = partition<1>(first, last, binner, border, s.left, s.right);
+          m = partition<1>(first, last, binner, split, s.left, s.right);
           break;
         default:
-          m = partition<2>(first, last, binner, border, s.left, s.right);
+          m = partition<2>(first, last, binner, split, s.left, s.right);
       }
       s.mid = uint32_t(m - refs_.data());
       return s;
@@ -435,18 +439,18 @@ class Builder {
     return s;
   }
 
-  // Moves the refs of [first, last) whose centroid lies left of `border` (in bins) on axis A to
+  // Moves the refs of [first, last) whose centroid's bin on axis A is below `split` to
   // the front, in place, and returns the first of the others; grows the centroid bounds of either
   // side. Blocks of refs are classified without branches into offsets of the misplaced ones,
   // which are then swapped pairwise (BlockQuicksort).
   template <int A>
-  static Ref* partition(Ref* first, Ref* last, const Binner& binner, float border, Bounds& left,
+  static Ref* partition(Ref* first, Ref* last, const Binner& binner, int split, Bounds& left,
                         Bounds& right) {
     constexpr int kBlock = 64;
     V4 llo = left.clo, lhi = left.chi, rlo = right.clo, rhi = right.chi;
     const auto goes_left = [&](const Ref& r) {
       const V4 c = r.centroid2();
-      const bool l = binner.position(c)[A] < border;
+      const bool l = binner.bins(c)[A] < split;
       const V4i m = V4i{0, 0, 0, 0} - int32_t(l);
       llo = vmin(llo, select(m, c, kEmptyLo)), lhi = vmax(lhi, select(m, c, kEmptyHi));
       rlo = vmin(rlo, select(m, kEmptyLo, c)), rhi = vmax(rhi, select(m, kEmptyHi, c));

@@ -27,6 +27,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "vsd/error.hpp"
+
 namespace vsd::raycast {
 
 namespace {
@@ -74,7 +76,9 @@ struct Tracer::Context {
 };
 
 void Tracer::build(const Scene& scene) {
-  std::vector<Surface> surfaces;
+  if (scene.materials.empty()) throw Error("the scene has no materials (not even the default)");
+  std::vector<Surface>& surfaces = face_surface_.surfaces;
+  surfaces.clear();
   for (const Material& m : scene.materials) {
     const double kr = std::clamp(double(m.reflectivity), 0.0, 1.0);
     surfaces.push_back({glm::dvec3(m.base_color), kr,
@@ -82,23 +86,24 @@ void Tracer::build(const Scene& scene) {
                         std::max(1.0, double(m.ior))});
   }
   const auto surface = [&](uint32_t material) {
-    return material < surfaces.size() ? surfaces[material] : surfaces.at(0);
+    return material < surfaces.size() ? material : uint32_t(0);
   };
   light_ = scene.light;
   point_lights_ = scene.point_lights;
   background_ = glm::dvec3(scene.background);
-  face_surface_.assign(scene.face_count(), surface(0));
+  HugeVector<uint32_t>& index = face_surface_.index;
+  index.assign(scene.face_count(), 0);
   const std::vector<int32_t> first = scene.first_face_ids();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     const auto f0 = size_t(first[o]);
     if (obj.kind == Object::Kind::kSphere) {
-      face_surface_[f0] = surface(obj.material.value_or(0));
+      index[f0] = surface(obj.material.value_or(0));
       continue;
     }
     const Mesh& mesh = scene.meshes[obj.mesh];
     for (size_t f = 0; f < mesh.face_count(); ++f) {
-      face_surface_[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
+      index[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
     }
   }
   const Bounds b = scene.bounds();

@@ -50,7 +50,17 @@ class Tracer {
     glm::dvec3 base;
     double kr, kt, ior;
   };
-  HugeVector<Surface> face_surface_;  // per face id (big: 48 bytes a face)
+  // Per face id, its surface: an index per face (4 bytes where a Surface takes 48, and the table
+  // is made for every scene the ray caster builds, traced or not) into one Surface per material.
+  struct FaceSurfaces {
+    const Surface& operator[](size_t face) const { return surfaces[index[face]]; }
+    // The distinct surfaces.
+    auto begin() const { return surfaces.begin(); }
+    auto end() const { return surfaces.end(); }
+    std::vector<Surface> surfaces;
+    HugeVector<uint32_t> index;
+  };
+  FaceSurfaces face_surface_;
   DirectionalLight light_;
   std::vector<PointLight> point_lights_;
   glm::dvec3 background_{0.0};

@@ -49,9 +49,12 @@ struct alignas(32) Node {
 };
 static_assert(sizeof(Node) == 32);
 
+// The SAH's costs: of traversing an inner node, and of testing one primitive.
+constexpr float kTraversalCost = 2.0f, kIntersectionCost = 1.0f;
+
 struct BvhStats {
   size_t nodes = 0, leaves = 0, max_depth = 0, max_leaf = 0;
-  double sah_cost = 0;  // with traversal cost 1 and intersection cost 1 per primitive
+  double sah_cost = 0;  // expected cost of a random ray (kTraversalCost, kIntersectionCost)
   double build_ms = 0;
 };
 
@@ -63,6 +66,9 @@ struct Bvh {
 
 constexpr int kBins = 16;
 constexpr int kMaxLeafSize = 4;
+// Nodes of at most this many primitives sweep the SAH over every split position (centroids
+// sorted per axis) instead of binning: exact, and cheaper than 16 bins at that size.
+constexpr int kSweepMaxSize = 32;
 constexpr int kMaxDepth = 64;  // a traversal stack of this size never overflows
 
 // Builds over `count` primitives, box_of(i) giving primitive i's box (finite, non-empty; called

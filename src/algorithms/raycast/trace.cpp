@@ -29,6 +29,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/progress.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd::raycast {
 
@@ -79,7 +80,9 @@ struct Tracer::Context {
 };
 
 void Tracer::build(const Scene& scene) {
-  std::vector<Surface> surfaces;
+  if (scene.materials.empty()) throw Error("the scene has no materials (not even the default)");
+  std::vector<Surface>& surfaces = face_surface_.surfaces;
+  surfaces.clear();
   for (const Material& m : scene.materials) {
     const double kr = std::clamp(double(m.reflectivity), 0.0, 1.0);
     surfaces.push_back({glm::dvec3(m.base_color), kr,
@@ -87,12 +90,13 @@ void Tracer::build(const Scene& scene) {
                         std::max(1.0, double(m.ior))});
   }
   const auto surface = [&](uint32_t material) {
-    return material < surfaces.size() ? surfaces[material] : surfaces.at(0);
+    return material < surfaces.size() ? material : uint32_t(0);
   };
   light_ = scene.light;
   point_lights_ = scene.point_lights;
   background_ = glm::dvec3(scene.background);
-  face_surface_.assign(scene.face_count(), surface(0));
+  HugeVector<uint32_t>& index = face_surface_.index;
+  index.assign(scene.face_count(), 0);
   const std::vector<int32_t> first = scene.first_face_ids();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
@@ -104,19 +108,19 @@ void Tracer::build(const Scene& scene) {
         for (size_t f = 0; f < leaf.faces; ++f) {
           const uint32_t own =
               n.op == CsgNode::Op::kMesh ? scene.meshes[n.mesh].face_material[f] : 0;
-          face_surface_[f0 + leaf.first_face + f] =
+          index[f0 + leaf.first_face + f] =
               surface(n.material.value_or(obj.material.value_or(own)));
         }
       }
       continue;
     }
     if (obj.kind != Object::Kind::kMesh) {  // a sphere or a plane: one face
-      face_surface_[f0] = surface(obj.material.value_or(0));
+      index[f0] = surface(obj.material.value_or(0));
       continue;
     }
     const Mesh& mesh = scene.meshes[obj.mesh];
     for (size_t f = 0; f < mesh.face_count(); ++f) {
-      face_surface_[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
+      index[f0 + f] = surface(obj.material.value_or(mesh.face_material[f]));
     }
   }
   any_transmissive_ = std::any_of(face_surface_.begin(), face_surface_.end(),

@@ -8,11 +8,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "vsd/error.hpp"
 
@@ -95,6 +99,29 @@ inline void parse_args(int argc, char** argv, Args& args, const ExtraFlags& extr
   if (args.mesh.empty()) throw Error("no MESH given");
   if (args.threads == 0)
     args.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// One side's entry in a benchmark's JSON "results" array.
+inline nlohmann::ordered_json result_json(const Args& args, const char* algo, size_t faces,
+                                          const Timing& t, double build_ms) {
+  nlohmann::ordered_json r;
+  r["algo"] = algo;
+  r["frame_ms_median"] = t.median;
+  r["frame_ms_min"] = t.min;
+  r["frames"] = args.frames;
+  r["faces"] = faces;
+  r["width"] = args.width;
+  r["height"] = args.height;
+  r["build_ms"] = build_ms;
+  return r;
+}
+
+// Writes the benchmark's JSON to `path`, or throws a one-line error naming it.
+inline void write_json(const std::string& path, const nlohmann::ordered_json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  out.close();
+  if (!out) throw vsd::Error(path + ": cannot write: " + std::strerror(errno));
 }
 
 // A benchmark's main: parse(args) reads the flags (a bad one prints the usage, exit 2), then

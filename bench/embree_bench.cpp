@@ -12,12 +12,10 @@
 // --embree-only runs only the Embree half. Without it, a vsd that has no "raycast" algorithm yet
 // still gets the Embree half measured and reported, but the exit status is 1.
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -44,7 +42,9 @@ namespace {
 
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
+using vsd::bench::result_json;
 using vsd::bench::Timing;
+using vsd::bench::write_json;
 
 struct Args : vsd::bench::Args {
   int grid = 1;
@@ -325,15 +325,7 @@ int run(const Args& args) {
 
   if (!args.json.empty()) {
     auto result = [&](const char* algo, const Timing& t, double build_ms) {
-      nlohmann::ordered_json r;
-      r["algo"] = algo;
-      r["frame_ms_median"] = t.median;
-      r["frame_ms_min"] = t.min;
-      r["frames"] = args.frames;
-      r["faces"] = ts.face_normal.size();
-      r["width"] = args.width;
-      r["height"] = args.height;
-      r["build_ms"] = build_ms;
+      nlohmann::ordered_json r = result_json(args, algo, ts.face_normal.size(), t, build_ms);
       r["mrays_per_s"] = mrays(t);
       return r;
     };
@@ -356,10 +348,7 @@ int run(const Args& args) {
     } else {
       j["vsd_unavailable"] = args.embree_only ? "--embree-only" : missing;
     }
-    std::ofstream out(args.json);
-    out << j.dump(2) << "\n";
-    out.close();
-    if (!out) throw vsd::Error(args.json + ": cannot write: " + std::strerror(errno));
+    write_json(args.json, j);
   }
   return raycast || args.embree_only ? 0 : 1;
 }

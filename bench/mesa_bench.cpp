@@ -3,12 +3,10 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -29,7 +27,9 @@ namespace {
 using vsd::bench::Args;
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
+using vsd::bench::result_json;
 using vsd::bench::Timing;
+using vsd::bench::write_json;
 
 int run(const Args& args) {
   // llvmpipe sizes its thread pool from this when the first context is created.
@@ -98,29 +98,16 @@ int run(const Args& args) {
       v.median, v.min, m.median, m.min, ratio);
 
   if (!args.json.empty()) {
-    auto result = [&](const char* algo, const Timing& t, double build_ms) {
-      nlohmann::ordered_json r;
-      r["algo"] = algo;
-      r["frame_ms_median"] = t.median;
-      r["frame_ms_min"] = t.min;
-      r["frames"] = args.frames;
-      r["faces"] = ts.face_normal.size();
-      r["width"] = args.width;
-      r["height"] = args.height;
-      r["build_ms"] = build_ms;
-      return r;
-    };
+    const size_t faces = ts.face_normal.size();
     nlohmann::ordered_json j;
     j["mesh"] = args.mesh;
     j["threads"] = args.threads;
     j["gl_renderer"] = mesa.gl_renderer();
-    j["results"] = {result("zbuffer", v, vsd_build_ms), result("llvmpipe", m, mesa_build_ms)};
+    j["results"] = {result_json(args, "zbuffer", faces, v, vsd_build_ms),
+                    result_json(args, "llvmpipe", faces, m, mesa_build_ms)};
     j["ratio_llvmpipe_over_vsd"] = ratio;
     j["agreement"] = agreement.fraction;
-    std::ofstream out(args.json);
-    out << j.dump(2) << "\n";
-    out.close();
-    if (!out) throw vsd::Error(args.json + ": cannot write: " + std::strerror(errno));
+    write_json(args.json, j);
   }
   return 0;
 }

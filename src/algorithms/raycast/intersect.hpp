@@ -369,19 +369,22 @@ inline bool intersect_sphere(const Ray& ray, const SpherePrim& s, uint32_t index
   return false;
 }
 
+// The factor 1 + 2 gamma(3) (Ize 2013) by which every slab test (hit_box and the SIMD traversals)
+// widens its far distance, so rounding never loses a box the ray touches.
+constexpr float kSlabWiden =
+    1.0f + 2.0f * ((3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
+                   (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f));
+
 // Slab test (Ize 2013): true when the box (min x, y, z, max x, y, z) is entered before tmax and
 // left after ray.tnear; `enter` gets the entry distance. The near and far slab of each axis are
 // picked by the ray's direction signs (no min/max per axis); the far distance is widened by
 // 1 + 2 gamma(3), so rounding never loses a box the ray touches.
 inline bool hit_box(const float* box, const Ray& r, float tmax, float& enter) {
-  constexpr float kGamma3 = (3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
-                            (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f);
-  constexpr float kWiden = 1.0f + 2.0f * kGamma3;
   const float nx = (box[r.near[0]] - r.org.x) * r.inv.x, fx = (box[r.far[0]] - r.org.x) * r.inv.x;
   const float ny = (box[r.near[1]] - r.org.y) * r.inv.y, fy = (box[r.far[1]] - r.org.y) * r.inv.y;
   const float nz = (box[r.near[2]] - r.org.z) * r.inv.z, fz = (box[r.far[2]] - r.org.z) * r.inv.z;
   enter = std::max(std::max(nx, ny), std::max(nz, r.tnear));
-  const float leave = std::min(std::min(fx, fy), fz) * kWiden;
+  const float leave = std::min(std::min(fx, fy), fz) * kSlabWiden;
   return enter <= std::min(leave, tmax);
 }
 

@@ -31,9 +31,7 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
                    uint32_t start) {
   const hn::CappedTag<float, kWidth> d;
   const size_t lanes = hn::Lanes(d);
-  constexpr float kGamma3 = (3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
-                            (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f);
-  const auto widen = hn::Set(d, 1.0f + 2.0f * kGamma3);
+  const auto widen = hn::Set(d, kSlabWiden);
   const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
   const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
   const auto tnear = hn::Set(d, ray.tnear);
@@ -202,9 +200,7 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
   const hn::CappedTag<float, kPacket> d;
   const size_t lanes = hn::Lanes(d);
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  constexpr float kGamma3 = (3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
-                            (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f);
-  const auto widen = hn::Set(d, 1.0f + 2.0f * kGamma3);
+  const auto widen = hn::Set(d, kSlabWiden);
   PacketSoA p;
   for (int l = 0; l < kPacket; ++l) {
     const bool in = l < packet.size;

@@ -31,8 +31,8 @@ class Collapser {
       for (int i = 0; i < n; ++i) {
         const Node& c = nodes_[kids[i]];
         if (c.count > 0) continue;
-        Box box{c.lo(), c.hi()};
-        if (box.half_area() > best_area) best = i, best_area = box.half_area();
+        const float area = Box{c.lo(), c.hi()}.half_area();
+        if (area > best_area) best = i, best_area = area;
       }
       if (best < 0) break;
       const uint32_t opened = kids[best];

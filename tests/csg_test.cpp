@@ -386,10 +386,7 @@ TEST(Csg, RealMeshLeafAgreesWithTheMeshObject) {
   const std::string path = std::string(VSD_MESH_DIR) + "/armadillo.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
   Scene plain = load_scene(path);
-  View v;
-  v.width = 160;
-  v.height = 120;
-  v.camera = frame_bounds(plain.bounds(), double(v.width) / v.height);
+  View v = test::framed(plain, 160, 120);
   const Frame want = render(plain, v);
   Scene solid = plain;
   solid.objects[0] = csg({mesh_leaf(0)});

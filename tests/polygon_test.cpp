@@ -677,10 +677,7 @@ TEST(Polygon, MeshesAgreeWithTheZBufferAndTheTriangulation) {
     std::vector<int32_t> face_of;
     const Scene tri = triangulated(s, face_of);
     for (int view = 0; view < 3; ++view) {
-      View v;
-      v.width = 400;
-      v.height = 300;
-      v.camera = frame_bounds(s.bounds(), double(v.width) / v.height);
+      View v = test::framed(s, 400, 300);
       const glm::dvec3 c = v.camera.target;
       v.camera.eye =
           c + glm::dmat3(glm::rotate(glm::dmat4(1.0), 1.9 * view, glm::dvec3(0.3, 1, 0.2))) *

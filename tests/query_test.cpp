@@ -89,10 +89,7 @@ TEST(RayCastQuery, VisibleFacesMatchTheRenderedFrame) {
   const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
   const Scene s = load_scene(path);
-  View v;
-  v.width = 200;
-  v.height = 150;
-  v.camera = frame_bounds(s.bounds(), double(v.width) / v.height);
+  View v = test::framed(s, 200, 150);
   auto rc = make_algorithm("raycast");
   rc->build(s);
   const Frame f = rc->render(v, {});

@@ -494,10 +494,7 @@ TEST(RayCast, FrameIsIdenticalForEveryThreadCount) {
   const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
   const Scene s = load_scene(path);
-  View v;
-  v.width = 301;
-  v.height = 199;
-  v.camera = frame_bounds(s.bounds(), double(v.width) / v.height);
+  View v = test::framed(s, 301, 199);
   auto rc = make_algorithm("raycast");
   rc->build(s);
   RenderOptions o;

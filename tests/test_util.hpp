@@ -89,6 +89,15 @@ inline Mesh box_mesh(glm::vec3 lo = glm::vec3(-1), glm::vec3 hi = glm::vec3(1)) 
   return m;
 }
 
+// A w x h view whose camera frames the scene's bounds.
+inline View framed(const Scene& s, int w, int h) {
+  View v;
+  v.width = w;
+  v.height = h;
+  v.camera = frame_bounds(s.bounds(), double(w) / h);
+  return v;
+}
+
 // The frame the named algorithm renders of the scene, built for it.
 inline Frame render_with(std::string_view algo, const Scene& s, const View& v,
                          const RenderOptions& o = {}) {

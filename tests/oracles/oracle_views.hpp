@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/scene.hpp"
 
@@ -18,13 +19,6 @@ inline std::string mesh_path(const std::string& name) {
   return p;
 }
 
-// A w x h view whose camera frames the scene's bounds.
-inline View framed(const Scene& s, int w, int h) {
-  View v;
-  v.width = w;
-  v.height = h;
-  v.camera = frame_bounds(s.bounds(), double(w) / h);
-  return v;
-}
+using test::framed;
 
 }  // namespace vsd

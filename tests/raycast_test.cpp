@@ -430,27 +430,6 @@ TEST(RayCast, OrthographicNearerFaceWinsWithExactDepth) {
   EXPECT_EQ(f.stats.get("hits"), 164.0);
 }
 
-TEST(RayCast, CullingHonoursWindingAsSeen) {
-  test::MeshBuilder b;
-  b.face({b.vertex(2, 2), b.vertex(2, 8), b.vertex(8, 8), b.vertex(8, 2)});      // front
-  b.face({b.vertex(12, 2), b.vertex(18, 2), b.vertex(18, 8), b.vertex(12, 8)});  // back
-  const Scene s = one_mesh(b.mesh);
-  const View v = test::pixel_view(20, 10);
-  RenderOptions o;
-  o.cull = CullMode::kBack;
-  Frame f = render(s, v, o);
-  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], -1);
-  o.cull = CullMode::kFront;
-  f = render(s, v, o);
-  EXPECT_EQ(f.face[f.pixel(5, 5)], -1);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
-  o.cull = CullMode::kNone;
-  f = render(s, v, o);
-  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
-}
-
 TEST(RayCast, CullingAClosedMeshUnderPerspective) {
   const Scene s = one_mesh(icosphere(2));
   View v;

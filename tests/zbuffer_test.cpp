@@ -73,28 +73,19 @@ TEST(ZBuffer, BackFaceCullingUsesTheEyeToFaceVector) {
   EXPECT_EQ(facing(normal, {-3, 0, -2}, c), Facing::kEdgeOn);
 }
 
-TEST(ZBuffer, CullingDropsBackFacesAndCountsThem) {
+// The culling convention itself is checked for every algorithm in conventions_test.cpp; here the
+// z-buffer's count of the faces it drops.
+TEST(ZBuffer, CullingCountsTheFacesItDrops) {
   test::MeshBuilder b;
-  // Pixel coordinates run y down: down-right-up is counter-clockwise as the viewer sees it.
   b.face({b.vertex(2, 2), b.vertex(2, 8), b.vertex(8, 8), b.vertex(8, 2)});      // front
   b.face({b.vertex(12, 2), b.vertex(18, 2), b.vertex(18, 8), b.vertex(12, 8)});  // back
   Scene s;
   test::add_mesh_object(s, b.mesh);
-  const View v = test::pixel_view(20, 10);
   RenderOptions o;
   o.cull = CullMode::kBack;
-  Frame f = render(s, v, o);
-  EXPECT_EQ(f.stats.get("faces_culled"), 1.0);
-  EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], -1);
-  o.cull = CullMode::kFront;
-  f = render(s, v, o);
-  EXPECT_EQ(f.face[f.pixel(5, 5)], -1);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+  EXPECT_EQ(render(s, test::pixel_view(20, 10), o).stats.get("faces_culled"), 1.0);
   o.cull = CullMode::kNone;
-  f = render(s, v, o);
-  EXPECT_EQ(f.stats.get("faces_culled"), 0.0);
-  EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+  EXPECT_EQ(render(s, test::pixel_view(20, 10), o).stats.get("faces_culled"), 0.0);
 }
 
 // Two parallel planes a small gap apart, 50 units away, near plane at 0.01: window z crowds towards

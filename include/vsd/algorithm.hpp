@@ -2,7 +2,6 @@
 // render any number of views. Made by name from a registry; an unknown name is a vsd::Error.
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -10,34 +9,10 @@
 
 #include "vsd/camera.hpp"
 #include "vsd/frame.hpp"
+#include "vsd/options.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd {
-
-enum class CullMode { kNone, kBack, kFront };
-
-// How a rasteriser stores depth internally. kFloat32: window z in [0, 1] as float; kUnorm24 and
-// kUnorm16: window z as fixed point; kReversedFloat32: 1 - window z as float (near = 1), which
-// spreads float precision evenly over view depth. The Frame's depth output is view-axis depth in
-// every case.
-enum class DepthFormat { kFloat32, kUnorm24, kUnorm16, kReversedFloat32 };
-
-struct RenderOptions {
-  CullMode cull = CullMode::kNone;
-  DepthFormat depth_format = DepthFormat::kFloat32;
-  int threads = 0;          // 0: every core. Results never depend on it.
-  std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
-  // Ray tracing (raycast only; other algorithms ignore them, and the CLI refuses them there):
-  // samples x samples rays per pixel on a regular grid, box-filtered, and up to max_depth bounces
-  // of mirror reflection and refraction. With either above its default the algorithm fills
-  // Frame::color itself (with shadows); face ids and depth still come from the pixel-centre ray.
-  int samples = 1;
-  int max_depth = 0;
-  // Long renders (ray tracing with samples > 1 or max_depth > 0) call this as work finishes, with
-  // the steps done and the total (image rows): from any thread but never two calls at once, at
-  // most every 0.1 s, and always once at the end. Empty: no reports.
-  std::function<void(int done, int total)> progress;
-};
 
 class Algorithm {
  public:

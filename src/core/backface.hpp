@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/triangle_scene.hpp"
-#include "vsd/algorithm.hpp"
+#include "vsd/options.hpp"
 #include "vsd/camera.hpp"
 
 namespace vsd {

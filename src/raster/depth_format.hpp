@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "vsd/algorithm.hpp"
+#include "vsd/options.hpp"
 
 namespace vsd {
 

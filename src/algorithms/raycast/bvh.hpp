@@ -12,7 +12,7 @@
 
 #include <glm/glm.hpp>
 
-#include "algorithms/raycast/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 
 namespace vsd::raycast {
 

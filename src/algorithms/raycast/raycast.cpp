@@ -153,7 +153,7 @@ class RayCast final : public Algorithm {
     static constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 255},
                                                      {255, 120, 40, 255},  {230, 50, 90, 255},
                                                      {150, 80, 230, 255},  {60, 170, 255, 255}};
-    const raycast::HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
+    const HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
     if (nodes.empty()) return pic;
     // Deepest levels first, so the coarse boxes stay on top.
     std::vector<std::pair<uint32_t, int>> todo{{0u, 0}}, boxes;

@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "algorithms/raycast/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 #include "algorithms/raycast/ray_scene.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/frame.hpp"

@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "algorithms/raycast/bvh.hpp"
-#include "algorithms/raycast/huge_pages.hpp"
+#include "core/huge_pages.hpp"
 
 namespace vsd::raycast {
 

@@ -1,4 +1,4 @@
-// An allocator for the ray caster's big arrays (primitives, BVH nodes, build scratch): blocks of
+// An allocator for big arrays (flattened scenes, primitives, BVH nodes, build scratch): blocks of
 // 256 KiB and more are rounded up to whole 2 MiB pages and marked for transparent huge pages,
 // because first-touch page faults of 4 KiB pages otherwise cost about as much as the BVH build
 // itself (measured: ~10 us each in a VM). Smaller blocks come from operator new as usual.
@@ -17,7 +17,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace vsd::raycast {
+namespace vsd {
 
 template <class T>
 struct HugePageAllocator {
@@ -65,4 +65,4 @@ struct HugePageAllocator {
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
-}  // namespace vsd::raycast
+}  // namespace vsd

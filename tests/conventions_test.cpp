@@ -1,8 +1,12 @@
 // Conventions every algorithm obeys (docs/conventions.md), checked for each one the registry has.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
+#include "vsd/io.hpp"
 
 namespace vsd {
 namespace {
@@ -31,6 +35,128 @@ TEST_P(Conventions, CullingHonoursWindingAsSeen) {
   f = test::render_with(GetParam(), s, v, o);
   EXPECT_EQ(f.face[f.pixel(5, 5)], 0);
   EXPECT_EQ(f.face[f.pixel(15, 5)], 1);
+}
+
+// A square facing the eye, centred on the view axis at view depth `depth`, `side` wide.
+Scene square_at(double depth, double side) {
+  Mesh m;
+  const auto h = float(side / 2), z = float(-depth);
+  m.positions = {{-h, -h, z}, {h, -h, z}, {h, h, z}, {-h, h, z}};
+  m.add_face({0, 1, 2, 3});
+  Scene s;
+  test::add_mesh_object(s, m);
+  return s;
+}
+
+View looking_down_z(double near, double far, double fovy, int size = 64) {
+  View v;
+  v.width = v.height = size;
+  v.camera.eye = {0, 0, 0};
+  v.camera.target = {0, 0, -1};
+  v.camera.fovy = fovy;
+  v.camera.near = near;
+  v.camera.far = far;
+  return v;
+}
+
+size_t covered(const Frame& f) {
+  return size_t(std::count_if(f.face.begin(), f.face.end(), [](int32_t id) { return id >= 0; }));
+}
+
+// Every depth format the algorithm stores depth in, or just the default for one without a buffer.
+std::vector<DepthFormat> formats_of(const std::string& algo) {
+  if (algo == "zbuffer") {
+    return {DepthFormat::kFloat32, DepthFormat::kUnorm24, DepthFormat::kUnorm16,
+            DepthFormat::kReversedFloat32};
+  }
+  return {DepthFormat::kFloat32};
+}
+
+// A face well inside the far plane is drawn, however close to 1 its window z rounds: a depth
+// buffer cleared to a value a fragment can reach would drop it.
+TEST_P(Conventions, FacesInsideTheFarPlaneAreDrawn) {
+  const Scene s = square_at(4e5, 4e5 * 0.0155);
+  const View v = looking_down_z(0.01, 1e6, 1.0);
+  const size_t expected = covered(test::render_with("raycast", s, v));
+  ASSERT_GT(expected, 1000u);
+  for (DepthFormat fmt : formats_of(GetParam())) {
+    RenderOptions o;
+    o.depth_format = fmt;
+    EXPECT_EQ(covered(test::render_with(GetParam(), s, v, o)), expected) << int(fmt);
+  }
+}
+
+// Triangles whose planes pass (to rounding) through the eye: seen edge-on they cover no pixel
+// centre, or after snapping a few, but never with a depth outside the triangle's own.
+Scene edge_on_triangles(int n) {
+  Mesh m;
+  uint32_t seed = 12345;
+  auto rnd = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return double(seed >> 8) / double(1u << 24);
+  };
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec3 p(rnd() * 8 - 4, rnd() * 8 - 4, -10 - rnd() * 10);
+    const glm::dvec3 q = p + glm::dvec3(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5);
+    const glm::dvec3 r = p * (0.8 + 0.4 * rnd()) + (q - p) * (rnd() - 0.5);  // in plane(eye, p, q)
+    const auto base = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {glm::vec3(p), glm::vec3(q), glm::vec3(r)});
+    m.add_face({base, base + 1, base + 2});
+  }
+  Scene s;
+  test::add_mesh_object(s, m);
+  return s;
+}
+
+// The view-axis depth range of each face id's corners.
+std::vector<std::pair<double, double>> face_depth_ranges(const Scene& s, const Camera& c) {
+  std::vector<std::pair<double, double>> r;
+  for (const Object& o : s.objects) {
+    const Mesh& m = s.meshes[o.mesh];
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (uint32_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k) {
+        const glm::dvec3 p(o.transform * glm::vec4(m.positions[m.indices[k]], 1.0f));
+        lo = std::min(lo, view_depth(c, p));
+        hi = std::max(hi, view_depth(c, p));
+      }
+      r.emplace_back(lo, hi);
+    }
+  }
+  return r;
+}
+
+// A pixel's depth lies on its face: within the face's depth range (and the near and far planes),
+// to float rounding.
+void expect_depth_on_face(const Scene& s, const View& v, const Frame& f) {
+  const auto range = face_depth_ranges(s, v.camera);
+  size_t bad = 0;
+  for (size_t p = 0; p < f.face.size(); ++p) {
+    if (f.face[p] < 0) continue;
+    const auto [lo, hi] = range[size_t(f.face[p])];
+    const double d = f.depth[p], tol = 1e-6 * hi;
+    if (!(d >= std::max(lo, v.camera.near) - tol && d <= std::min(hi, v.camera.far) + tol)) ++bad;
+  }
+  EXPECT_EQ(bad, 0u) << "of " << covered(f) << " covered pixels";
+}
+
+TEST_P(Conventions, EdgeOnFacesGetTheirOwnDepth) {
+  const Scene s = edge_on_triangles(3000);
+  const View v = looking_down_z(0.5, 100, 50, 400);
+  expect_depth_on_face(s, v, test::render_with(GetParam(), s, v));
+}
+
+// `pixels_covered`, where an algorithm reports it, counts the pixels a face is visible in.
+TEST_P(Conventions, PixelsCoveredCountsVisiblePixels) {
+  const std::pair<Scene, View> cases[] = {
+      {square_at(4e5, 4e5 * 0.0155), looking_down_z(0.01, 1e6, 1.0)},
+      {edge_on_triangles(3000), looking_down_z(0.5, 100, 50, 400)},
+      {default_scene(), test::framed(default_scene(), 64, 48)}};
+  for (const auto& [s, v] : cases) {
+    const Frame f = test::render_with(GetParam(), s, v);
+    if (!f.stats.has("pixels_covered")) continue;
+    EXPECT_EQ(f.stats.get("pixels_covered"), double(covered(f)));
+  }
 }
 
 std::vector<std::string> algorithm_names() {

@@ -17,7 +17,7 @@ struct DepthTraits;
 template <>
 struct DepthTraits<DepthFormat::kFloat32> {
   using Stored = float;
-  static constexpr Stored kClear = 1.0f;
+  static constexpr Stored kClear = std::numeric_limits<float>::infinity();
   static Stored encode(double z) { return static_cast<float>(z); }
   static bool closer(Stored a, Stored b) { return a < b; }
 };
@@ -25,7 +25,7 @@ struct DepthTraits<DepthFormat::kFloat32> {
 template <>
 struct DepthTraits<DepthFormat::kReversedFloat32> {
   using Stored = float;
-  static constexpr Stored kClear = 0.0f;
+  static constexpr Stored kClear = -std::numeric_limits<float>::infinity();
   static Stored encode(double z) { return static_cast<float>(1.0 - z); }
   static bool closer(Stored a, Stored b) { return a > b; }
 };
@@ -34,10 +34,10 @@ template <int Bits>
 struct UnormTraits {
   using Stored = uint32_t;
   static constexpr double kMax = double((uint64_t{1} << Bits) - 1);
-  static constexpr Stored kClear = static_cast<Stored>(kMax);
+  static constexpr Stored kClear = static_cast<Stored>(kMax) + 1;
   static Stored encode(double z) {
     const double v = z * kMax + 0.5;
-    return v <= 0 ? 0u : (v >= kMax ? kClear : static_cast<Stored>(v));
+    return v <= 0 ? 0u : (v >= kMax ? static_cast<Stored>(kMax) : static_cast<Stored>(v));
   }
   static bool closer(Stored a, Stored b) { return a < b; }
 };

@@ -175,11 +175,13 @@ class ZBuffer final : public Algorithm {
 
   // Face ids and exact view-axis depth of the pixels [p_begin, p_end): depth is where the
   // pixel-centre ray (whose view-axis component is 1, so t is depth) meets the winning triangle's
-  // plane.
+  // plane, kept inside the triangle's own depth range (and the view volume's): a triangle seen
+  // nearly edge-on covers a pixel centre only through snapping, and there the ray grazes its plane
+  // and meets it anywhere.
   void resolve(const View& view, Frame& frame, size_t p_begin, size_t p_end) const {
     const int w = view.width;
-    const double lo = view.camera.near, hi = view.camera.far;
     const RayGenerator rays(view);
+    const glm::dvec3 eye = view.camera.eye, forward = camera_basis(view.camera).forward;
     for (size_t p = p_begin; p < p_end; ++p) {
       const int32_t t = frame.face[p];
       if (t < 0) {
@@ -190,6 +192,13 @@ class ZBuffer final : public Algorithm {
       const PixelRay ray = rays.at(double(p % w) + 0.5, double(p / w) + 0.5);
       const Plane& pl = planes_[t];
       const double depth = (pl.d - glm::dot(pl.n, ray.origin)) / glm::dot(pl.n, ray.direction);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int k = 0; k < 3; ++k) {
+        const double d =
+            glm::dot(glm::dvec3(scene_.positions[scene_.triangles[t][k]]) - eye, forward);
+        lo = std::min(lo, d), hi = std::max(hi, d);
+      }
+      lo = std::max(lo, view.camera.near), hi = std::min(hi, view.camera.far);
       frame.depth[p] = float(std::clamp(std::isfinite(depth) ? depth : hi, lo, hi));
     }
   }

@@ -108,28 +108,10 @@ Scene edge_on_triangles(int n) {
   return s;
 }
 
-// The view-axis depth range of each face id's corners.
-std::vector<std::pair<double, double>> face_depth_ranges(const Scene& s, const Camera& c) {
-  std::vector<std::pair<double, double>> r;
-  for (const Object& o : s.objects) {
-    const Mesh& m = s.meshes[o.mesh];
-    for (size_t f = 0; f < m.face_count(); ++f) {
-      double lo = INFINITY, hi = -INFINITY;
-      for (uint32_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k) {
-        const glm::dvec3 p(o.transform * glm::vec4(m.positions[m.indices[k]], 1.0f));
-        lo = std::min(lo, view_depth(c, p));
-        hi = std::max(hi, view_depth(c, p));
-      }
-      r.emplace_back(lo, hi);
-    }
-  }
-  return r;
-}
-
 // A pixel's depth lies on its face: within the face's depth range (and the near and far planes),
 // to float rounding.
 void expect_depth_on_face(const Scene& s, const View& v, const Frame& f) {
-  const auto range = face_depth_ranges(s, v.camera);
+  const auto range = test::face_depth_ranges(s, v.camera);
   size_t bad = 0;
   for (size_t p = 0; p < f.face.size(); ++p) {
     if (f.face[p] < 0) continue;

@@ -4,10 +4,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -104,6 +108,32 @@ inline Frame render_with(std::string_view algo, const Scene& s, const View& v,
   auto a = make_algorithm(algo);
   a->build(s);
   return a->render(v, o);
+}
+
+// The view-axis depth range of each face id's corners under `camera` (faces of objects other than
+// meshes: unbounded).
+inline std::vector<std::pair<double, double>> face_depth_ranges(const Scene& s,
+                                                                const Camera& camera) {
+  std::vector<std::pair<double, double>> r;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const Object& o : s.objects) {
+    if (o.kind != Object::Kind::kMesh) {
+      r.resize(r.size() + s.face_count(o), {-kInf, kInf});
+      continue;
+    }
+    const Mesh& m = s.meshes[o.mesh];
+    const glm::dmat4 to_world(o.transform);
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      double lo = kInf, hi = -kInf;
+      for (uint32_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k) {
+        const glm::dvec3 p(to_world * glm::dvec4(glm::dvec3(m.positions[m.indices[k]]), 1.0));
+        lo = std::min(lo, view_depth(camera, p));
+        hi = std::max(hi, view_depth(camera, p));
+      }
+      r.emplace_back(lo, hi);
+    }
+  }
+  return r;
 }
 
 }  // namespace vsd::test

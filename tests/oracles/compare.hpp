@@ -1,8 +1,11 @@
 // Comparing two frames pixel by pixel, for the oracle tests.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "vsd/frame.hpp"
 
@@ -16,14 +19,23 @@ struct Agreement {
 };
 
 // Frames must have the same size. Depths count as equal within depth_rel_tol * max(|a|, |b|).
-inline Agreement compare(const Frame& a, const Frame& b, double depth_rel_tol) {
+// With `b_ranges` (per face id, the view-axis depth range of its corners), b's depth is first
+// clamped to its face's range: a rasteriser's depth at a pixel centre it covers only through
+// snapping extrapolates its plane beyond the face, where vsd's convention keeps it on the face.
+inline Agreement compare(const Frame& a, const Frame& b, double depth_rel_tol,
+                         const std::vector<std::pair<double, double>>* b_ranges = nullptr) {
   Agreement r;
   for (size_t i = 0; i < a.face.size() && i < b.face.size(); ++i) {
     if (a.face[i] < 0 && b.face[i] < 0) continue;
     ++r.covered;
     if (a.face[i] != b.face[i]) continue;
     ++r.same_face;
-    const double da = a.depth[i], db = b.depth[i];
+    const double da = a.depth[i];
+    double db = b.depth[i];
+    if (b_ranges != nullptr && size_t(b.face[i]) < b_ranges->size()) {
+      db = std::clamp(db, (*b_ranges)[size_t(b.face[i])].first,
+                      (*b_ranges)[size_t(b.face[i])].second);
+    }
     if (!(std::fabs(da - db) <= depth_rel_tol * std::fmax(std::fabs(da), std::fabs(db)))) {
       ++r.depth_bad;
     }

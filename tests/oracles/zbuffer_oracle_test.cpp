@@ -52,7 +52,8 @@ void check(const Case& c) {
   }
   MesaRenderer mesa(ts, c.view.width, c.view.height);
   const Frame gl = mesa.render(c.view, c.cull);
-  const Agreement m = compare(ours, gl, kDepthTol);
+  const auto ranges = test::face_depth_ranges(c.scene, c.view.camera);
+  const Agreement m = compare(ours, gl, kDepthTol, &ranges);
   std::printf("[ oracle ] %-28s llvmpipe %9.5f%% of %zu covered pixels, %zu depth misses\n",
               c.name.c_str(), 100 * m.fraction, m.covered, m.depth_bad);
   EXPECT_GE(m.fraction, kMinAgreement);

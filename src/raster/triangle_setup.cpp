@@ -38,18 +38,6 @@ int64_t floor_div(int64_t n, int64_t d) {  // d > 0
   return n >= 0 ? n / d : -((-n + d - 1) / d);
 }
 
-// Plane through three screen vertices' values (v0, v1, v2), over pixel indices.
-PixelPlane solve_plane(const ScreenVertex (&s)[3], double v0, double v1, double v2) {
-  const double x0 = double(s[0].x) / kSubpixel, y0 = double(s[0].y) / kSubpixel;
-  const double d1x = double(s[1].x - s[0].x) / kSubpixel, d1y = double(s[1].y - s[0].y) / kSubpixel;
-  const double d2x = double(s[2].x - s[0].x) / kSubpixel, d2y = double(s[2].y - s[0].y) / kSubpixel;
-  const double inv_det = 1.0 / (d1x * d2y - d2x * d1y);
-  const double a = ((v1 - v0) * d2y - (v2 - v0) * d1y) * inv_det;
-  const double b = ((v2 - v0) * d1x - (v1 - v0) * d2x) * inv_det;
-  const double c = v0 - a * x0 - b * y0;
-  return {a, b, c + 0.5 * (a + b)};  // evaluate at pixel centres (x + 0.5, y + 0.5)
-}
-
 void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tri,
                            std::vector<RasterTriangle>& out, SetupCounts& counts) {
   int64_t area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
@@ -73,6 +61,12 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tr
     ++counts.degenerate;
     return;
   }
+  // Window z is anchored at the centre of pixel (xmin, ymin), where the exact integer edge
+  // functions give it as barycentric weights E_i / area of the corners' z: its error is a few ulps
+  // wherever the triangle lies, and stepping from there adds only the distance within the triangle.
+  const int64_t anchor_x = t.xmin * kSubpixel + half, anchor_y = t.ymin * kSubpixel + half;
+  const double inv_area = 1.0 / double(area < 0 ? -area : area);
+  t.z = {0, 0, 0, t.xmin, t.ymin};
   for (int i = 0; i < 3; ++i) {
     const ScreenVertex& a = s[i];
     const ScreenVertex& b = s[(i + 1) % 3];
@@ -80,10 +74,15 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tr
     // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x): positive on the inside for this winding (y down).
     t.ea[i] = -dy;
     t.eb[i] = dx;
+    const int64_t ec = dy * a.x - dx * a.y;
     const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-    t.ec[i] = dy * a.x - dx * a.y - (top_left ? 0 : 1);
+    t.ec[i] = ec - (top_left ? 0 : 1);
+    // E_i / area is the weight of the corner opposite edge i.
+    const double z = s[(i + 2) % 3].z * inv_area;
+    t.z.a += double(t.ea[i] * kSubpixel) * z;
+    t.z.b += double(t.eb[i] * kSubpixel) * z;
+    t.z.c += double(t.ea[i] * anchor_x + t.eb[i] * anchor_y + ec) * z;
   }
-  t.z = solve_plane(s, s[0].z, s[1].z, s[2].z);
   t.tri = tri;
   out.push_back(t);
   ++counts.rasterized;

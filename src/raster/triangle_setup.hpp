@@ -24,10 +24,12 @@ inline constexpr int64_t kSubpixel = int64_t{1} << kSubpixelBits;
 // coordinates below 2^26 and edge-function products well inside 64 bits.
 inline constexpr double kGuardBandPixels = 131072.0;
 
-// A plane v(x, y) = a*x + b*y + c over integer pixel indices: v at the centre of pixel (x, y).
+// A plane over integer pixel indices, v(x, y) at the centre of pixel (x, y): c at the anchor pixel
+// (x0, y0) and the steps a, b per pixel in x and y.
 struct PixelPlane {
   double a = 0, b = 0, c = 0;
-  double at(int x, int y) const { return a * x + b * y + c; }
+  int32_t x0 = 0, y0 = 0;
+  double at(int x, int y) const { return c + a * (x - x0) + b * (y - y0); }
 };
 
 struct RasterTriangle {

@@ -122,18 +122,12 @@ class ZBuffer final : public Algorithm {
         std::fill(tested.begin() + p_begin, tested.begin() + p_end, 0u);
         BandCounts& counts = band_counts[band];
         binned.for_each_in_band(band, [&](const RasterTriangle& t) {
-          // Window z at the centre of pixel (0, y) of the first line, then one plane step per line.
-          const int first = std::max<int>(t.ymin, y_begin);
-          double z_line = t.z.at(0, first);
-          int line = first;
           for_each_span(t, y_begin, y_end, [&](int y, int x0, int x1) {
-            z_line += t.z.b * (y - line);
-            line = y;
             const size_t row = size_t(y) * w;
             Stored* depth = zbuf.data() + row;
             int32_t* win = winner + row;
             uint32_t* count = tested.data() + row;
-            double z = z_line + t.z.a * x0;
+            double z = t.z.at(x0, y);
             for (int x = x0; x <= x1; ++x, z += t.z.a) {
               const Stored v = Traits::encode(z);
               ++count[x];

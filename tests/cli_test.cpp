@@ -162,8 +162,13 @@ TEST(Cli, BadInputGivesOneClearLine) {
   expect_error("render " + c + " --width abc", {"width"});
   expect_error("bench " + c + " --algo zbuffer,nope --frames 1", {"nope"});
   expect_error("render " + c + " --samples 2",
-               {"--samples: zbuffer does not supersample (use --algo raycast)"});
-  expect_error("render " + c + " --max-depth 3", {"--max-depth", "zbuffer", "--algo raycast"});
+               {"--samples: zbuffer does not supersample (algorithms that do: raycast)"});
+  expect_error("render " + c + " --max-depth 3", {"--max-depth", "zbuffer", "raycast"});
+  expect_error("render " + c + " --svg x.svg", {"--svg", "zbuffer makes no vector output"});
+  expect_error("render " + c + " --algo raycast --depth-format unorm16",
+               {"--depth-format unorm16: raycast keeps no depth buffer", "zbuffer"});
+  expect_error("render " + c + " --option bins=bands", {"--option bins", "zbuffer"});
+  expect_error("render " + c + " --option nonsense", {"--option", "NAME=VALUE"});
   expect_error("render " + c + " --algo raycast --samples 0", {"--samples"});
   expect_error("render " + c + " --algo raycast --samples 17", {"--samples"});
   expect_error("render " + c + " --algo raycast --max-depth 17", {"--max-depth"});

@@ -3,9 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
 namespace vsd {
@@ -65,11 +69,8 @@ size_t covered(const Frame& f) {
 
 // Every depth format the algorithm stores depth in, or just the default for one without a buffer.
 std::vector<DepthFormat> formats_of(const std::string& algo) {
-  if (algo == "zbuffer") {
-    return {DepthFormat::kFloat32, DepthFormat::kUnorm24, DepthFormat::kUnorm16,
-            DepthFormat::kReversedFloat32};
-  }
-  return {DepthFormat::kFloat32};
+  const std::vector<DepthFormat>& f = algorithm_info(algo).capabilities.depth_formats;
+  return f.empty() ? std::vector<DepthFormat>{RenderOptions{}.depth_format} : f;
 }
 
 // A face well inside the far plane is drawn, however close to 1 its window z rounds: a depth
@@ -138,6 +139,88 @@ TEST_P(Conventions, PixelsCoveredCountsVisiblePixels) {
     const Frame f = test::render_with(GetParam(), s, v);
     if (!f.stats.has("pixels_covered")) continue;
     EXPECT_EQ(f.stats.get("pixels_covered"), double(covered(f)));
+  }
+}
+
+// What an algorithm's capabilities say it cannot draw is refused in one line naming the object and
+// the algorithms that can; what they say it can draw renders.
+TEST_P(Conventions, CapabilitiesDecideWhichPrimitivesAreDrawn) {
+  const Capabilities& caps = algorithm_info(GetParam()).capabilities;
+  const std::tuple<Object::Kind, bool, std::string> kinds[] = {
+      {Object::Kind::kSphere, caps.spheres, "an analytic sphere"},
+      {Object::Kind::kPlane, caps.planes, "an infinite plane"},
+      {Object::Kind::kCsg, caps.csg, "a CSG object"}};
+  for (const auto& [kind, drawn, what] : kinds) {
+    Scene s = square_at(10, 4);
+    Object o;
+    o.kind = kind;
+    o.sphere = {{0, 0, 0}, 3};
+    o.plane = {{0, 0, -10}, {0, 0, 1}};
+    if (kind == Object::Kind::kCsg) o.csg.nodes.push_back(CsgNode{});  // a unit sphere leaf
+    o.transform = glm::translate(glm::mat4(1.0f), glm::vec3(6, 0, -20));  // beside the square
+    s.objects.push_back(o);
+    auto a = make_algorithm(GetParam());
+    if (drawn) {
+      a->build(s);
+      const Frame f = a->render(looking_down_z(0.5, 100, 60), {});
+      EXPECT_GT(std::count(f.face.begin(), f.face.end(), 1), 0) << what;
+      continue;
+    }
+    try {
+      a->build(s);
+      ADD_FAILURE() << what << ": expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(GetParam() + ": the scene has " + what + " (object 1)"),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("algorithms that can: "), std::string::npos);
+    }
+  }
+}
+
+// Options an algorithm does not honour are refused by name, never silently ignored.
+TEST_P(Conventions, OptionsTheAlgorithmDoesNotHonourAreRefused) {
+  const Capabilities& caps = algorithm_info(GetParam()).capabilities;
+  auto a = make_algorithm(GetParam());
+  const View v = looking_down_z(0.5, 100, 60);
+  EXPECT_THROW(a->render(v, {}), Error) << "render before build";
+  a->build(square_at(10, 4));
+  const auto refused = [&](const RenderOptions& o, const std::string& flag) {
+    try {
+      a->render(v, o);
+      return false;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(flag, 0), 0u) << e.what();
+      return true;
+    }
+  };
+  RenderOptions o;
+  o.samples = 2;
+  EXPECT_EQ(refused(o, "--samples"), !caps.supersampling);
+  o = {};
+  o.max_depth = 1;
+  EXPECT_EQ(refused(o, "--max-depth"), !caps.ray_tracing);
+  o = {};
+  o.vector_output = true;
+  EXPECT_EQ(refused(o, "--svg"), !caps.vector_output);
+  for (DepthFormat fmt : {DepthFormat::kFloat32, DepthFormat::kUnorm24, DepthFormat::kUnorm16,
+                          DepthFormat::kReversedFloat32}) {
+    o = {};
+    o.depth_format = fmt;
+    const std::vector<DepthFormat> ok = formats_of(GetParam());
+    EXPECT_EQ(refused(o, "--depth-format"), std::find(ok.begin(), ok.end(), fmt) == ok.end());
+  }
+  o = {};
+  o.params["no-such-option"] = "1";
+  EXPECT_TRUE(refused(o, "--option no-such-option"));
+  for (const AlgorithmOption& own : caps.options) {
+    for (const std::string& value : own.choices) {
+      o = {};
+      o.params[own.name] = value;
+      EXPECT_FALSE(refused(o, "--option")) << own.name << "=" << value;
+    }
+    o.params[own.name] = "not-a-choice";
+    EXPECT_TRUE(refused(o, "--option " + own.name));
   }
 }
 

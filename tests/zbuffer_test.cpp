@@ -122,29 +122,6 @@ TEST(ZBuffer, DepthFormatsShowZFighting) {
   EXPECT_GT(wrong_pixels(0.1, DepthFormat::kUnorm16), 64 * 64 / 4);
 }
 
-// Analytic objects the z-buffer cannot scan-convert are refused in one line that says which.
-TEST(ZBuffer, AnalyticObjectsAreRefusedClearly) {
-  const std::pair<Object::Kind, std::string> kinds[] = {
-      {Object::Kind::kSphere, "an analytic sphere"},
-      {Object::Kind::kPlane, "an infinite plane"},
-      {Object::Kind::kCsg, "a CSG object"}};
-  for (const auto& [kind, what] : kinds) {
-    Scene s;
-    Object o;
-    o.kind = kind;
-    if (kind == Object::Kind::kCsg) o.csg.nodes.push_back(CsgNode{});  // a sphere leaf
-    s.objects.push_back(o);
-    auto zb = make_algorithm("zbuffer");
-    try {
-      zb->build(s);
-      ADD_FAILURE() << what << ": expected an error";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("zbuffer: the scene has " + what), std::string::npos)
-          << e.what();
-    }
-  }
-}
-
 TEST(ZBuffer, UnknownAlgorithmIsAnError) { EXPECT_THROW(make_algorithm("nope"), Error); }
 
 bool same_frame(const Frame& a, const Frame& b) {

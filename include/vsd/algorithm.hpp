@@ -1,5 +1,11 @@
 // Algorithms behind one interface: build once per scene (the timed "build step", if any), then
 // render any number of views. Made by name from a registry; an unknown name is a vsd::Error.
+//
+// Each algorithm declares its Capabilities: what it can draw (analytic primitives), which of the
+// options only some algorithms take it honours (depth formats, supersampling, ray tracing, vector
+// output) and its options of its own. Algorithm::build and Algorithm::render check every scene and
+// every call against them in one place, so an algorithm never silently ignores what it was asked
+// for; the CLI and `vsd algos` read the same declarations.
 #pragma once
 
 #include <memory>
@@ -14,31 +20,85 @@
 
 namespace vsd {
 
-class Algorithm {
- public:
-  virtual ~Algorithm() = default;
-  virtual std::string_view name() const = 0;
-  // Prepares the scene (flattening, acceleration structures). Throws vsd::Error for a scene the
-  // algorithm cannot take (e.g. an analytic primitive a rasteriser cannot draw).
-  virtual void build(const Scene& scene) = 0;
-  // Renders the built scene into `frame`, reusing its storage when the size matches (so a loop of
-  // frames allocates nothing). Throws vsd::Error for a bad view.
-  virtual void render(const View& view, const RenderOptions& options, Frame& frame) = 0;
-  Frame render(const View& view, const RenderOptions& options) {
-    Frame frame;
-    render(view, options, frame);
-    return frame;
-  }
+// An option of one algorithm's own: RenderOptions::params[name], one of `choices`.
+struct AlgorithmOption {
+  std::string name;
+  std::string description;
+  std::vector<std::string> choices;
+  std::string default_value;
+};
+
+struct Capabilities {
+  // Analytic primitives it draws (every algorithm draws polygon meshes).
+  bool spheres = false, planes = false, csg = false;
+  // The formats it can store depth in (RenderOptions::depth_format); empty: it keeps no depth
+  // buffer and takes only the default.
+  std::vector<DepthFormat> depth_formats;
+  bool supersampling = false;   // RenderOptions::samples > 1
+  bool ray_tracing = false;     // RenderOptions::max_depth > 0 (reflection, refraction, shadows)
+  bool vector_output = false;   // RenderOptions::vector_output: fills Frame::polygons
+  bool transparency = false;    // composites materials with opacity < 1 (others draw them opaque)
+  bool streaming_rows = false;  // finishes the picture row by row, top to bottom
+  std::vector<AlgorithmOption> options;
 };
 
 struct AlgorithmInfo {
   std::string name;
   std::string description;
+  Capabilities capabilities;
 };
 
 // Every algorithm vsd has, in a stable order.
 const std::vector<AlgorithmInfo>& algorithms();
 // Throws vsd::Error("unknown algorithm 'x' (known: ...)").
+const AlgorithmInfo& algorithm_info(std::string_view name);
+
+// Throw vsd::Error with one line naming what the algorithm cannot do and the algorithms that can:
+// an object of the scene it cannot draw; an option it does not honour (named as the CLI spells
+// it: --samples, --max-depth, --depth-format, --svg / --visible-polygons, --option NAME=VALUE).
+void check_scene(const AlgorithmInfo& info, const Scene& scene);
+void check_options(const AlgorithmInfo& info, const RenderOptions& options);
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  Algorithm(const Algorithm&) = delete;
+  Algorithm& operator=(const Algorithm&) = delete;
+
+  const AlgorithmInfo& info() const { return info_; }
+  std::string_view name() const { return info_.name; }
+
+  // Prepares the scene (flattening, acceleration structures). Throws vsd::Error for a scene the
+  // algorithm cannot take (check_scene).
+  void build(const Scene& scene);
+  // Renders the built scene into `frame`, reusing its storage when the size matches (so a loop of
+  // frames allocates nothing). Throws vsd::Error for a bad view (vsd::validate), options the
+  // algorithm does not honour (check_options), or when nothing was built.
+  void render(const View& view, const RenderOptions& options, Frame& frame);
+  Frame render(const View& view, const RenderOptions& options) {
+    Frame frame;
+    render(view, options, frame);
+    return frame;
+  }
+
+ protected:
+  explicit Algorithm(const AlgorithmInfo& info) : info_(info) {}
+  // The value of one of the algorithm's own options: RenderOptions::params, else its default.
+  const std::string& option(const RenderOptions& options, std::string_view name) const;
+
+ private:
+  // What an algorithm implements; called only after the checks above passed.
+  virtual void build_scene(const Scene& scene) = 0;
+  virtual void render_frame(const View& view, const RenderOptions& options, Frame& frame) = 0;
+
+  const AlgorithmInfo& info_;
+  bool built_ = false;
+};
+
+// Throws vsd::Error("unknown algorithm 'x' (known: ...)").
 std::unique_ptr<Algorithm> make_algorithm(std::string_view name);
+
+// The name the CLI gives a depth format: float32, unorm24, unorm16, reversed.
+std::string_view depth_format_name(DepthFormat format);
 
 }  // namespace vsd

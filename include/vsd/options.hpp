@@ -1,8 +1,11 @@
 // How to render a view: the options every algorithm takes (culling, threads, explain pictures,
-// progress) and the ones only some take (depth formats, supersampling, ray tracing).
+// progress), the ones only some take (depth formats, supersampling, ray tracing, vector output:
+// an algorithm's vsd::Capabilities say which, and it refuses the others) and an algorithm's
+// options of its own, by name.
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 
 namespace vsd {
@@ -20,12 +23,17 @@ struct RenderOptions {
   DepthFormat depth_format = DepthFormat::kFloat32;
   int threads = 0;          // 0: every core. Results never depend on it.
   std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
-  // Ray tracing (raycast only; other algorithms ignore them, and the CLI refuses them there):
-  // samples x samples rays per pixel on a regular grid, box-filtered, and up to max_depth bounces
-  // of mirror reflection and refraction. With either above its default the algorithm fills
-  // Frame::color itself (with shadows); face ids and depth still come from the pixel-centre ray.
+  // Ray tracing (Capabilities::supersampling and ray_tracing; raycast): samples x samples rays per
+  // pixel on a regular grid, box-filtered, and up to max_depth bounces of mirror reflection and
+  // refraction. With either above its default the algorithm fills Frame::color itself (with
+  // shadows); face ids and depth still come from the pixel-centre ray.
   int samples = 1;
   int max_depth = 0;
+  // Fill Frame::polygons with what is visible as polygons in drawing order
+  // (Capabilities::vector_output).
+  bool vector_output = false;
+  // The algorithm's own options (Capabilities::options) by name; absent ones take their default.
+  std::map<std::string, std::string> params;
   // Long renders call this as work finishes, with the steps done and the total: from any thread
   // but never two calls at once, at most every 0.1 s, and always once at the end. Empty: no
   // reports.

@@ -1,3 +1,4 @@
+// The registry: every algorithm vsd has, in a stable order (`vsd algos` lists them so).
 #include <string>
 
 #include "algorithms/raycast/raycast.hpp"
@@ -10,39 +11,38 @@ namespace vsd {
 namespace {
 
 struct Entry {
-  AlgorithmInfo info;
+  const AlgorithmInfo& (*info)();
   std::unique_ptr<Algorithm> (*make)();
 };
 
-const std::vector<Entry>& entries() {
-  static const std::vector<Entry> list = {
-      {{"zbuffer",
-        "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)"},
-       make_zbuffer},
-      {{"raycast", "ray casting: a BVH (binned SAH) and a watertight triangle test; the reference"},
-       make_raycast},
-  };
-  return list;
-}
+constexpr Entry kEntries[] = {{zbuffer_info, make_zbuffer}, {raycast_info, make_raycast}};
 
 }  // namespace
 
 const std::vector<AlgorithmInfo>& algorithms() {
   static const std::vector<AlgorithmInfo> infos = [] {
     std::vector<AlgorithmInfo> v;
-    for (const Entry& e : entries()) v.push_back(e.info);
+    for (const Entry& e : kEntries) v.push_back(e.info());
     return v;
   }();
   return infos;
 }
 
-std::unique_ptr<Algorithm> make_algorithm(std::string_view name) {
+namespace {
+
+const Entry& entry(std::string_view name) {
   std::string known;
-  for (const Entry& e : entries()) {
-    if (e.info.name == name) return e.make();
-    known += (known.empty() ? "" : ", ") + e.info.name;
+  for (const Entry& e : kEntries) {
+    if (e.info().name == name) return e;
+    known += (known.empty() ? "" : ", ") + e.info().name;
   }
   throw Error("unknown algorithm '" + std::string(name) + "' (known: " + known + ")");
 }
+
+}  // namespace
+
+const AlgorithmInfo& algorithm_info(std::string_view name) { return entry(name).info(); }
+
+std::unique_ptr<Algorithm> make_algorithm(std::string_view name) { return entry(name).make(); }
 
 }  // namespace vsd

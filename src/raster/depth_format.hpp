@@ -47,6 +47,5 @@ struct DepthTraits<DepthFormat::kUnorm24> : UnormTraits<24> {};
 template <>
 struct DepthTraits<DepthFormat::kUnorm16> : UnormTraits<16> {};
 
-const char* depth_format_name(DepthFormat f);
 
 }  // namespace vsd

@@ -30,18 +30,19 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 void run_bench(const BenchFlags& f) {
   Progress progress;
-  progress.update("loading " + f.scene);
-  const Scene scene = load_scene_or_default(f.scene);
-  const View view = f.view.view(scene);
   const RenderOptions options = f.view.options();
   std::vector<std::string> names;
   std::stringstream list(f.algos);
   for (std::string name; std::getline(list, name, ',');) names.push_back(name);
   std::vector<std::unique_ptr<Algorithm>> algos;
-  for (const std::string& name : names) {
-    algos.push_back(make_algorithm(name));  // fail before timing
-    check_ray_tracing(name, options);
+  for (const std::string& name : names) {  // fail before loading and timing
+    algos.push_back(make_algorithm(name));
+    check_options(algos.back()->info(), options);
   }
+  progress.update("loading " + f.scene);
+  const Scene scene = load_scene_or_default(f.scene);
+  for (const auto& a : algos) check_scene(a->info(), scene);
+  const View view = f.view.view(scene);
 
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (size_t a = 0; a < algos.size(); ++a) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -29,20 +30,29 @@ void report_degenerate_faces(const Scene& scene, Progress& progress) {
                count, count == 1 ? "" : "s");
 }
 
+// Transparent materials are drawn opaque by an algorithm that does not composite: say so once.
+void report_transparency(const Scene& scene, const AlgorithmInfo& info, Progress& progress) {
+  if (info.capabilities.transparency) return;
+  const auto count = std::count_if(scene.materials.begin(), scene.materials.end(),
+                                   [](const Material& m) { return m.opacity < 1.0f; });
+  if (count == 0) return;
+  progress.done();
+  std::fprintf(stderr, "vsd: note: %td material%s with opacity < 1; %s draws every face opaque\n",
+               count, count == 1 ? "" : "s", info.name.c_str());
+}
+
 void run_render(const RenderFlags& f) {
   Progress progress;
+  std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
+  RenderOptions options = f.view.options();
+  options.explain_dir = f.explain;
+  options.vector_output = !f.svg.empty();
+  check_options(algo->info(), options);  // before the (possibly long) load
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = load_scene_or_default(f.scene);
   report_degenerate_faces(scene, progress);
+  report_transparency(scene, algo->info(), progress);
   const View view = f.view.view(scene);
-  RenderOptions options = f.view.options();
-  options.explain_dir = f.explain;
-  std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
-  check_ray_tracing(f.algo, options);
-  if (!f.svg.empty()) {
-    throw Error("--svg: " + f.algo +
-                " makes no vector output (object-space algorithms will; see vsd algos)");
-  }
   progress.update("building " + f.algo);
   algo->build(scene);
   const std::string rendering =
@@ -80,7 +90,7 @@ void add_render(CLI::App& app) {
   cmd->add_option("--ids", flags->ids, "face ids as .npy (<i4, shape (H, W), -1 = background)");
   cmd->add_option("--depth", flags->depth,
                   "view-axis depth as .npy (<f4, shape (H, W), inf = background)");
-  cmd->add_option("--svg", flags->svg, "vector output (object-space algorithms only)");
+  cmd->add_option("--svg", flags->svg, "vector output (algorithms with vector output only)");
   cmd->add_option("--stats", flags->stats, "statistics as JSON");
   cmd->add_option("--explain", flags->explain, "folder for pictures of the algorithm's inside");
   flags->view.add_to(*cmd);

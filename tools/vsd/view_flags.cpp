@@ -23,31 +23,25 @@ void ViewFlags::add_to(CLI::App& app) {
   app.add_option("--cull", cull, "back-face culling: none, back or front")
       ->check(CLI::IsMember({"none", "back", "front"}))
       ->capture_default_str();
+  std::vector<std::string> formats;
+  for (DepthFormat d : kDepthFormats) formats.emplace_back(depth_format_name(d));
   app.add_option("--depth-format", depth_format,
-                 "z-buffer storage: float32, unorm24, unorm16 or reversed (reversed-Z float32)")
-      ->check(CLI::IsMember({"float32", "unorm24", "unorm16", "reversed"}))
+                 "depth buffer storage: float32, unorm24, unorm16 or reversed (reversed-Z float32)")
+      ->check(CLI::IsMember(formats))
       ->capture_default_str();
   app.add_option("--threads", threads,
                  "worker threads (default: every core); results never depend on it")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--samples", samples,
-                 "N x N rays per pixel, box-filtered (raycast only; colour by ray tracing)")
+                 "N x N samples per pixel (algorithms that supersample: see vsd algos --details)")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
   app.add_option("--max-depth", max_depth,
-                 "bounces of mirror reflection and refraction, with shadows (raycast only)")
+                 "bounces of mirror reflection and refraction, with shadows (ray tracing)")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
-}
-
-void check_ray_tracing(const std::string& algo, const RenderOptions& options) {
-  if (algo == "raycast") return;
-  if (options.samples > 1) {
-    throw Error("--samples: " + algo + " does not supersample (use --algo raycast)");
-  }
-  if (options.max_depth > 0) {
-    throw Error("--max-depth: " + algo + " does not trace rays (use --algo raycast)");
-  }
+  app.add_option("--option", params,
+                 "an algorithm's own option NAME=VALUE, repeatable (see vsd algos --details)");
 }
 
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text) {
@@ -134,13 +128,19 @@ RenderOptions ViewFlags::options() const {
   RenderOptions o;
   o.cull =
       cull == "back" ? CullMode::kBack : (cull == "front" ? CullMode::kFront : CullMode::kNone);
-  o.depth_format = depth_format == "unorm24"    ? DepthFormat::kUnorm24
-                   : depth_format == "unorm16"  ? DepthFormat::kUnorm16
-                   : depth_format == "reversed" ? DepthFormat::kReversedFloat32
-                                                : DepthFormat::kFloat32;
+  for (DepthFormat f : kDepthFormats) {
+    if (depth_format == depth_format_name(f)) o.depth_format = f;
+  }
   o.threads = threads;
   o.samples = samples;
   o.max_depth = max_depth;
+  for (const std::string& p : params) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error("--option: expected NAME=VALUE, got '" + p + "'");
+    }
+    o.params[p.substr(0, eq)] = p.substr(eq + 1);
+  }
   return o;
 }
 

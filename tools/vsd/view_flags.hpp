@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,10 @@
 
 namespace vsd::cli {
 
+inline constexpr DepthFormat kDepthFormats[] = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
+                                                DepthFormat::kUnorm16,
+                                                DepthFormat::kReversedFloat32};
+
 struct ViewFlags {
   int width = 960, height = 720;
   std::string eye, target, up;  // "X,Y,Z"
@@ -20,17 +25,15 @@ struct ViewFlags {
   std::string depth_format = "float32";
   int threads = 0;
   int samples = 1, max_depth = 0;
+  std::vector<std::string> params;  // NAME=VALUE
 
   void add_to(CLI::App& app);
   // The view for `scene`: its own camera if it has one, else one that frames its bounds; then every
   // flag given overrides. Throws vsd::Error naming the bad flag.
   View view(const Scene& scene) const;
+  // The render options the flags give. Throws vsd::Error for a malformed --option.
   RenderOptions options() const;
 };
-
-// Throws vsd::Error("--samples: zbuffer does not supersample (use --algo raycast)") (or the same
-// for --max-depth) when `options` ask an algorithm other than raycast to trace rays.
-void check_ray_tracing(const std::string& algo, const RenderOptions& options);
 
 // Parses "X,Y,Z" into a vector; throws vsd::Error("--flag: ...") if malformed or not finite.
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text);

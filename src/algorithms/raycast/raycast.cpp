@@ -51,9 +51,10 @@ Cull to_cull(CullMode mode) {
 
 class RayCast final : public Algorithm {
  public:
-  std::string_view name() const override { return "raycast"; }
+  RayCast() : Algorithm(raycast_info()) {}
 
-  void build(const Scene& scene) override {
+ private:
+  void build_scene(const Scene& scene) override {
     const auto start = std::chrono::steady_clock::now();
     scene_.build(scene);
     tracer_.build(scene);
@@ -61,11 +62,7 @@ class RayCast final : public Algorithm {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
 
-  using Algorithm::render;
-  void render(const View& view, const RenderOptions& options, Frame& frame) override {
-    validate(view);
-    if (options.samples < 1) throw Error("samples: must be >= 1");
-    if (options.max_depth < 0) throw Error("max_depth: must be >= 0");
+  void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
     const int w = view.width, h = view.height;
     frame.reshape(w, h);
     visited_.resize(size_t(w) * h);
@@ -126,7 +123,6 @@ class RayCast final : public Algorithm {
     if (!options.explain_dir.empty()) explain(options.explain_dir, view, frame);
   }
 
- private:
   void explain(const std::string& dir, const View& view, const Frame& frame) const {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -243,6 +239,19 @@ class RayCast final : public Algorithm {
 };
 
 }  // namespace
+
+const AlgorithmInfo& raycast_info() {
+  static const AlgorithmInfo info = [] {
+    AlgorithmInfo i{"raycast",
+                    "ray casting: a BVH (binned SAH) and a watertight triangle test; the reference",
+                    {}};
+    Capabilities& c = i.capabilities;
+    c.spheres = c.planes = c.csg = true;
+    c.supersampling = c.ray_tracing = true;
+    return i;
+  }();
+  return info;
+}
 
 std::unique_ptr<Algorithm> make_raycast() { return std::make_unique<RayCast>(); }
 

@@ -6,6 +6,7 @@
 
 namespace vsd {
 
+const AlgorithmInfo& raycast_info();
 std::unique_ptr<Algorithm> make_raycast();
 
 }  // namespace vsd

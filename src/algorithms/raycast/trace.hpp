@@ -8,8 +8,8 @@
 
 #include <glm/glm.hpp>
 
-#include "core/huge_pages.hpp"
 #include "algorithms/raycast/ray_scene.hpp"
+#include "core/huge_pages.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/scene.hpp"

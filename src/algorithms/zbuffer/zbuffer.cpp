@@ -44,25 +44,10 @@ struct BandCounts {
 
 class ZBuffer final : public Algorithm {
  public:
-  std::string_view name() const override { return "zbuffer"; }
+  ZBuffer() : Algorithm(zbuffer_info()) {}
 
-  void build(const Scene& scene) override {
-    // What the z-buffer cannot scan-convert, and what to do instead.
-    struct Refused {
-      Object::Kind kind;
-      const char* what;
-      const char* instead;
-    };
-    static constexpr Refused kRefused[] = {
-        {Object::Kind::kSphere, "an analytic sphere", "tessellate it into a mesh first"},
-        {Object::Kind::kPlane, "an infinite plane", "use a large quad instead, or --algo raycast"},
-        {Object::Kind::kCsg, "a CSG object", "render it with --algo raycast"}};
-    for (const Refused& r : kRefused) {
-      if (scene.has(r.kind)) {
-        throw Error(std::string("zbuffer: the scene has ") + r.what +
-                    ", which the z-buffer cannot scan-convert (" + r.instead + ")");
-      }
-    }
+ private:
+  void build_scene(const Scene& scene) override {
     scene_ = flatten(scene);
     planes_.resize(scene_.triangles.size());
     for (size_t t = 0; t < planes_.size(); ++t) {
@@ -74,9 +59,7 @@ class ZBuffer final : public Algorithm {
     }
   }
 
-  using Algorithm::render;
-  void render(const View& view, const RenderOptions& options, Frame& frame) override {
-    validate(view);
+  void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
     switch (options.depth_format) {
       case DepthFormat::kFloat32:
         return render_as<DepthFormat::kFloat32>(view, options, frame, zbuf32_);
@@ -90,7 +73,6 @@ class ZBuffer final : public Algorithm {
     throw Error("zbuffer: unknown depth format");
   }
 
- private:
   // The buffers live across frames, so a sequence of frames allocates (and page-faults) nothing.
   // While a band is rasterised, frame.face holds the winning triangle's index; resolve() turns it
   // into the face id.
@@ -220,6 +202,19 @@ class ZBuffer final : public Algorithm {
 };
 
 }  // namespace
+
+const AlgorithmInfo& zbuffer_info() {
+  static const AlgorithmInfo info = [] {
+    AlgorithmInfo i{
+        "zbuffer",
+        "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
+        {}};
+    i.capabilities.depth_formats = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
+                                    DepthFormat::kUnorm16, DepthFormat::kReversedFloat32};
+    return i;
+  }();
+  return info;
+}
 
 std::unique_ptr<Algorithm> make_zbuffer() { return std::make_unique<ZBuffer>(); }
 

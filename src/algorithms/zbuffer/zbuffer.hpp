@@ -6,6 +6,7 @@
 
 namespace vsd {
 
+const AlgorithmInfo& zbuffer_info();
 std::unique_ptr<Algorithm> make_zbuffer();
 
 }  // namespace vsd

@@ -168,11 +168,11 @@ class EmbreeBench {
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // New (Embree-owned) buffers get the tail padding Embree's SIMD loads need.
     void* vertices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                             sizeof(glm::vec3), ts_.positions.size());
+                                             sizeof(glm::vec3), ts_.flat.positions.size());
     void* indices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                             sizeof(glm::uvec3), ts_.triangles.size());
     check("allocating buffers");
-    std::memcpy(vertices, ts_.positions.data(), ts_.positions.size() * sizeof(glm::vec3));
+    std::memcpy(vertices, ts_.flat.positions.data(), ts_.flat.positions.size() * sizeof(glm::vec3));
     std::memcpy(indices, ts_.triangles.data(), ts_.triangles.size() * sizeof(glm::uvec3));
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene_, geom);
@@ -222,7 +222,7 @@ int run(const Args& args) {
   vsd::Scene scene = vsd::load_scene(args.mesh);
   if (args.grid > 1) make_grid(scene, args.grid);
   auto start = Clock::now();
-  const vsd::TriangleScene ts = vsd::flatten(scene);
+  const vsd::TriangleScene ts = vsd::triangulate(scene);
   const double flatten_ms = ms_since(start);
   vsd::View view;
   view.width = args.width;
@@ -294,8 +294,8 @@ int run(const Args& args) {
       args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
                     : "";
   std::printf("%s%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, embree packets: %s\n",
-              args.mesh.c_str(), grid.c_str(), ts.face_normal.size(), ts.triangles.size(),
-              args.width, args.height, args.frames, args.threads, embree.packets().c_str());
+              args.mesh.c_str(), grid.c_str(), scene.face_count(), ts.triangles.size(), args.width,
+              args.height, args.frames, args.threads, embree.packets().c_str());
   if (!raycast && !args.embree_only) {
     std::printf("vsd raycast: not available (%s); Embree measured alone\n", missing.c_str());
   }
@@ -325,7 +325,7 @@ int run(const Args& args) {
 
   if (!args.json.empty()) {
     auto result = [&](const char* algo, const Timing& t, double build_ms) {
-      nlohmann::ordered_json r = result_json(args, algo, ts.face_normal.size(), t, build_ms);
+      nlohmann::ordered_json r = result_json(args, algo, scene.face_count(), t, build_ms);
       r["mrays_per_s"] = mrays(t);
       return r;
     };

@@ -36,7 +36,7 @@ int run(const Args& args) {
   setenv("LP_NUM_THREADS", std::to_string(args.threads).c_str(), 1);
 
   const vsd::Scene scene = vsd::load_scene(args.mesh);
-  const vsd::TriangleScene ts = vsd::flatten(scene);
+  const vsd::TriangleScene ts = vsd::triangulate(scene);
   vsd::View view;
   view.width = args.width;
   view.height = args.height;
@@ -88,7 +88,7 @@ int run(const Args& args) {
   const double ratio = m.median / v.median;
 
   std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", args.mesh.c_str(),
-              ts.face_normal.size(), ts.triangles.size(), args.width, args.height, args.frames,
+              scene.face_count(), ts.triangles.size(), args.width, args.height, args.frames,
               args.threads, mesa.gl_renderer().c_str());
   std::printf("agreement: %.4f%% of %zu covered pixels the same face\n", agreement.fraction * 100.0,
               agreement.covered);
@@ -98,7 +98,7 @@ int run(const Args& args) {
       v.median, v.min, m.median, m.min, ratio);
 
   if (!args.json.empty()) {
-    const size_t faces = ts.face_normal.size();
+    const size_t faces = scene.face_count();
     nlohmann::ordered_json j;
     j["mesh"] = args.mesh;
     j["threads"] = args.threads;

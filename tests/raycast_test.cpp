@@ -75,8 +75,8 @@ Scene one_mesh(Mesh m, const glm::mat4& transform = glm::mat4(1.0f)) {
 int count_hits(const TriangleScene& ts, const raycast::Ray& ray) {
   int n = 0;
   for (const glm::uvec3& tri : ts.triangles) {
-    const Prim p{ts.positions[tri.x], 0, ts.positions[tri.y], raycast::kTriangle,
-                 ts.positions[tri.z]};
+    const Prim p{ts.flat.positions[tri.x], 0, ts.flat.positions[tri.y], raycast::kTriangle,
+                 ts.flat.positions[tri.z]};
     Hit h;
     n += raycast::intersect_triangle(ray, p, 0, h);
   }
@@ -89,34 +89,34 @@ int count_hits(const TriangleScene& ts, const raycast::Ray& ray) {
 // the closed surface an even number of times — a ray through an edge or a vertex counts once, not
 // twice or never.
 void expect_watertight(const Scene& s, size_t stride) {
-  const TriangleScene ts = flatten(s);
+  const TriangleScene ts = triangulate(s);
   raycast::RayScene rs;
   rs.build(s);
   const Bounds b = s.bounds();
   const float far = float(4 * b.radius());
   std::map<std::pair<uint32_t, uint32_t>, glm::vec3> edge_normal;
-  std::vector<glm::vec3> vertex_normal(ts.positions.size(), glm::vec3(0.0f));
+  std::vector<glm::vec3> vertex_normal(ts.flat.positions.size(), glm::vec3(0.0f));
   for (const glm::uvec3& tri : ts.triangles) {
-    const glm::vec3 n = glm::normalize(glm::cross(ts.positions[tri.y] - ts.positions[tri.x],
-                                                  ts.positions[tri.z] - ts.positions[tri.x]));
+    const glm::vec3 n = glm::normalize(glm::cross(ts.flat.positions[tri.y] - ts.flat.positions[tri.x],
+                                                  ts.flat.positions[tri.z] - ts.flat.positions[tri.x]));
     for (int k = 0; k < 3; ++k) {
       edge_normal[std::minmax(tri[k], tri[(k + 1) % 3])] += n;
       vertex_normal[tri[k]] += n;
     }
   }
   std::vector<std::pair<glm::vec3, glm::vec3>> targets;  // point, normal
-  for (size_t v = 0; v < ts.positions.size(); v += stride) {
-    targets.emplace_back(ts.positions[v], vertex_normal[v]);
+  for (size_t v = 0; v < ts.flat.positions.size(); v += stride) {
+    targets.emplace_back(ts.flat.positions[v], vertex_normal[v]);
   }
   size_t e = 0;
   for (const auto& [edge, n] : edge_normal) {
     if (e++ % stride == 0) {
-      targets.emplace_back((ts.positions[edge.first] + ts.positions[edge.second]) * 0.5f, n);
+      targets.emplace_back((ts.flat.positions[edge.first] + ts.flat.positions[edge.second]) * 0.5f, n);
     }
   }
   for (size_t t = 0; t < ts.triangles.size(); t += stride * 4) {
     const glm::uvec3& tri = ts.triangles[t];
-    const glm::vec3 a = ts.positions[tri.x], bb = ts.positions[tri.y], c = ts.positions[tri.z];
+    const glm::vec3 a = ts.flat.positions[tri.x], bb = ts.flat.positions[tri.y], c = ts.flat.positions[tri.z];
     targets.emplace_back((a + bb + c) / 3.0f, glm::cross(bb - a, c - a));
   }
   size_t missed = 0, odd = 0;
@@ -159,7 +159,7 @@ TEST(RayCast, WatertightOnACubeAtEdgesAndVertices) {
   // Rays exactly along the axes through a grid that includes the quads' diagonals and edges: in
   // the cube, two hits (enter and leave), never one or three.
   const Scene s = one_mesh(test::box_mesh());
-  const TriangleScene ts = flatten(s);
+  const TriangleScene ts = triangulate(s);
   for (float x = -0.875f; x < 1.0f; x += 0.125f) {
     for (float y = -0.875f; y < 1.0f; y += 0.125f) {
       for (int axis = 0; axis < 3; ++axis) {
@@ -320,7 +320,7 @@ void expect_packets_match_single_rays() {
 // Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one
 // triangle takes it.
 TEST(RayCast, RayThroughAVertexHitsOneTriangle) {
-  const TriangleScene ts = flatten(one_mesh(test::box_mesh()));
+  const TriangleScene ts = triangulate(one_mesh(test::box_mesh()));
   const raycast::Ray ray = make_ray({-3, -3, -3}, {1, 1, 1}, 0.0f, Cull::kNone);
   EXPECT_EQ(count_hits(ts, ray), 2);  // in at (-1, -1, -1), out at (1, 1, 1)
 }

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/triangle_scene.hpp"
-#include "vsd/options.hpp"
+#include "core/face_table.hpp"
 #include "vsd/camera.hpp"
+#include "vsd/options.hpp"
 
 namespace vsd {
 
@@ -19,7 +19,7 @@ Facing facing(const glm::dvec3& normal, const glm::dvec3& point, const Camera& c
 
 // Per face id: 1 if the face is drawn under `mode`, 0 if culled. Faces seen exactly edge-on and
 // degenerate faces are never culled (they cover no pixel centre anyway). `culled` gets the count.
-std::vector<uint8_t> cull_faces(const TriangleScene& scene, const Camera& camera, CullMode mode,
+std::vector<uint8_t> cull_faces(const FaceTable& faces, const Camera& camera, CullMode mode,
                                 size_t& culled);
 
 }  // namespace vsd

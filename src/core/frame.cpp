@@ -1,7 +1,10 @@
+#include "vsd/frame.hpp"
+
 #include <algorithm>
 #include <limits>
+#include <string>
 
-#include "vsd/frame.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 
@@ -42,7 +45,27 @@ void Frame::reshape(int w, int h) {
   face.resize(n);
   depth.resize(n);
   color.clear();
+  polygons.clear();
   stats = Stats();
+}
+
+void PolygonList::add(int32_t face_id, std::span<const glm::dvec2> corners,
+                      std::span<const float> corner_depth) {
+  if (corner_depth.size() != corners.size()) {
+    throw Error("PolygonList::add: " + std::to_string(corners.size()) + " corners but " +
+                std::to_string(corner_depth.size()) + " depths");
+  }
+  face.push_back(face_id);
+  points.insert(points.end(), corners.begin(), corners.end());
+  depth.insert(depth.end(), corner_depth.begin(), corner_depth.end());
+  offsets.push_back(static_cast<uint32_t>(points.size()));
+}
+
+void PolygonList::clear() {
+  face.clear();
+  offsets.assign(1, 0);
+  points.clear();
+  depth.clear();
 }
 
 }  // namespace vsd

@@ -1,29 +1,27 @@
-// The scene flattened for rasterisers: every mesh object's polygons as world-space triangles, each
-// remembering the face id of its polygon, plus a per-face plane for culling and shading.
+// The scene as triangles, for rasterisers and the oracles: the flattened scene's polygons, each
+// triangulated (core/polygon: a fan when convex, else ear clipping) keeping its face id, so every
+// rasteriser and reference draws the same triangles from the same corners.
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include <glm/glm.hpp>
 
+#include "core/flat_scene.hpp"
+#include "core/huge_pages.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd {
 
 struct TriangleScene {
-  std::vector<glm::vec3> positions;   // world space, shared by the triangles
-  std::vector<glm::uvec3> triangles;  // indices into positions
-  std::vector<int32_t> tri_face;      // face id of each triangle
-  // Indexed by face id (spheres included, with a zero normal; planes with their own; CSG faces
-  // too):
-  std::vector<glm::vec3> face_normal;  // unit Newell normal in world space, zero if degenerate
-  std::vector<glm::vec3> face_point;   // a corner of the face
-  std::vector<uint32_t> face_material;
-  size_t degenerate_faces = 0;  // faces whose normal is zero (kept; they cover no pixel)
-  size_t sphere_objects = 0;    // skipped: a TriangleScene has no analytic primitives
+  FlatScene flat;
+  // Polygon p of `flat` became the triangles [offsets[p] - 2p, offsets[p + 1] - 2(p + 1)): a
+  // polygon of n corners gives n - 2. Corners index flat.positions.
+  HugeVector<glm::uvec3> triangles;
+  HugeVector<int32_t> tri_face;  // the face id of each triangle
 };
 
-TriangleScene flatten(const Scene& scene);
+// flatten(scene), triangulated in parallel.
+TriangleScene triangulate(const Scene& scene);
 
 }  // namespace vsd

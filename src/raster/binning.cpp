@@ -20,10 +20,10 @@ void setup_and_bin(const TriangleScene& scene, const View& view, const std::vect
       projection_matrix(view.camera, double(view.width) / view.height) * view_matrix(view.camera);
 
   std::vector<glm::dvec4>& clip = out.clip;
-  clip.resize(scene.positions.size());
+  clip.resize(scene.flat.positions.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, clip.size(), 16384), [&](const auto& r) {
     for (size_t i = r.begin(); i < r.end(); ++i)
-      clip[i] = mvp * glm::dvec4(glm::dvec3(scene.positions[i]), 1.0);
+      clip[i] = mvp * glm::dvec4(glm::dvec3(scene.flat.positions[i]), 1.0);
   });
 
   const size_t n_tri = scene.triangles.size();

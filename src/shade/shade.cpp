@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/triangle_scene.hpp"
+#include "core/face_table.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd {
@@ -86,8 +86,8 @@ struct SphereFace {
 };
 
 void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
-  const TriangleScene ts = flatten(scene);
-  const size_t faces = ts.face_normal.size();
+  const FaceTable table = face_table(scene, flatten(scene));
+  const size_t faces = table.normal.size();
   const bool perspective = view.camera.projection == Projection::kPerspective;
   const glm::dvec3 eye = view.camera.eye;
   const glm::dvec3 forward = camera_basis(view.camera).forward;
@@ -98,7 +98,7 @@ void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
   const double ambient = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
 
   auto base_color = [&](size_t face) {
-    const uint32_t m = ts.face_material[face];
+    const uint32_t m = table.material[face];
     const glm::vec3 c =
         m < scene.materials.size() ? scene.materials[m].base_color : Material{}.base_color;
     return glm::dvec3(c) * glm::dvec3(light.color);
@@ -133,8 +133,8 @@ void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
     }
   }
   for (size_t f = 0; f < faces; ++f) {
-    const glm::dvec3 n(ts.face_normal[f]);
-    const glm::dvec3 to_face = perspective ? glm::dvec3(ts.face_point[f]) - eye : forward;
+    const glm::dvec3 n(table.normal[f]);
+    const glm::dvec3 to_face = perspective ? glm::dvec3(table.point[f]) - eye : forward;
     face_color[f] = lit(f, n, to_face);
   }
 

@@ -34,7 +34,7 @@ EmbreeRenderer::EmbreeRenderer(const TriangleScene& ts) : impl_(std::make_unique
   Impl& m = *impl_;
   m.device = rtcNewDevice(nullptr);
   if (m.device == nullptr) throw Error("embree: cannot create a device");
-  m.tri_face = ts.tri_face;
+  m.tri_face.assign(ts.tri_face.begin(), ts.tri_face.end());
   m.scene = rtcNewScene(m.device);
   // Robust traversal: no ray slips through a shared edge, which a reference must not allow.
   rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
@@ -44,11 +44,11 @@ EmbreeRenderer::EmbreeRenderer(const TriangleScene& ts) : impl_(std::make_unique
     rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
     // New (Embree-owned) buffers get the tail padding Embree's SIMD loads need.
     void* vertices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                             sizeof(glm::vec3), ts.positions.size());
+                                             sizeof(glm::vec3), ts.flat.positions.size());
     void* indices = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                             sizeof(glm::uvec3), ts.triangles.size());
     m.check("allocating buffers");
-    std::memcpy(vertices, ts.positions.data(), ts.positions.size() * sizeof(glm::vec3));
+    std::memcpy(vertices, ts.flat.positions.data(), ts.flat.positions.size() * sizeof(glm::vec3));
     std::memcpy(indices, ts.triangles.data(), ts.triangles.size() * sizeof(glm::uvec3));
     rtcCommitGeometry(geom);
     rtcAttachGeometry(m.scene, geom);

@@ -138,7 +138,7 @@ MesaRenderer::MesaRenderer(const TriangleScene& scene, int width, int height)
     const uint8_t rgba[4] = {static_cast<uint8_t>(code), static_cast<uint8_t>(code >> 8),
                              static_cast<uint8_t>(code >> 16), static_cast<uint8_t>(code >> 24)};
     for (int k = 0; k < 3; ++k) {
-      const glm::vec3& p = scene.positions[scene.triangles[t][k]];
+      const glm::vec3& p = scene.flat.positions[scene.triangles[t][k]];
       stream.push_back({p.x, p.y, p.z, {rgba[0], rgba[1], rgba[2], rgba[3]}});
     }
   }

@@ -33,7 +33,7 @@ Frame raycast(const Scene& s, const View& v, CullMode cull = CullMode::kNone) {
 void against_embree(const std::string& name, const Scene& s, const View& v) {
   SCOPED_TRACE(name);
   const Frame ours = raycast(s, v);
-  const Frame ref = embree_render(flatten(s), v);
+  const Frame ref = embree_render(triangulate(s), v);
   const Agreement a = compare(ours, ref, kDepthTol);
   std::printf("[ oracle ] %-32s embree   %9.5f%% of %zu covered pixels, %zu depth misses\n",
               name.c_str(), 100 * a.fraction, a.covered, a.depth_bad);

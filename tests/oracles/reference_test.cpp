@@ -86,13 +86,13 @@ void expect_agreement(const TriangleScene& ts, const View& view, const std::stri
 }
 
 TEST(References, MesaIsLlvmpipe) {
-  const TriangleScene ts = flatten(hand_scene());
+  const TriangleScene ts = triangulate(hand_scene());
   MesaRenderer mesa(ts, 8, 8);
   EXPECT_NE(mesa.gl_renderer().find("llvmpipe"), std::string::npos);
 }
 
 TEST(References, HandSceneExactValues) {
-  const TriangleScene ts = flatten(hand_scene());
+  const TriangleScene ts = triangulate(hand_scene());
   for (Projection p : {Projection::kPerspective, Projection::kOrthographic}) {
     const View view = front_view(p);
     MesaRenderer mesa(ts, view.width, view.height);
@@ -119,7 +119,7 @@ TEST(References, HandSceneExactValues) {
 }
 
 TEST(References, HandSceneAgrees) {
-  const TriangleScene ts = flatten(hand_scene());
+  const TriangleScene ts = triangulate(hand_scene());
   expect_agreement(ts, front_view(Projection::kPerspective), "perspective");
   expect_agreement(ts, front_view(Projection::kOrthographic), "orthographic");
   View oblique = front_view(Projection::kPerspective);
@@ -128,7 +128,7 @@ TEST(References, HandSceneAgrees) {
 }
 
 TEST(References, MesaCullsByWinding) {
-  const TriangleScene ts = flatten(hand_scene());
+  const TriangleScene ts = triangulate(hand_scene());
   const View view = front_view(Projection::kPerspective);
   MesaRenderer mesa(ts, view.width, view.height);
   const std::map<int32_t, size_t> none = face_pixels(mesa.render(view, CullMode::kNone));
@@ -150,7 +150,7 @@ TEST(References, MesaFollowsTopLeftRule) {
   mesh.positions = {{lo, lo, 0}, {mid, lo, 0}, {hi, lo, 0}, {hi, hi, 0}, {mid, hi, 0}, {lo, hi, 0}};
   mesh.add_face({0, 1, 4, 5});
   mesh.add_face({1, 2, 3, 4});
-  const TriangleScene ts = flatten(one_mesh_scene(std::move(mesh)));
+  const TriangleScene ts = triangulate(one_mesh_scene(std::move(mesh)));
   View view;
   view.width = view.height = 128;
   view.camera.projection = Projection::kOrthographic;
@@ -186,7 +186,7 @@ TEST(References, IdsBeyondSixteenBits) {
       add_triangle(mesh, corner(i + 1, j, z), corner(i + 1, j + 1, z), corner(i, j + 1, z));
     }
   }
-  const TriangleScene ts = flatten(one_mesh_scene(std::move(mesh)));
+  const TriangleScene ts = triangulate(one_mesh_scene(std::move(mesh)));
   View view = front_view(Projection::kPerspective);
   view.width = 256;
   view.height = 256;
@@ -208,7 +208,7 @@ TEST(References, ArmadilloAgrees) {
   const std::string path = std::string(VSD_MESH_DIR) + "/armadillo.off";
   ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: run `make deps`";
   const Scene scene = load_scene(path);
-  const TriangleScene ts = flatten(scene);
+  const TriangleScene ts = triangulate(scene);
   View view;
   view.width = 800;
   view.height = 600;

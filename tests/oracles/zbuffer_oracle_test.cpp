@@ -38,7 +38,7 @@ void check(const Case& c) {
   RenderOptions o;
   o.cull = c.cull;
   const Frame ours = zb->render(c.view, o);
-  const TriangleScene ts = flatten(c.scene);
+  const TriangleScene ts = triangulate(c.scene);
   // Embree has no culling: compare it only where culling is off.
   if (c.cull == CullMode::kNone) {
     const Frame rays = embree_render(ts, c.view);

@@ -48,12 +48,13 @@ class ZBuffer final : public Algorithm {
 
  private:
   void build_scene(const Scene& scene) override {
-    scene_ = flatten(scene);
+    scene_ = triangulate(scene);
+    faces_ = face_table(scene, scene_.flat);
     planes_.resize(scene_.triangles.size());
     for (size_t t = 0; t < planes_.size(); ++t) {
       const glm::uvec3& tri = scene_.triangles[t];
-      const glm::dvec3 a(scene_.positions[tri.x]), b(scene_.positions[tri.y]),
-          c(scene_.positions[tri.z]);
+      const glm::dvec3 a(scene_.flat.positions[tri.x]), b(scene_.flat.positions[tri.y]),
+          c(scene_.flat.positions[tri.z]);
       const glm::dvec3 n = glm::cross(b - a, c - a);
       planes_[t] = {n, glm::dot(n, a)};
     }
@@ -88,7 +89,7 @@ class ZBuffer final : public Algorithm {
     std::vector<uint32_t>& tested = tested_;
     int32_t* winner = frame.face.data();
     size_t culled = 0;
-    const std::vector<uint8_t> drawn = cull_faces(scene_, view.camera, options.cull, culled);
+    const std::vector<uint8_t> drawn = cull_faces(faces_, view.camera, options.cull, culled);
 
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     BinnedTriangles& binned = binned_;
@@ -134,7 +135,7 @@ class ZBuffer final : public Algorithm {
     }
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles.size()));
-    s.set("faces_degenerate", double(scene_.degenerate_faces));
+    s.set("faces_degenerate", double(faces_.degenerate));
     s.set("faces_culled", double(culled));
     s.set("triangles_clipped", double(binned.counts.clipped));
     s.set("triangles_rejected", double(binned.counts.rejected));
@@ -171,7 +172,7 @@ class ZBuffer final : public Algorithm {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (int k = 0; k < 3; ++k) {
         const double d =
-            glm::dot(glm::dvec3(scene_.positions[scene_.triangles[t][k]]) - eye, forward);
+            glm::dot(glm::dvec3(scene_.flat.positions[scene_.triangles[t][k]]) - eye, forward);
         lo = std::min(lo, d), hi = std::max(hi, d);
       }
       lo = std::max(lo, view.camera.near), hi = std::min(hi, view.camera.far);
@@ -194,6 +195,7 @@ class ZBuffer final : public Algorithm {
   }
 
   TriangleScene scene_;
+  FaceTable faces_;
   std::vector<Plane> planes_;
   std::vector<float> zbuf32_;      // float32 and reversed-Z
   std::vector<uint32_t> zbuf32u_;  // 24- and 16-bit fixed point

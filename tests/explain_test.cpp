@@ -1,4 +1,4 @@
-// The --explain pictures' text: glyphs, outlines, clipping.
+// The --explain pictures: text, and the title/image/legend layout with its labelled colour bars.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include "explain/legend.hpp"
 #include "explain/text.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 namespace {
@@ -150,6 +152,103 @@ TEST(ExplainText, FillRectIsClipped) {
   EXPECT_EQ(k.y0, 8);
   EXPECT_EQ(k.x1, 3);
   EXPECT_EQ(k.y1, 10);
+}
+
+TEST(ExplainLegend, TicksAreTheEndsAndRoundValuesBetween) {
+  const Ticks counts = bar_ticks(0, 10, true, 11);
+  EXPECT_EQ(counts.step, 1.0);
+  EXPECT_EQ(counts.values, (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+  // Integers never get fractional steps.
+  EXPECT_EQ(bar_ticks(0, 1, true, 11).values, (std::vector<double>{0, 1}));
+  // No round value within half a step of an end.
+  const Ticks visited = bar_ticks(0, 147, true, 8);
+  EXPECT_EQ(visited.step, 50.0);
+  EXPECT_EQ(visited.values, (std::vector<double>{0, 50, 100, 147}));
+  EXPECT_EQ(bar_ticks(0, 121, true, 8).values, (std::vector<double>{0, 20, 40, 60, 80, 100, 121}));
+  const Ticks depth = bar_ticks(0.3312, 0.9631, false, 8);
+  EXPECT_NEAR(depth.step, 0.1, 1e-12);
+  const std::vector<double> want{0.3312, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.9631};
+  ASSERT_EQ(depth.values.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(depth.values[i], want[i], 1e-12);
+  // Large fixed-point codes, and a single value.
+  EXPECT_EQ(bar_ticks(5617265, 16188779, true, 11).values,
+            (std::vector<double>{5617265, 8e6, 10e6, 12e6, 14e6, 16188779}));
+  const Ticks one = bar_ticks(0.5, 0.5, false, 8);
+  EXPECT_EQ(one.values, (std::vector<double>{0.5}));
+  EXPECT_EQ(one.step, 0.0);
+}
+
+TEST(ExplainLegend, TickLabelsHaveTheirScalesPrecision) {
+  EXPECT_EQ(tick_label(10, 1, true, true), "10");
+  EXPECT_EQ(tick_label(16188779, 2e6, true, true), "16188779");
+  EXPECT_EQ(tick_label(0.4, 0.1, false, false), "0.4");
+  EXPECT_EQ(tick_label(0.96312, 0.1, false, true), "0.96");  // an end: one more decimal
+  EXPECT_EQ(tick_label(0.9985, 0.0005, false, false), "0.9985");
+  EXPECT_EQ(tick_label(-1e-17, 0.1, false, false), "0.0");  // never "-0.0"
+  EXPECT_EQ(tick_label(0.123456789, 0, false, true), "0.123457");
+}
+
+TEST(ExplainLegend, TextScaleGrowsWithTheWidth) {
+  EXPECT_EQ(explain_text_scale(1), 1);
+  EXPECT_EQ(explain_text_scale(599), 1);
+  EXPECT_EQ(explain_text_scale(600), 2);
+  EXPECT_EQ(explain_text_scale(960), 2);
+  EXPECT_EQ(explain_text_scale(1000), 3);
+  EXPECT_EQ(explain_text_scale(1920), 4);
+  EXPECT_EQ(explain_text_scale(32768), 4);
+  EXPECT_EQ(explain_header_height(960), 30);
+  EXPECT_EQ(explain_header_height(64), 15);
+}
+
+Frame checkerboard(int w, int h) {
+  Frame f = blank(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      f.color[f.pixel(x, y)] = {uint8_t(x * 7), uint8_t(y * 11), uint8_t((x + y) % 2 * 255), 255};
+    }
+  }
+  return f;
+}
+
+// The picture holds the image pixel for pixel between the strips, whose sizes are as documented.
+void expect_layout(const Frame& pic, const Frame& image, const Legend& legend) {
+  const int top = explain_header_height(image.width);
+  EXPECT_EQ(pic.width, image.width);
+  EXPECT_EQ(pic.height, top + image.height + legend_height(legend, image.width));
+  EXPECT_EQ(pic.color.size(), size_t(pic.width) * pic.height);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      ASSERT_TRUE(same(pic.color[pic.pixel(x, top + y)], image.color[image.pixel(x, y)]))
+          << x << "," << y;
+    }
+  }
+}
+
+TEST(ExplainLegend, PictureIsTitleImageLegend) {
+  const Frame image = checkerboard(320, 100);
+  const Legend none;
+  EXPECT_EQ(legend_height(none, 320), 0);
+  const Frame pic = explain_picture(image, "a title", none);
+  expect_layout(pic, image, none);
+  // The title is drawn in the header strip (whose corner is the panel colour).
+  Frame header = blank(320, explain_header_height(320), pic.color[0]);
+  std::copy_n(pic.color.begin(), header.color.size(), header.color.begin());
+  const Ink title = ink(header, pic.color[0]);
+  EXPECT_GT(title.count, 0);
+  EXPECT_LE(title.x1, text_size("a title", 1).width + 10);
+
+  Legend swatches{std::nullopt, "label:", {}};
+  for (int i = 0; i < 12; ++i) swatches.swatches.push_back({{uint8_t(i * 20), 0, 0, 255}, "s"});
+  const Frame with = explain_picture(image, "t", swatches);
+  expect_layout(with, image, swatches);
+  // Twelve swatches wrap onto more lines in a narrow picture, so its legend is taller.
+  const Frame narrow_image = checkerboard(40, 10);
+  EXPECT_GT(legend_height(swatches, 40), legend_height(swatches, 320));
+  expect_layout(explain_picture(narrow_image, "t", swatches), narrow_image, swatches);
+}
+
+TEST(ExplainLegend, ImageWithoutColourIsAnError) {
+  EXPECT_THROW(explain_picture(Frame(4, 4), "t", {}), Error);
 }
 
 }  // namespace

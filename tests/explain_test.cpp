@@ -1,13 +1,30 @@
-// The --explain pictures: text, and the title/image/legend layout with its labelled colour bars.
+// The --explain pictures: text, the title/image/legend layout, labelled colour bars, and the
+// pictures the z-buffer and the ray caster write.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+#pragma GCC diagnostic pop
+
 #include "explain/legend.hpp"
+#include "explain/pictures.hpp"
 #include "explain/text.hpp"
+#include "test_util.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd {
@@ -249,6 +266,196 @@ TEST(ExplainLegend, PictureIsTitleImageLegend) {
 
 TEST(ExplainLegend, ImageWithoutColourIsAnError) {
   EXPECT_THROW(explain_picture(Frame(4, 4), "t", {}), Error);
+}
+
+// The bar's top row: the footer's first row with a run of non-panel colour over half the width.
+struct BarRow {
+  int y = -1, x0 = 0, x1 = 0;  // the run [x0, x1)
+};
+BarRow bar_run(const Frame& pic, int y, Rgba8 panel) {
+  int x0 = 0;
+  while (x0 < pic.width && same(pic.color[pic.pixel(x0, y)], panel)) ++x0;
+  int x1 = x0;
+  while (x1 < pic.width && !same(pic.color[pic.pixel(x1, y)], panel)) ++x1;
+  return x1 - x0 > pic.width / 2 ? BarRow{y, x0, x1} : BarRow{};
+}
+BarRow find_bar(const Frame& pic, int footer) {
+  for (int y = footer; y < pic.height; ++y) {
+    const BarRow bar = bar_run(pic, y, pic.color[pic.pixel(0, footer)]);
+    if (bar.y >= 0) return bar;
+  }
+  return {};
+}
+
+// The rows [y0, y1) of the tick labels: the first run of rows with text below the bar.
+std::pair<int, int> label_rows(const Frame& pic, const BarRow& bar) {
+  auto has_text = [&](int y) {
+    for (int x = 0; x < pic.width; ++x) {
+      if (same(pic.color[pic.pixel(x, y)], TextStyle{}.color)) return true;
+    }
+    return false;
+  };
+  const Rgba8 panel = pic.color[pic.pixel(0, bar.y)];
+  int y0 = bar.y;
+  while (y0 < pic.height && bar_run(pic, y0, panel).y >= 0) ++y0;  // the bar's rows
+  while (y0 < pic.height && !has_text(y0)) ++y0;
+  int y1 = y0;
+  while (y1 < pic.height && has_text(y1)) ++y1;
+  return {y0, y1};
+}
+
+// Text-coloured pixels in the columns [x0, x1), rows [y0, y1).
+int text_pixels(const Frame& pic, int x0, int x1, int y0, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) n += same(pic.color[pic.pixel(x, y)], TextStyle{}.color);
+  }
+  return n;
+}
+
+TEST(ExplainPictures, HeatMapBarRunsFromZeroToMaxWithLabels) {
+  const int w = 320, h = 40;
+  std::vector<uint32_t> counts(size_t(w) * h);
+  for (size_t i = 0; i < counts.size(); ++i) counts[i] = uint32_t(i % w * 4 / w);  // 0..3
+  const Frame pic = heatmap_picture(w, h, counts, 3, {"title", "things per pixel", "0: none"});
+  const int top = explain_header_height(w), footer = top + h;
+  EXPECT_TRUE(same(pic.color[pic.pixel(0, top)], heat_color(0)));
+  EXPECT_TRUE(same(pic.color[pic.pixel(w - 1, top + h - 1)], heat_color(1)));
+  EXPECT_EQ(pic.width, w);
+  EXPECT_GT(pic.height, footer);
+  const BarRow bar = find_bar(pic, footer);
+  ASSERT_GE(bar.y, 0);
+  // One band per count, 0 to 3, in order and of equal widths.
+  std::vector<int> band_width(4, 0);
+  int value = 0;
+  for (int x = bar.x0; x < bar.x1; ++x) {
+    const Rgba8 c = pic.color[pic.pixel(x, bar.y)];
+    while (value < 3 && !same(c, heat_color(value * (1.0 / 3)))) ++value;
+    ASSERT_TRUE(same(c, heat_color(value * (1.0 / 3)))) << x;
+    ++band_width[size_t(value)];
+  }
+  EXPECT_TRUE(same(pic.color[pic.pixel(bar.x0, bar.y)], heat_color(0)));
+  EXPECT_TRUE(same(pic.color[pic.pixel(bar.x1 - 1, bar.y)], heat_color(1)));
+  for (int bw : band_width) EXPECT_NEAR(bw, (bar.x1 - bar.x0) / 4.0, 1.0);
+  // Every band's tick is labelled, below the bar, the first and last included.
+  const auto [label_y0, label_y1] = label_rows(pic, bar);
+  EXPECT_LT(label_y0, label_y1);
+  const int band = (bar.x1 - bar.x0) / 4;
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_GT(text_pixels(pic, bar.x0 + b * band, bar.x0 + (b + 1) * band, label_y0, label_y1), 0)
+        << b;
+  }
+  // The 0 colour's swatch is below the labels.
+  int swatch = 0;
+  for (int y = label_y1; y < pic.height; ++y) {
+    for (int x = 0; x < w; ++x) swatch += same(pic.color[pic.pixel(x, y)], heat_color(0));
+  }
+  EXPECT_GT(swatch, 0);
+}
+
+TEST(ExplainPictures, GrayMapIsWhiteAtTheNearEnd) {
+  const int w = 700, h = 30;
+  std::vector<double> values(size_t(w) * h);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = 0.9 + 0.0001 * double(i % w);
+  values[5] = std::numeric_limits<double>::infinity();  // background
+  for (bool high : {false, true}) {
+    const Frame pic = gray_picture(w, h, values, {"t", "stored", "background"}, {false, high});
+    const int top = explain_header_height(w);
+    const Rgba8 white{255, 255, 255, 255};
+    const Rgba8 background = pic.color[pic.pixel(5, top)];
+    EXPECT_FALSE(same(background, white));
+    EXPECT_NE(background.b, background.r);  // blue, not grey
+    EXPECT_TRUE(same(pic.color[pic.pixel(0, top)], high ? kBlack : white));
+    EXPECT_TRUE(same(pic.color[pic.pixel(w - 1, top)], high ? white : kBlack));
+    const BarRow bar = find_bar(pic, top + h);
+    ASSERT_GE(bar.y, 0);
+    EXPECT_TRUE(same(pic.color[pic.pixel(bar.x0, bar.y)], high ? kBlack : white));
+    EXPECT_TRUE(same(pic.color[pic.pixel(bar.x1 - 1, bar.y)], high ? white : kBlack));
+    // The lowest and highest values are labelled at the ends.
+    const auto [label_y0, label_y1] = label_rows(pic, bar);
+    EXPECT_GT(text_pixels(pic, 0, 60, label_y0, label_y1), 0);
+    EXPECT_GT(text_pixels(pic, w - 60, w, label_y0, label_y1), 0);
+    int swatch = 0;
+    for (int y = top + h; y < pic.height; ++y) {
+      for (int x = 0; x < w; ++x) swatch += same(pic.color[pic.pixel(x, y)], background);
+    }
+    EXPECT_GT(swatch, 0);
+  }
+}
+
+TEST(ExplainPictures, TinyImagesGiveValidPictures) {
+  const std::vector<uint32_t> counts(64 * 48, 2);
+  const Frame heat =
+      heatmap_picture(64, 48, counts, 2, {std::string(200, 'T'), "a long name", "x"});
+  EXPECT_EQ(heat.width, 64);
+  EXPECT_EQ(heat.color.size(), size_t(64) * heat.height);
+  EXPECT_TRUE(same(heat.color[heat.pixel(10, explain_header_height(64))], heat_color(1)));
+  for (int w : {1, 2, 3}) {
+    const std::vector<uint32_t> c(size_t(w), 7);
+    const Frame f = heatmap_picture(w, 1, c, 7, {"t", "q", "b"});
+    EXPECT_EQ(f.width, w);
+    EXPECT_EQ(f.color.size(), size_t(w) * f.height);
+    EXPECT_TRUE(same(f.color[f.pixel(0, explain_header_height(w))], heat_color(1)));
+  }
+  // Nothing finite: no bar, just the background; one value: a bar of one value.
+  const Frame none = gray_picture(1, 1, {std::numeric_limits<double>::infinity()}, {"t", "q", "b"});
+  EXPECT_EQ(none.width, 1);
+  const Frame flat = gray_picture(3, 2, std::vector<double>(6, 0.5), {"t", "q", "b"});
+  EXPECT_TRUE(same(flat.color[flat.pixel(0, explain_header_height(3))], {255, 255, 255, 255}));
+  const Frame zero = heatmap_picture(2, 2, std::vector<uint32_t>(4, 0), 0, {"t", "q", "b"});
+  EXPECT_TRUE(same(zero.color[zero.pixel(1, explain_header_height(2))], heat_color(0)));
+}
+
+class ExplainFiles : public test::ScratchDirTest {};
+
+struct Png {
+  int width = 0, height = 0;
+  std::vector<Rgba8> color;
+};
+Png read_png(const std::filesystem::path& path) {
+  Png p;
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 4);
+  if (!data) return p;
+  p.color.resize(size_t(p.width) * p.height);
+  for (size_t i = 0; i < p.color.size(); ++i) {
+    p.color[i] = {data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]};
+  }
+  stbi_image_free(data);
+  return p;
+}
+
+TEST_F(ExplainFiles, AlgorithmPicturesLineUpWithTheRender) {
+  Scene s;
+  test::add_mesh_object(s, test::box_mesh());
+  const View v = test::framed(s, 64, 48);
+  RenderOptions o;
+  o.explain_dir = (dir_ / "zbuffer").string();
+  const Frame f = test::render_with("zbuffer", s, v, o);
+  const int top = explain_header_height(64);
+  int background = 0;
+  for (const char* name : {"depth_buffer.png", "overdraw.png"}) {
+    const Png p = read_png(dir_ / "zbuffer" / name);
+    ASSERT_EQ(p.width, 64) << name;
+    ASSERT_GT(p.height, top + 48) << name;
+    // The background is one colour, exactly where the render has no face.
+    const Rgba8 bg = p.color[size_t(top) * 64];
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 64; ++x) {
+        const bool is_bg = same(p.color[size_t(top + y) * 64 + x], bg);
+        EXPECT_EQ(is_bg, f.face[f.pixel(x, y)] < 0) << name << " " << x << "," << y;
+        background += is_bg;
+      }
+    }
+  }
+  EXPECT_GT(background, 0);
+  o.explain_dir = (dir_ / "raycast").string();
+  test::render_with("raycast", s, v, o);
+  for (const char* name : {"bvh.png", "nodes_visited.png"}) {
+    const Png p = read_png(dir_ / "raycast" / name);
+    EXPECT_EQ(p.width, 64) << name;
+    EXPECT_GT(p.height, top + 48) << name;
+  }
 }
 
 }  // namespace

@@ -13,7 +13,6 @@ namespace vsd {
 namespace {
 
 constexpr Rgba8 kPanel{40, 42, 48, 255};
-constexpr Rgba8 kText{240, 240, 240, 255};
 constexpr Rgba8 kTick{190, 190, 196, 255};
 
 // Lengths in font units (times the text scale): margins, a line of text and the gap after it, the
@@ -129,7 +128,7 @@ void draw_bar(Frame& pic, int y, const ColorBar& bar, int s) {
   for (const TickLabel& l : tick_labels(bar, span, pic.width, s)) {
     fill_rect(pic, l.tick - mark / 2, y + kBar * s, l.tick - mark / 2 + mark,
               y + (kBar + kTickMark) * s, kTick);
-    draw_text(pic, l.x, y + (kBar + kTickMark + 1) * s, l.text, {s, kText});
+    draw_text(pic, l.x, y + (kBar + kTickMark + 1) * s, l.text, TextStyle{s});
   }
 }
 
@@ -139,7 +138,8 @@ void draw_title(Frame& pic, std::string_view title, int s) {
   const int room = pic.width - 2 * left;
   int scale = s;
   while (scale > 1 && text_size(title, scale).width > room) --scale;
-  draw_text(pic, left, (header - kLine * scale) / 2, fit_text(title, room, scale), {scale, kText});
+  draw_text(pic, left, (header - kLine * scale) / 2, fit_text(title, room, scale),
+            TextStyle{scale});
 }
 
 }  // namespace
@@ -176,7 +176,7 @@ Frame explain_picture(const Frame& image, std::string_view title, const Legend& 
   for (const Placed& p : flow(legend, w, s)) {
     const int row_y = y + p.row * (kLine + kLineGap) * s;
     if (p.swatch < 0) {
-      draw_text(pic, p.x, row_y, p.text, {s, kText});
+      draw_text(pic, p.x, row_y, p.text, TextStyle{s});
       continue;
     }
     const Swatch& sw = legend.swatches[size_t(p.swatch)];
@@ -184,7 +184,7 @@ Frame explain_picture(const Frame& image, std::string_view title, const Legend& 
     fill_rect(pic, p.x, row_y, p.x + kSwatch * s, row_y + kSwatch * s, kTick);
     fill_rect(pic, p.x + frame, row_y + frame, p.x + kSwatch * s - frame,
               row_y + kSwatch * s - frame, sw.color);
-    draw_text(pic, p.x + (kSwatch + kSwatchGap) * s, row_y, p.text, {s, kText});
+    draw_text(pic, p.x + (kSwatch + kSwatchGap) * s, row_y, p.text, TextStyle{s});
   }
   return pic;
 }
@@ -197,7 +197,7 @@ Ticks bar_ticks(double lo, double hi, bool integer, int max_ticks) {
   double step = (f <= 1 + 1e-9 ? 1 : f <= 2 + 1e-9 ? 2 : f <= 5 + 1e-9 ? 5 : 10) * decade;
   if (integer) step = std::max(step, 1.0);
   Ticks t{{lo}, step};
-  // (hi - lo) / step < max_ticks, so this bounded loop reaches hi even where k * step rounds.
+  // (hi - lo) / step <= max_ticks - 1, so the bounded loop reaches hi even where k * step rounds.
   const double first = std::ceil(lo / step);
   for (int k = 0; k <= max_ticks; ++k) {
     const double v = (first + k) * step;

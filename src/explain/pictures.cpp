@@ -4,9 +4,15 @@
 #include <cmath>
 #include <limits>
 
-#include "vsd/io.hpp"
+#include "explain/legend.hpp"
 
 namespace vsd {
+
+namespace {
+
+constexpr Rgba8 kGrayBackground{10, 20, 60, 255};
+
+}  // namespace
 
 Rgba8 heat_color(double t) {
   t = std::clamp(t, 0.0, 1.0);
@@ -23,38 +29,39 @@ Rgba8 heat_color(double t) {
   return {mix(0), mix(1), mix(2), 255};
 }
 
-void write_heatmap_png(const std::string& path, int width, int height,
-                       const std::vector<uint32_t>& counts, uint32_t max_value) {
-  Frame f(width, height);
-  f.color.resize(counts.size());
+Frame heatmap_picture(int width, int height, const std::vector<uint32_t>& counts,
+                      uint32_t max_value, const Caption& caption) {
   const double scale = max_value > 0 ? 1.0 / max_value : 0.0;
-  for (size_t i = 0; i < counts.size(); ++i) f.color[i] = heat_color(counts[i] * scale);
-  const int bar = std::max(2, height / 40);
-  for (int y = std::max(0, height - bar); y < height; ++y) {
-    for (int x = 0; x < width; ++x)
-      f.color[f.pixel(x, y)] = heat_color(double(x) / std::max(1, width - 1));
-  }
-  write_png(path, f);
+  auto color = [scale](double v) { return heat_color(v * scale); };
+  Frame image(width, height);
+  image.color.resize(counts.size());
+  for (size_t i = 0; i < counts.size(); ++i) image.color[i] = color(counts[i]);
+  Legend legend{ColorBar{0, double(max_value), true, color},
+                caption.quantity,
+                {{color(0), caption.background}}};
+  return explain_picture(image, caption.title, legend);
 }
 
-void write_gray_png(const std::string& path, int width, int height,
-                    const std::vector<double>& values) {
+Frame gray_picture(int width, int height, const std::vector<double>& values, const Caption& caption,
+                   GrayScale gray) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (double v : values) {
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   }
-  Frame f(width, height);
-  f.color.resize(values.size());
   const double range = hi > lo ? hi - lo : 1.0;
+  auto color = [=](double v) {
+    const double t = (v - lo) / range;
+    const auto g = static_cast<uint8_t>(std::lround(255.0 * (gray.high_is_white ? t : 1.0 - t)));
+    return Rgba8{g, g, g, 255};
+  };
+  Frame image(width, height);
+  image.color.resize(values.size());
   for (size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i])) {
-      f.color[i] = {10, 20, 60, 255};
-      continue;
-    }
-    const auto g = static_cast<uint8_t>(std::lround(255.0 * (1.0 - (values[i] - lo) / range)));
-    f.color[i] = {g, g, g, 255};
+    image.color[i] = std::isfinite(values[i]) ? color(values[i]) : kGrayBackground;
   }
-  write_png(path, f);
+  Legend legend{std::nullopt, caption.quantity, {{kGrayBackground, caption.background}}};
+  if (lo <= hi) legend.bar = ColorBar{lo, hi, gray.integer, color};  // some value is finite
+  return explain_picture(image, caption.title, legend);
 }
 
 }  // namespace vsd

@@ -19,6 +19,7 @@
 
 #include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/trace.hpp"
+#include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -31,7 +32,12 @@ using raycast::Cull;
 using raycast::Hit;
 using raycast::RayCounts;
 
+// bvh.png: the boxes of the top levels in a colour per level, over dim faces and a dark background.
 constexpr int kExplainLevels = 6;
+constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 255},
+                                          {255, 120, 40, 255},  {230, 50, 90, 255},
+                                          {150, 80, 230, 255},  {60, 170, 255, 255}};
+constexpr Rgba8 kBvhBackground{12, 14, 20, 255};
 
 struct TileCounts {
   uint64_t hits = 0, nodes = 0, tests = 0;
@@ -132,8 +138,20 @@ class RayCast final : public Algorithm {
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
     const uint32_t max_visited = *std::max_element(visited_.begin(), visited_.end());
-    write_heatmap_png(dir + "/nodes_visited.png", view.width, view.height, visited_, max_visited);
-    write_png(dir + "/bvh.png", bvh_picture(view, frame));
+    write_png(dir + "/nodes_visited.png",
+              heatmap_picture(view.width, view.height, visited_, max_visited,
+                              {"ray casting: BVH nodes visited per pixel",
+                               "nodes whose box the pixel's ray entered", "0: no box entered"}));
+    Legend legend{std::nullopt, "BVH level:", {}};
+    for (int l = 0; l < kExplainLevels; ++l)
+      legend.swatches.push_back({kLevel[l], l == 0 ? "0 (root)" : std::to_string(l)});
+    legend.swatches.push_back({{85, 85, 85, 255}, "faces (shade per id)"});
+    legend.swatches.push_back({kBvhBackground, "background"});
+    write_png(dir + "/bvh.png",
+              explain_picture(bvh_picture(view, frame),
+                              "ray casting: BVH boxes of levels 0-" +
+                                  std::to_string(kExplainLevels - 1) + " over the visible faces",
+                              legend));
   }
 
   // The boxes of the top BVH levels, outlined in a colour per level, over a dim face-id picture.
@@ -143,16 +161,13 @@ class RayCast final : public Algorithm {
     for (size_t i = 0; i < frame.face.size(); ++i) {
       const int32_t f = frame.face[i];
       if (f < 0) {
-        pic.color[i] = {12, 14, 20, 255};
+        pic.color[i] = kBvhBackground;
         continue;
       }
       const uint32_t hsh = uint32_t(f) * 2654435761u;
       pic.color[i] = {uint8_t(50 + (hsh >> 24) % 70), uint8_t(50 + (hsh >> 16) % 70),
                       uint8_t(50 + (hsh >> 8) % 70), 255};
     }
-    static constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 255},
-                                                     {255, 120, 40, 255},  {230, 50, 90, 255},
-                                                     {150, 80, 230, 255},  {60, 170, 255, 255}};
     const HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
     if (nodes.empty()) return pic;
     // Deepest levels first, so the coarse boxes stay on top.

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <type_traits>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -26,6 +27,7 @@
 #include "raster/depth_format.hpp"
 #include "raster/scan.hpp"
 #include "vsd/error.hpp"
+#include "vsd/io.hpp"
 
 namespace vsd {
 
@@ -170,7 +172,7 @@ class ZBuffer final : public Algorithm {
     s.set("depth_complexity_mean", covered ? double(frags) / double(covered) : 0.0);
     s.set("depth_complexity_max", double(max_count));
     if (!options.explain_dir.empty())
-      explain(options.explain_dir, view, zbuf, tested, uint32_t(max_count));
+      explain(options.explain_dir, view, F, zbuf, tested, uint32_t(max_count));
   }
 
   // Face ids and exact view-axis depth of the pixels [p_begin, p_end): depth is where the
@@ -195,8 +197,9 @@ class ZBuffer final : public Algorithm {
   }
 
   template <class Stored>
-  void explain(const std::string& dir, const View& view, const std::vector<Stored>& zbuf,
-               const std::vector<uint32_t>& tested, uint32_t max_count) const {
+  void explain(const std::string& dir, const View& view, DepthFormat format,
+               const std::vector<Stored>& zbuf, const std::vector<uint32_t>& tested,
+               uint32_t max_count) const {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
@@ -204,8 +207,20 @@ class ZBuffer final : public Algorithm {
     for (size_t i = 0; i < zbuf.size(); ++i) {
       stored[i] = tested[i] ? double(zbuf[i]) : std::numeric_limits<double>::infinity();
     }
-    write_gray_png(dir + "/depth_buffer.png", view.width, view.height, stored);
-    write_heatmap_png(dir + "/overdraw.png", view.width, view.height, tested, max_count);
+    const bool reversed = format == DepthFormat::kReversedFloat32;
+    const char* value = reversed                          ? "1 - window z"
+                        : format == DepthFormat::kUnorm24 ? "round(window z x 16777215)"
+                        : format == DepthFormat::kUnorm16 ? "round(window z x 65535)"
+                                                          : "window z";
+    const Caption depth{
+        std::string("z-buffer: stored window z (") + depth_format_name(format) + "), near = white",
+        std::string("stored value: ") + value, "background: buffer still clear"};
+    write_png(dir + "/depth_buffer.png", gray_picture(view.width, view.height, stored, depth,
+                                                      {std::is_integral_v<Stored>, reversed}));
+    write_png(dir + "/overdraw.png",
+              heatmap_picture(view.width, view.height, tested, max_count,
+                              {"z-buffer: fragments tested per pixel (depth complexity)",
+                               "fragments tested per pixel", "0: no fragment (background)"}));
   }
 
   TriangleScene scene_;

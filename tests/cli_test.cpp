@@ -167,7 +167,8 @@ TEST(Cli, BadInputGivesOneClearLine) {
   expect_error("render " + c + " --svg x.svg", {"--svg", "zbuffer makes no vector output"});
   expect_error("render " + c + " --algo raycast --depth-format unorm16",
                {"--depth-format unorm16: raycast keeps no depth buffer", "zbuffer"});
-  expect_error("render " + c + " --option bins=bands", {"--option bins", "zbuffer"});
+  expect_error("render " + c + " --option nope=1", {"--option nope", "zbuffer", "bins"});
+  expect_error("render " + c + " --option bins=diagonal", {"--option bins=diagonal", "bands"});
   expect_error("render " + c + " --option nonsense", {"--option", "NAME=VALUE"});
   expect_error("render " + c + " --algo raycast --samples 0", {"--samples"});
   expect_error("render " + c + " --algo raycast --samples 17", {"--samples"});

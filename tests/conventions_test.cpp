@@ -156,7 +156,7 @@ TEST_P(Conventions, CapabilitiesDecideWhichPrimitivesAreDrawn) {
     o.kind = kind;
     o.sphere = {{0, 0, 0}, 3};
     o.plane = {{0, 0, -10}, {0, 0, 1}};
-    if (kind == Object::Kind::kCsg) o.csg.nodes.push_back(CsgNode{});  // a unit sphere leaf
+    if (kind == Object::Kind::kCsg) o.csg.nodes.push_back(CsgNode{});     // a unit sphere leaf
     o.transform = glm::translate(glm::mat4(1.0f), glm::vec3(6, 0, -20));  // beside the square
     s.objects.push_back(o);
     auto a = make_algorithm(GetParam());

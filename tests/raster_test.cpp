@@ -1,8 +1,12 @@
-// The rasteriser's triangle setup: plane equations of window z.
+// The shared rasteriser: triangle setup (plane equations of window z), drawing order, tiles and
+// bands, polygons, culling and guard-band clipping.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
+#include "core/ray_generator.hpp"
+#include "raster/rasterizer.hpp"
 #include "raster/triangle_setup.hpp"
 #include "test_util.hpp"
 
@@ -51,6 +55,134 @@ TEST(TriangleSetup, DepthPlaneIsAnchoredAtTheTriangle) {
   }
   ASSERT_GT(pixels, 4);
   EXPECT_LT(worst, 1e-14);
+}
+
+// What the shared rasteriser visits: every covered pixel of every primitive, per tile in drawing
+// order; a painter that keeps the last fragment of each pixel.
+struct Painted {
+  std::vector<int32_t> prim;        // the last primitive drawn at each pixel, -1 for none
+  std::vector<uint32_t> fragments;  // fragments per pixel
+};
+
+Painted paint(const View& v, const RasterInput& in, int tile_w, int tile_h) {
+  Rasterizer r;
+  r.setup(v, in, tile_w, tile_h);
+  Painted p{std::vector<int32_t>(size_t(v.width) * v.height, -1),
+            std::vector<uint32_t>(size_t(v.width) * v.height, 0)};
+  for (int t = 0; t < r.tiles(); ++t) {
+    r.for_each_triangle(t, [&](const RasterTriangle& tri) {
+      Rasterizer::for_each_span(tri, r.tile(t), [&](int y, int x0, int x1) {
+        for (int x = x0; x <= x1; ++x) {
+          p.prim[size_t(y) * v.width + x] = int32_t(tri.prim);
+          ++p.fragments[size_t(y) * v.width + x];
+        }
+      });
+    });
+  }
+  return p;
+}
+
+// Vertices in pixel coordinates (test::pixel_view's world) for a RasterInput.
+std::vector<glm::vec3> pixels_to_world(std::initializer_list<glm::vec2> pixels) {
+  std::vector<glm::vec3> w;
+  for (const glm::vec2& p : pixels) w.emplace_back(p.x, -p.y, 0.0f);
+  return w;
+}
+
+TEST(Rasterizer, DrawsInTheGivenOrderInEveryTile) {
+  const View v = test::pixel_view(40, 30);
+  // Two big overlapping triangles and a pentagon over both.
+  const std::vector<glm::vec3> pos = pixels_to_world({{1, 1},
+                                                      {39, 2},
+                                                      {3, 29},
+                                                      {38, 28},
+                                                      {2, 27},
+                                                      {37, 1},  // two triangles
+                                                      {10, 5},
+                                                      {30, 6},
+                                                      {34, 18},
+                                                      {20, 27},
+                                                      {6, 17}});  // a pentagon
+  const std::vector<uint32_t> corners = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  const std::vector<uint32_t> offsets = {0, 3, 6, 11};
+  const std::vector<int32_t> face = {0, 1, 2};
+  for (const std::vector<uint32_t>& order :
+       {std::vector<uint32_t>{0, 1, 2}, {2, 1, 0}, {1, 2, 0}}) {
+    const RasterInput in{pos, corners, offsets, order, face, {}};
+    const Painted bands = paint(v, in, 40, 4), tiles = paint(v, in, 8, 8), one = paint(v, in, 1, 1);
+    EXPECT_EQ(bands.prim, tiles.prim);
+    EXPECT_EQ(bands.prim, one.prim);
+    EXPECT_EQ(bands.fragments, tiles.fragments);
+    // The pentagon's centre pixel: painted by whichever of the three comes last.
+    EXPECT_EQ(bands.prim[size_t(15) * 40 + 20], int32_t(order.back()));
+  }
+}
+
+TEST(Rasterizer, APolygonIsFannedWithoutDoubleCoverage) {
+  const View v = test::pixel_view(40, 30);
+  const std::vector<glm::vec3> pos =
+      pixels_to_world({{10.5f, 5.5f}, {30, 6}, {34.5f, 18.5f}, {20, 27}, {6, 17}});
+  const std::vector<uint32_t> corners = {0, 1, 2, 3, 4};
+  const std::vector<uint32_t> offsets = {0, 5};
+  const std::vector<int32_t> face = {7};
+  const Painted p = paint(v, {pos, corners, offsets, {}, face, {}}, 16, 16);
+  size_t covered = 0;
+  for (uint32_t n : p.fragments) {
+    EXPECT_LE(n, 1u);
+    covered += n;
+  }
+  EXPECT_GT(covered, 250u);  // about its area (about 362 pixels)
+  EXPECT_LT(covered, 480u);
+}
+
+TEST(Rasterizer, SkipsPrimitivesOfFacesNotDrawn) {
+  const View v = test::pixel_view(20, 20);
+  const std::vector<glm::vec3> pos = pixels_to_world({{1, 1}, {19, 1}, {1, 19}, {19, 19}});
+  const std::vector<uint32_t> corners = {0, 2, 1, 1, 2, 3};
+  const std::vector<int32_t> face = {0, 1};
+  const std::vector<uint8_t> drawn = {1, 0};
+  const Painted p = paint(v, {pos, corners, {}, {}, face, drawn}, 20, 16);
+  for (int32_t prim : p.prim) EXPECT_NE(prim, 1);
+  EXPECT_EQ(p.prim[size_t(2) * 20 + 2], 0);
+}
+
+// Guard-band clipping: a triangle whose corners lie a billion pixels outside the image (so far
+// that its unclipped edge functions would overflow 64 bits) and behind the eye is cut to the guard
+// band, and inside the image it covers exactly the pixel centres on the inner side of its one edge
+// that crosses the picture.
+TEST(Rasterizer, GuardBandClippingKeepsExactCoverage) {
+  View v;
+  v.width = 64;
+  v.height = 48;
+  v.camera.eye = {0, 0, 0};
+  v.camera.target = {0, 0, -1};
+  v.camera.fovy = 60;
+  v.camera.near = 0.1;
+  v.camera.far = 1e12;
+  // The crossing edge runs from a to b at depth 10, through the picture; c is far away, above the
+  // eye and behind it.
+  const std::vector<glm::vec3> pos = {
+      {-1e8f, -3e7f + 4, -10}, {1e8f, 3e7f + 4, -10}, {0, 2e9f, 50}};
+  const glm::dvec3 a(pos[0]), b(pos[1]), c(pos[2]);
+  const std::vector<uint32_t> corners = {0, 1, 2};
+  const std::vector<int32_t> face = {0};
+  const Painted p = paint(v, {pos, corners, {}, {}, face, {}}, 64, 16);
+  // The edge's image line: where the plane through the eye, a and b meets the image plane.
+  const glm::dvec3 n = glm::cross(a, b);  // the eye is at the origin
+  const RayGenerator rays(v);
+  size_t inside = 0, wrong = 0;
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      const glm::dvec3 d = rays.at(x + 0.5, y + 0.5).direction;
+      const double side = glm::dot(n, d) / glm::length(n) / glm::length(d);
+      if (std::fabs(side) < 1e-4) continue;  // within snapping of the edge
+      const bool expected = (side > 0) == (glm::dot(n, c) > 0);
+      inside += expected;
+      wrong += expected != (p.fragments[size_t(y) * v.width + x] == 1);
+    }
+  }
+  EXPECT_GT(inside, 400u);
+  EXPECT_EQ(wrong, 0u);
 }
 
 }  // namespace

@@ -97,8 +97,9 @@ void expect_watertight(const Scene& s, size_t stride) {
   std::map<std::pair<uint32_t, uint32_t>, glm::vec3> edge_normal;
   std::vector<glm::vec3> vertex_normal(ts.flat.positions.size(), glm::vec3(0.0f));
   for (const glm::uvec3& tri : ts.triangles) {
-    const glm::vec3 n = glm::normalize(glm::cross(ts.flat.positions[tri.y] - ts.flat.positions[tri.x],
-                                                  ts.flat.positions[tri.z] - ts.flat.positions[tri.x]));
+    const glm::vec3 n =
+        glm::normalize(glm::cross(ts.flat.positions[tri.y] - ts.flat.positions[tri.x],
+                                  ts.flat.positions[tri.z] - ts.flat.positions[tri.x]));
     for (int k = 0; k < 3; ++k) {
       edge_normal[std::minmax(tri[k], tri[(k + 1) % 3])] += n;
       vertex_normal[tri[k]] += n;
@@ -111,12 +112,14 @@ void expect_watertight(const Scene& s, size_t stride) {
   size_t e = 0;
   for (const auto& [edge, n] : edge_normal) {
     if (e++ % stride == 0) {
-      targets.emplace_back((ts.flat.positions[edge.first] + ts.flat.positions[edge.second]) * 0.5f, n);
+      targets.emplace_back((ts.flat.positions[edge.first] + ts.flat.positions[edge.second]) * 0.5f,
+                           n);
     }
   }
   for (size_t t = 0; t < ts.triangles.size(); t += stride * 4) {
     const glm::uvec3& tri = ts.triangles[t];
-    const glm::vec3 a = ts.flat.positions[tri.x], bb = ts.flat.positions[tri.y], c = ts.flat.positions[tri.z];
+    const glm::vec3 a = ts.flat.positions[tri.x], bb = ts.flat.positions[tri.y],
+                    c = ts.flat.positions[tri.z];
     targets.emplace_back((a + bb + c) / 3.0f, glm::cross(bb - a, c - a));
   }
   size_t missed = 0, odd = 0;

@@ -129,7 +129,7 @@ bool same_frame(const Frame& a, const Frame& b) {
          std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0;
 }
 
-TEST(ZBuffer, FrameIsIdenticalForEveryThreadCount) {
+TEST(ZBuffer, FrameIsIdenticalForEveryThreadCountAndBinning) {
   Scene s = default_scene();
   const std::string armadillo = std::string(VSD_MESH_DIR) + "/armadillo.off";
   ASSERT_TRUE(std::filesystem::exists(armadillo)) << "run `make deps` to fetch CGAL's meshes";
@@ -150,6 +150,11 @@ TEST(ZBuffer, FrameIsIdenticalForEveryThreadCount) {
       EXPECT_TRUE(same_frame(one, many)) << t << " threads";
       EXPECT_EQ(one.stats.entries(), many.stats.entries());
     }
+    // 2-D tiles instead of bands: the same frame.
+    o.params["bins"] = "tiles";
+    const Frame tiled = zb->render(v, o);
+    EXPECT_TRUE(same_frame(one, tiled)) << "tiles";
+    EXPECT_EQ(one.stats.entries(), tiled.stats.entries());
   }
 }
 

@@ -47,5 +47,4 @@ struct DepthTraits<DepthFormat::kUnorm24> : UnormTraits<24> {};
 template <>
 struct DepthTraits<DepthFormat::kUnorm16> : UnormTraits<16> {};
 
-
 }  // namespace vsd

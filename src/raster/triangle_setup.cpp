@@ -38,7 +38,7 @@ int64_t floor_div(int64_t n, int64_t d) {  // d > 0
   return n >= 0 ? n / d : -((-n + d - 1) / d);
 }
 
-void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tri,
+void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t prim,
                            std::vector<RasterTriangle>& out, SetupCounts& counts) {
   int64_t area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
   if (area == 0) {
@@ -83,14 +83,14 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t tr
     t.z.b += double(t.eb[i] * kSubpixel) * z;
     t.z.c += double(t.ea[i] * anchor_x + t.eb[i] * anchor_y + ec) * z;
   }
-  t.tri = tri;
+  t.prim = prim;
   out.push_back(t);
   ++counts.rasterized;
 }
 
 }  // namespace
 
-void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tri,
+void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
                     std::vector<RasterTriangle>& out, SetupCounts& counts) {
   unsigned all = ~0u, any = 0;
   for (const glm::dvec4& c : clip) {
@@ -104,7 +104,7 @@ void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tr
   }
   if (!any) {
     ScreenVertex s[3] = {to_screen(vp, clip[0]), to_screen(vp, clip[1]), to_screen(vp, clip[2])};
-    setup_screen_triangle(vp, s, tri, out, counts);
+    setup_screen_triangle(vp, s, prim, out, counts);
     return;
   }
   ++counts.clipped;
@@ -121,7 +121,7 @@ void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tr
   const ScreenVertex s0 = to_screen(vp, poly.v[0]);
   for (int i = 1; i + 1 < poly.n; ++i) {
     ScreenVertex s[3] = {s0, to_screen(vp, poly.v[i]), to_screen(vp, poly.v[i + 1])};
-    setup_screen_triangle(vp, s, tri, out, counts);
+    setup_screen_triangle(vp, s, prim, out, counts);
   }
 }
 

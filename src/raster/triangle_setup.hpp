@@ -38,7 +38,7 @@ struct RasterTriangle {
   int64_t ea[3], eb[3], ec[3];
   int32_t xmin, xmax, ymin, ymax;  // covered-pixel bounds, clamped to the image
   PixelPlane z;                    // window z in [0, 1] (0 = near plane)
-  uint32_t tri;                    // index into TriangleScene::triangles
+  uint32_t prim;                   // the primitive it belongs to (raster/rasterizer's input)
 };
 
 // Per-view constants of the viewport transform.
@@ -56,7 +56,7 @@ struct SetupCounts {
 };
 
 // Sets up one clip-space triangle (corners in their original order); appends 0..7 RasterTriangles.
-void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t tri,
+void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
                     std::vector<RasterTriangle>& out, SetupCounts& counts);
 
 }  // namespace vsd

@@ -4,11 +4,12 @@
 // incrementally from the polygon's plane equation along and between scan lines as the lecture notes
 // describe (z_{x+1} = z_x - A/C along a line; a constant step per line down the plane).
 //
-// Per frame: cull (core/backface), transform and clip in homogeneous space, set up fixed-point edge
-// functions with the top-left rule (raster/triangle_setup), bin triangles into bands of scan lines
-// and rasterise the bands in parallel, each in scene order, so the frame never depends on the
-// thread count. The buffer stores window z in the chosen DepthFormat; after a band is done, each
-// pixel's winning triangle gives the exact view-axis depth along the pixel-centre ray.
+// Per frame: cull (core/backface), then the shared rasteriser (raster/rasterizer) clips, sets up
+// and bins the scene's triangles, in scene order, into bands of scan lines or 2-D tiles (the
+// option `bins`); the tiles are rasterised in parallel, each in scene order, so the frame never
+// depends on the thread count. The buffer stores window z in the chosen DepthFormat; after a tile
+// is done, the rasteriser's resolve gives each pixel's winning triangle's face id and exact
+// view-axis depth along the pixel-centre ray.
 #include "algorithms/zbuffer/zbuffer.hpp"
 
 #include <algorithm>
@@ -20,12 +21,10 @@
 #include <tbb/task_arena.h>
 
 #include "core/backface.hpp"
-#include "core/ray_generator.hpp"
 #include "core/triangle_scene.hpp"
 #include "explain/pictures.hpp"
-#include "raster/binning.hpp"
 #include "raster/depth_format.hpp"
-#include "raster/scan.hpp"
+#include "raster/rasterizer.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
@@ -33,15 +32,12 @@ namespace vsd {
 
 namespace {
 
-constexpr int kBandHeight = 16;
+// Bands of 16 scan lines, or 64 x 64 tiles.
+constexpr int kBandHeight = 16, kTileSize = 64;
 
-struct Plane {
-  glm::dvec3 n;
-  double d;  // n . p = d on the plane
-};
-
-struct BandCounts {
-  uint64_t tested = 0, written = 0;
+struct TileCounts {
+  uint64_t tested = 0, written = 0, covered = 0;
+  uint32_t max_tested = 0;
 };
 
 class ZBuffer final : public Algorithm {
@@ -53,13 +49,17 @@ class ZBuffer final : public Algorithm {
     scene_ = triangulate(scene);
     faces_ = face_table(scene, scene_.flat);
     planes_.resize(scene_.triangles.size());
-    for (size_t t = 0; t < planes_.size(); ++t) {
+    tbb::parallel_for(size_t{0}, planes_.size(), [&](size_t t) {
       const glm::uvec3& tri = scene_.triangles[t];
       const glm::dvec3 a(scene_.flat.positions[tri.x]), b(scene_.flat.positions[tri.y]),
           c(scene_.flat.positions[tri.z]);
       const glm::dvec3 n = glm::cross(b - a, c - a);
       planes_[t] = {n, glm::dot(n, a)};
-    }
+    });
+    static_assert(sizeof(glm::uvec3) == 3 * sizeof(uint32_t));
+    input_.positions = scene_.flat.positions;
+    input_.corners = {&scene_.triangles.data()->x, 3 * scene_.triangles.size()};
+    input_.face = scene_.tri_face;
   }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
@@ -77,8 +77,8 @@ class ZBuffer final : public Algorithm {
   }
 
   // The buffers live across frames, so a sequence of frames allocates (and page-faults) nothing.
-  // While a band is rasterised, frame.face holds the winning triangle's index; resolve() turns it
-  // into the face id.
+  // While a tile is rasterised, frame.face holds the winning triangle's index; the resolve turns
+  // it into the face id.
   template <DepthFormat F, class Stored>
   void render_as(const View& view, const RenderOptions& options, Frame& frame,
                  std::vector<Stored>& zbuf) {
@@ -92,22 +92,27 @@ class ZBuffer final : public Algorithm {
     int32_t* winner = frame.face.data();
     size_t culled = 0;
     const std::vector<uint8_t> drawn = cull_faces(faces_, view.camera, options.cull, culled);
+    RasterInput input = input_;
+    if (options.cull != CullMode::kNone) input.drawn = drawn;
+    const bool bands = option(options, "bins") == "bands";
 
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-    BinnedTriangles& binned = binned_;
-    std::vector<BandCounts> band_counts;
+    Rasterizer& raster = raster_;
+    std::vector<TileCounts> tile_counts;
     arena.execute([&] {
-      setup_and_bin(scene_, view, drawn, kBandHeight, binned);
-      band_counts.resize(binned.bands);
-      tbb::parallel_for(0, binned.bands, [&](int band) {
-        const int y_begin = band * kBandHeight, y_end = std::min(h, y_begin + kBandHeight);
-        const size_t p_begin = size_t(y_begin) * w, p_end = size_t(y_end) * w;
-        std::fill(zbuf.begin() + p_begin, zbuf.begin() + p_end, Traits::kClear);
-        std::fill(winner + p_begin, winner + p_end, -1);
-        std::fill(tested.begin() + p_begin, tested.begin() + p_end, 0u);
-        BandCounts& counts = band_counts[band];
-        binned.for_each_in_band(band, [&](const RasterTriangle& t) {
-          for_each_span(t, y_begin, y_end, [&](int y, int x0, int x1) {
+      raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize);
+      tile_counts.assign(size_t(raster.tiles()), TileCounts{});
+      tbb::parallel_for(0, raster.tiles(), [&](int tile) {
+        const TileRect r = raster.tile(tile);
+        for (int y = r.y0; y < r.y1; ++y) {
+          const size_t row = size_t(y) * w;
+          std::fill(zbuf.begin() + row + r.x0, zbuf.begin() + row + r.x1, Traits::kClear);
+          std::fill(winner + row + r.x0, winner + row + r.x1, -1);
+          std::fill(tested.begin() + row + r.x0, tested.begin() + row + r.x1, 0u);
+        }
+        TileCounts& counts = tile_counts[size_t(tile)];
+        raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
+          Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
             const size_t row = size_t(y) * w;
             Stored* depth = zbuf.data() + row;
             int32_t* win = winner + row;
@@ -118,68 +123,46 @@ class ZBuffer final : public Algorithm {
               ++count[x];
               if (Traits::closer(v, depth[x])) {
                 depth[x] = v;
-                win[x] = int32_t(t.tri);
+                win[x] = int32_t(t.prim);
                 ++counts.written;
               }
             }
             counts.tested += uint64_t(x1 - x0 + 1);
           });
         });
-        resolve(view, frame, p_begin, p_end);
+        for (int y = r.y0; y < r.y1; ++y) {
+          const auto row = tested.begin() + std::ptrdiff_t(size_t(y) * w);
+          counts.max_tested =
+              std::max(counts.max_tested, *std::max_element(row + r.x0, row + r.x1));
+        }
+        counts.covered = raster.resolve(view, input, planes_, r, frame);
       });
     });
 
-    uint64_t frags = 0, written = 0, covered = 0, max_count = 0;
-    for (const BandCounts& c : band_counts) frags += c.tested, written += c.written;
-    for (uint32_t c : tested) {
-      covered += c > 0;
-      max_count = std::max<uint64_t>(max_count, c);
+    TileCounts total;
+    for (const TileCounts& c : tile_counts) {
+      total.tested += c.tested, total.written += c.written, total.covered += c.covered;
+      total.max_tested = std::max(total.max_tested, c.max_tested);
     }
+    // Pixels some fragment was tested in: the same as the covered ones, since a fragment always
+    // beats the clear; depth complexity is averaged over them.
+    const SetupCounts& setup = raster.counts();
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles.size()));
     s.set("faces_degenerate", double(faces_.degenerate));
     s.set("faces_culled", double(culled));
-    s.set("triangles_clipped", double(binned.counts.clipped));
-    s.set("triangles_rejected", double(binned.counts.rejected));
-    s.set("triangles_rasterized", double(binned.counts.rasterized));
-    s.set("triangles_degenerate", double(binned.counts.degenerate));
-    s.set("fragments_tested", double(frags));
-    s.set("fragments_written", double(written));
-    s.set("pixels_covered", double(covered));
-    s.set("depth_complexity_mean", covered ? double(frags) / double(covered) : 0.0);
-    s.set("depth_complexity_max", double(max_count));
+    s.set("triangles_clipped", double(setup.clipped));
+    s.set("triangles_rejected", double(setup.rejected));
+    s.set("triangles_rasterized", double(setup.rasterized));
+    s.set("triangles_degenerate", double(setup.degenerate));
+    s.set("fragments_tested", double(total.tested));
+    s.set("fragments_written", double(total.written));
+    s.set("pixels_covered", double(total.covered));
+    s.set("depth_complexity_mean",
+          total.covered ? double(total.tested) / double(total.covered) : 0.0);
+    s.set("depth_complexity_max", double(total.max_tested));
     if (!options.explain_dir.empty())
-      explain(options.explain_dir, view, F, zbuf, tested, uint32_t(max_count));
-  }
-
-  // Face ids and exact view-axis depth of the pixels [p_begin, p_end): depth is where the
-  // pixel-centre ray (whose view-axis component is 1, so t is depth) meets the winning triangle's
-  // plane, kept inside the triangle's own depth range (and the view volume's): a triangle seen
-  // nearly edge-on covers a pixel centre only through snapping, and there the ray grazes its plane
-  // and meets it anywhere.
-  void resolve(const View& view, Frame& frame, size_t p_begin, size_t p_end) const {
-    const int w = view.width;
-    const RayGenerator rays(view);
-    const glm::dvec3 eye = view.camera.eye, forward = camera_basis(view.camera).forward;
-    for (size_t p = p_begin; p < p_end; ++p) {
-      const int32_t t = frame.face[p];
-      if (t < 0) {
-        frame.depth[p] = std::numeric_limits<float>::infinity();
-        continue;
-      }
-      frame.face[p] = scene_.tri_face[t];
-      const PixelRay ray = rays.at(double(p % w) + 0.5, double(p / w) + 0.5);
-      const Plane& pl = planes_[t];
-      const double depth = (pl.d - glm::dot(pl.n, ray.origin)) / glm::dot(pl.n, ray.direction);
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (int k = 0; k < 3; ++k) {
-        const double d =
-            glm::dot(glm::dvec3(scene_.flat.positions[scene_.triangles[t][k]]) - eye, forward);
-        lo = std::min(lo, d), hi = std::max(hi, d);
-      }
-      lo = std::max(lo, view.camera.near), hi = std::min(hi, view.camera.far);
-      frame.depth[p] = float(std::clamp(std::isfinite(depth) ? depth : hi, lo, hi));
-    }
+      explain(options.explain_dir, view, F, zbuf, tested, total.max_tested);
   }
 
   template <class Stored>
@@ -211,11 +194,12 @@ class ZBuffer final : public Algorithm {
 
   TriangleScene scene_;
   FaceTable faces_;
-  std::vector<Plane> planes_;
+  std::vector<WorldPlane> planes_;  // per triangle
+  RasterInput input_;               // the scene's triangles in scene order
+  Rasterizer raster_;
   std::vector<float> zbuf32_;      // float32 and reversed-Z
   std::vector<uint32_t> zbuf32u_;  // 24- and 16-bit fixed point
   std::vector<uint32_t> tested_;   // fragments tested per pixel (depth complexity)
-  BinnedTriangles binned_;
 };
 
 }  // namespace
@@ -228,6 +212,11 @@ const AlgorithmInfo& zbuffer_info() {
         {}};
     i.capabilities.depth_formats = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
                                     DepthFormat::kUnorm16, DepthFormat::kReversedFloat32};
+    i.capabilities.options = {{"bins",
+                               "how the picture is cut for the threads: bands of 16 scan lines, or "
+                               "64 x 64 tiles (the frame is the same)",
+                               {"bands", "tiles"},
+                               "bands"}};
     return i;
   }();
   return info;

@@ -1,0 +1,125 @@
+#include "raster/rasterizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/parallel_for.h>
+
+#include "core/ray_generator.hpp"
+
+namespace vsd {
+
+namespace {
+
+constexpr size_t kChunkPrimitives = 8192;
+constexpr size_t kVertexBlock = 16384;
+
+}  // namespace
+
+void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width,
+                       int tile_height) {
+  counts_ = SetupCounts{};
+  width_ = view.width, height_ = view.height;
+  tile_w_ = std::clamp(tile_width, 1, width_), tile_h_ = std::clamp(tile_height, 1, height_);
+  tiles_x_ = (width_ + tile_w_ - 1) / tile_w_, tiles_y_ = (height_ + tile_h_ - 1) / tile_h_;
+  const int tiles = tiles_x_ * tiles_y_;
+  const Viewport vp(view);
+  const glm::dmat4 view_m = view_matrix(view.camera);
+  const glm::dmat4 mvp = projection_matrix(view.camera, double(width_) / height_) * view_m;
+  const double near = view.camera.near, far = view.camera.far;
+
+  // Every vertex once: clip space, and view-axis depth (-z in eye space).
+  clip_.resize(input.positions.size());
+  depth_.resize(input.positions.size());
+  tbb::parallel_for(size_t{0}, clip_.size(), kVertexBlock, [&](size_t begin) {
+    for (size_t i = begin, end = std::min(clip_.size(), begin + kVertexBlock); i < end; ++i) {
+      const glm::dvec4 p(glm::dvec3(input.positions[i]), 1.0);
+      clip_[i] = mvp * p;
+      depth_[i] = -glm::dot(glm::dvec4(view_m[0][2], view_m[1][2], view_m[2][2], view_m[3][2]), p);
+    }
+  });
+
+  const size_t n = input.order.empty() ? input.primitives() : input.order.size();
+  range_.resize(input.primitives());
+  const size_t n_chunks = (n + kChunkPrimitives - 1) / kChunkPrimitives;
+  chunks_.resize(n_chunks);
+  std::vector<SetupCounts> chunk_counts(n_chunks);
+  tbb::parallel_for(size_t{0}, n_chunks, [&](size_t c) {
+    Chunk& chunk = chunks_[c];
+    SetupCounts& counts = chunk_counts[c];
+    const size_t begin = c * kChunkPrimitives, end = std::min(n, begin + kChunkPrimitives);
+    chunk.triangles.clear();
+    chunk.triangles.reserve(end - begin);
+    for (size_t s = begin; s < end; ++s) {
+      const auto prim = uint32_t(input.order.empty() ? s : input.order[s]);
+      if (!input.drawn.empty() && !input.drawn[size_t(input.face[prim])]) continue;
+      const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
+      const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
+      const uint32_t* corner = input.corners.data();
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (uint32_t k = first; k < last; ++k) {
+        lo = std::min(lo, depth_[corner[k]]), hi = std::max(hi, depth_[corner[k]]);
+      }
+      // Rounded outwards, so the float range holds every depth of the primitive.
+      range_[prim] = {std::nextafter(float(std::max(lo, near)), -INFINITY),
+                      std::nextafter(float(std::min(hi, far)), INFINITY)};
+      for (uint32_t k = first + 1; k + 1 < last; ++k) {
+        const glm::dvec4 fan[3] = {clip_[corner[first]], clip_[corner[k]], clip_[corner[k + 1]]};
+        setup_triangle(vp, fan, prim, chunk.triangles, counts);
+      }
+    }
+    // Counting sort by tile keeps the drawing order within each tile.
+    const auto tiles_of = [&](const RasterTriangle& r, auto&& fn) {
+      for (int ty = r.ymin / tile_h_; ty <= r.ymax / tile_h_; ++ty) {
+        for (int tx = r.xmin / tile_w_; tx <= r.xmax / tile_w_; ++tx) fn(ty * tiles_x_ + tx);
+      }
+    };
+    chunk.tile_begin.assign(size_t(tiles) + 1, 0);
+    for (const RasterTriangle& r : chunk.triangles) {
+      tiles_of(r, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
+    }
+    for (int t = 0; t < tiles; ++t) chunk.tile_begin[size_t(t) + 1] += chunk.tile_begin[size_t(t)];
+    chunk.order.resize(chunk.tile_begin[size_t(tiles)]);
+    // tile_begin[t] runs up to tile t's end while filling, then shifts back by one tile.
+    for (uint32_t i = 0; i < chunk.triangles.size(); ++i) {
+      tiles_of(chunk.triangles[i], [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = i; });
+    }
+    for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];
+    chunk.tile_begin[0] = 0;
+  });
+  for (const SetupCounts& c : chunk_counts) {
+    counts_.clipped += c.clipped;
+    counts_.rejected += c.rejected;
+    counts_.rasterized += c.rasterized;
+    counts_.degenerate += c.degenerate;
+  }
+}
+
+size_t Rasterizer::resolve(const View& view, const RasterInput& input,
+                           std::span<const WorldPlane> planes, const TileRect& r,
+                           Frame& frame) const {
+  const RayGenerator rays(view);
+  size_t covered = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) {
+      const size_t p = frame.pixel(x, y);
+      const int32_t prim = frame.face[p];
+      if (prim < 0) {
+        frame.depth[p] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      ++covered;
+      frame.face[p] = input.face[size_t(prim)];
+      // The ray's view-axis component is 1, so its parameter is view-axis depth.
+      const PixelRay ray = rays.at(x + 0.5, y + 0.5);
+      const WorldPlane& pl = planes[size_t(prim)];
+      const double depth = (pl.d - glm::dot(pl.n, ray.origin)) / glm::dot(pl.n, ray.direction);
+      const glm::vec2 range = range_[size_t(prim)];
+      frame.depth[p] = std::clamp(std::isfinite(depth) ? float(depth) : range.y, range.x, range.y);
+    }
+  }
+  return covered;
+}
+
+}  // namespace vsd

@@ -1,0 +1,118 @@
+// The rasteriser every scan-converting algorithm shares (the z-buffer today; the hierarchical
+// z-buffer, the A-buffer, painter's algorithms and hidden-line elimination next). It takes
+// primitives — triangles, or convex planar polygons fanned from their first corner — in the
+// caller's drawing order, clips them in homogeneous space, sets them up with exact edge functions
+// and the top-left rule (raster/triangle_setup) and bins them into tiles: bands of whole scan lines
+// or 2-D tiles. Each tile's triangles are then visited in drawing order, tiles in parallel, so what
+// a caller computes per tile never depends on the thread count.
+//
+// resolve() is the exact-depth resolve of DESIGN.md's depth convention: where the caller has left
+// a primitive index per pixel (its visible primitive), it writes the face id and the view-axis
+// depth at which the pixel-centre ray meets the primitive's plane, kept inside the primitive's own
+// depth range.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "raster/scan.hpp"
+#include "raster/triangle_setup.hpp"
+#include "vsd/camera.hpp"
+#include "vsd/frame.hpp"
+
+namespace vsd {
+
+// What to draw, in drawing order.
+struct RasterInput {
+  std::span<const glm::vec3> positions;  // world space
+  // Primitive i has the corners corners[offsets[i] .. offsets[i + 1]) (a convex planar polygon,
+  // fanned from its first corner), or corners[3i .. 3i + 3) when `offsets` is empty.
+  std::span<const uint32_t> corners;
+  std::span<const uint32_t> offsets;
+  // The primitives in drawing order (each at most once); empty: 0, 1, 2 ...
+  std::span<const uint32_t> order;
+  // Primitive i belongs to face[i]; it is skipped where drawn[face[i]] == 0 (culling). Empty
+  // `drawn`: every primitive is drawn.
+  std::span<const int32_t> face;
+  std::span<const uint8_t> drawn;
+
+  size_t primitives() const { return offsets.empty() ? corners.size() / 3 : offsets.size() - 1; }
+};
+
+// A primitive's plane in world space: dot(n, p) = d.
+struct WorldPlane {
+  glm::dvec3 n{0.0};
+  double d = 0;
+};
+
+// A tile: pixels [x0, x1) x [y0, y1).
+struct TileRect {
+  int x0, y0, x1, y1;
+};
+
+class Rasterizer {
+ public:
+  // Clips, sets up and bins `input` for `view` into tiles of tile_width x tile_height pixels (a
+  // tile_width of at least the image width makes bands of scan lines), in parallel in the
+  // caller's task arena. Storage is kept from frame to frame.
+  void setup(const View& view, const RasterInput& input, int tile_width, int tile_height);
+
+  int tiles() const { return tiles_x_ * tiles_y_; }
+  TileRect tile(int t) const {
+    const int x0 = (t % tiles_x_) * tile_w_, y0 = (t / tiles_x_) * tile_h_;
+    return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
+  }
+  const SetupCounts& counts() const { return counts_; }
+
+  // Calls fn(triangle) for every set-up triangle overlapping tile `t`, in drawing order
+  // (triangle.prim is the primitive's index in the input).
+  template <class Fn>
+  void for_each_triangle(int t, Fn&& fn) const {
+    constexpr uint32_t kAhead = 8;  // a tile's triangles are scattered: fetch them early
+    for (const Chunk& c : chunks_) {
+      const uint32_t end = c.tile_begin[t + 1];
+      for (uint32_t i = c.tile_begin[t]; i < end; ++i) {
+        if (i + kAhead < end) __builtin_prefetch(&c.triangles[c.order[i + kAhead]]);
+        fn(c.triangles[c.order[i]]);
+      }
+    }
+  }
+
+  // Calls span(y, x_first, x_last) for every scan line of the tile the triangle covers, with the
+  // inclusive range of covered pixels inside the tile.
+  template <class SpanFn>
+  static void for_each_span(const RasterTriangle& t, const TileRect& r, SpanFn&& span) {
+    vsd::for_each_span(t, r.y0, r.y1, [&](int y, int x0, int x1) {
+      x0 = std::max(x0, r.x0), x1 = std::min(x1, r.x1 - 1);
+      if (x0 <= x1) span(y, x0, x1);
+    });
+  }
+
+  // The resolve of the tile's pixels: where frame.face holds a primitive index (>= 0) it becomes
+  // that primitive's face id, and frame.depth the view-axis depth at which the pixel-centre ray
+  // meets planes[primitive], clamped to the primitive's depth range (a primitive seen nearly
+  // edge-on covers pixel centres only through snapping, and there the ray grazes its plane);
+  // elsewhere face -1 and depth +inf. Returns the pixels covered.
+  size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
+                 const TileRect& r, Frame& frame) const;
+
+ private:
+  // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
+  struct Chunk {
+    std::vector<RasterTriangle> triangles;
+    std::vector<uint32_t> tile_begin;  // tiles + 1 offsets into `order`
+    std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
+  };
+  std::vector<Chunk> chunks_;
+  std::vector<glm::dvec4> clip_;  // clip-space positions of the input's vertices
+  std::vector<double> depth_;     // their view-axis depth
+  std::vector<glm::vec2> range_;  // per primitive set up this frame: its depth range
+  SetupCounts counts_;
+  int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;
+};
+
+}  // namespace vsd

@@ -5,6 +5,7 @@
 
 #include "vsd/frame.hpp"
 #include "vsd/scene.hpp"
+#include "vsd/shade.hpp"
 
 namespace vsd {
 
@@ -29,5 +30,10 @@ void write_png(const std::string& path, const Frame& frame);
 void write_ids_npy(const std::string& path, const Frame& frame);
 void write_depth_npy(const std::string& path, const Frame& frame);
 void write_stats_json(const std::string& path, const Frame& frame, const std::string& algorithm);
+
+// SVG of the frame's vector output (Frame::polygons, in drawing order), coloured with `colors`
+// (vsd::flat_colors of the scene and view, as the PNG's flat shading): one path per run of
+// consecutive polygons of a face, with its face id as the attribute data-face.
+void write_svg(const std::string& path, const Frame& frame, const FlatColors& colors);
 
 }  // namespace vsd

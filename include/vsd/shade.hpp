@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "vsd/frame.hpp"
 #include "vsd/scene.hpp"
@@ -14,5 +15,14 @@ enum class ShadeMode { kLambert, kFaceIds, kDepth };
 // scene's directional light (normals from the face plane, facing the viewer). kFaceIds: a distinct
 // false colour per face id. kDepth: near = white to far = black over the covered depth range.
 void shade(Frame& frame, const Scene& scene, const View& view, ShadeMode mode);
+
+// The colour kLambert gives each face id's polygons as seen from `view` (flat: one per face; a
+// sphere's is its ambient colour), and the background's. Vector output (vsd::write_svg) is
+// coloured with these, so it matches the PNG.
+struct FlatColors {
+  std::vector<Rgba8> face;
+  Rgba8 background;
+};
+FlatColors flat_colors(const Scene& scene, const View& view);
 
 }  // namespace vsd

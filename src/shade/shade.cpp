@@ -85,33 +85,50 @@ struct SphereFace {
   glm::dvec3 center;
 };
 
+// Flat Lambert shading of a face with normal n (either side: the one the viewer sees) under the
+// scene's directional light.
+class Lambert {
+ public:
+  Lambert(const Scene& scene, const FaceTable& table) : scene_(scene), table_(table) {
+    const DirectionalLight& light = scene.light;
+    const double len = glm::length(glm::dvec3(light.direction));
+    to_light_ = len > 0 ? -glm::dvec3(light.direction) / len : glm::dvec3(0.0);
+    ambient_ = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
+  }
+  Rgba8 operator()(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
+    if (glm::dot(n, to_face) > 0) n = -n;  // the side the viewer sees
+    const uint32_t m = table_.material[face];
+    const glm::vec3 c =
+        m < scene_.materials.size() ? scene_.materials[m].base_color : Material{}.base_color;
+    return encode_srgb(glm::dvec3(c) * glm::dvec3(scene_.light.color) *
+                       (ambient_ + (1.0 - ambient_) * std::max(0.0, glm::dot(n, to_light_))));
+  }
+
+ private:
+  const Scene& scene_;
+  const FaceTable& table_;
+  glm::dvec3 to_light_;
+  double ambient_;
+};
+
+// Polygons are flat: one colour per face (a sphere's, from its zero normal, is the ambient
+// fallback for a pixel without a finite depth).
+std::vector<Rgba8> face_colors(const View& view, const FaceTable& table, const Lambert& lit) {
+  const bool perspective = view.camera.projection == Projection::kPerspective;
+  const glm::dvec3 forward = camera_basis(view.camera).forward;
+  std::vector<Rgba8> colors(table.normal.size());
+  for (size_t f = 0; f < colors.size(); ++f) {
+    const glm::dvec3 to_face = perspective ? glm::dvec3(table.point[f]) - view.camera.eye : forward;
+    colors[f] = lit(f, glm::dvec3(table.normal[f]), to_face);
+  }
+  return colors;
+}
+
 void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
   const FaceTable table = face_table(scene, flatten(scene));
   const size_t faces = table.normal.size();
-  const bool perspective = view.camera.projection == Projection::kPerspective;
-  const glm::dvec3 eye = view.camera.eye;
-  const glm::dvec3 forward = camera_basis(view.camera).forward;
-  const DirectionalLight& light = scene.light;
-  const double light_len = glm::length(glm::dvec3(light.direction));
-  const glm::dvec3 to_light =
-      light_len > 0 ? -glm::dvec3(light.direction) / light_len : glm::dvec3(0.0);
-  const double ambient = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
-
-  auto base_color = [&](size_t face) {
-    const uint32_t m = table.material[face];
-    const glm::vec3 c =
-        m < scene.materials.size() ? scene.materials[m].base_color : Material{}.base_color;
-    return glm::dvec3(c) * glm::dvec3(light.color);
-  };
-  auto lit = [&](size_t face, glm::dvec3 n, const glm::dvec3& to_face) {
-    if (glm::dot(n, to_face) > 0) n = -n;  // the side the viewer sees
-    return encode_srgb(base_color(face) *
-                       (ambient + (1.0 - ambient) * std::max(0.0, glm::dot(n, to_light))));
-  };
-
-  // Polygons are flat: one colour per face, computed once (a sphere's, from its zero normal, is the
-  // ambient fallback for a pixel without a finite depth).
-  std::vector<Rgba8> face_color(faces);
+  const Lambert lit(scene, table);
+  const std::vector<Rgba8> face_color = face_colors(view, table, lit);
   std::vector<int32_t> sphere_of(faces, -1);  // index into `spheres`
   std::vector<SphereFace> spheres;
   const std::vector<int32_t> first = scene.first_face_ids();
@@ -131,11 +148,6 @@ void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
         add_sphere(static_cast<size_t>(first[o]) + leaf.first_face, m * leaf.to_object, n.sphere);
       }
     }
-  }
-  for (size_t f = 0; f < faces; ++f) {
-    const glm::dvec3 n(table.normal[f]);
-    const glm::dvec3 to_face = perspective ? glm::dvec3(table.point[f]) - eye : forward;
-    face_color[f] = lit(f, n, to_face);
   }
 
   const Rgba8 background = encode_srgb(glm::dvec3(scene.background));
@@ -169,6 +181,12 @@ void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
 }
 
 }  // namespace
+
+FlatColors flat_colors(const Scene& scene, const View& view) {
+  const FaceTable table = face_table(scene, flatten(scene));
+  return {face_colors(view, table, Lambert(scene, table)),
+          encode_srgb(glm::dvec3(scene.background))};
+}
 
 void shade(Frame& frame, const Scene& scene, const View& view, ShadeMode mode) {
   const size_t pixels = static_cast<size_t>(frame.width) * static_cast<size_t>(frame.height);

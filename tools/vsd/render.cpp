@@ -72,6 +72,7 @@ void run_render(const RenderFlags& f) {
   if (!f.ids.empty()) write_ids_npy(f.ids, frame);
   if (!f.depth.empty()) write_depth_npy(f.depth, frame);
   if (!f.stats.empty()) write_stats_json(f.stats, frame, f.algo);
+  if (!f.svg.empty()) write_svg(f.svg, frame, flat_colors(scene, view));
 }
 
 }  // namespace

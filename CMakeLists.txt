@@ -37,20 +37,34 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(hwy REQUIRED)
 
+# The library's code is compiled once, with hidden symbols, into an object library; libvsd.so
+# exports only what include/vsd/ marks VSD_API, and the tests, oracles and benchmarks, which reach
+# into src/, link the same objects statically (vsd_internal).
 file(GLOB_RECURSE VSD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(vsd SHARED ${VSD_SOURCES})
-add_library(vsd::vsd ALIAS vsd)
-target_include_directories(vsd
+add_library(vsd_objects OBJECT ${VSD_SOURCES})
+set_target_properties(vsd_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(vsd_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src /usr/include/stb)
-target_link_libraries(vsd PUBLIC glm::glm
+target_link_libraries(vsd_objects PUBLIC glm::glm
   PRIVATE vsd_warnings assimp::assimp TBB::tbb nlohmann_json::nlohmann_json hwy::hwy)
-target_compile_definitions(vsd PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
+target_compile_definitions(vsd_objects PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
 # No fused multiply-adds behind the code's back: in the AVX2/AVX-512 variants of the SIMD code GCC
 # would otherwise contract a * b - c * d, which breaks the antisymmetry the watertight ray/triangle
 # test relies on, and results would depend on the CPU.
-target_compile_options(vsd PRIVATE -ffp-contract=off)
+target_compile_options(vsd_objects PRIVATE -ffp-contract=off)
+
+add_library(vsd SHARED $<TARGET_OBJECTS:vsd_objects>)
+add_library(vsd::vsd ALIAS vsd)
+target_include_directories(vsd PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vsd PUBLIC glm::glm PRIVATE assimp::assimp TBB::tbb hwy::hwy)
 set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_library(vsd_internal STATIC $<TARGET_OBJECTS:vsd_objects>)
+target_include_directories(vsd_internal PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vsd_internal PUBLIC glm::glm assimp::assimp TBB::tbb hwy::hwy)
 
 file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)
 add_executable(vsd_cli ${VSD_CLI_SOURCES})

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit and CLI tests: one executable, every tests/*_test.cpp.
 file(GLOB VSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(vsd_tests ${VSD_TEST_SOURCES})
-target_link_libraries(vsd_tests PRIVATE vsd vsd_warnings GTest::gtest_main TBB::tbb hwy::hwy)
+target_link_libraries(vsd_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main)
 target_include_directories(vsd_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(vsd_tests PRIVATE
   VSD_MESH_DIR="${VSD_MESH_DIR}"
@@ -24,3 +24,7 @@ add_test(NAME install_and_build_example
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${VSD_MESH_DIR}/elephant.off "${VSD_EXAMPLE_FLAGS}")
 set_tests_properties(install_and_build_example PROPERTIES DEPENDS vsd_tests)
+
+# libvsd.so exports only the public API.
+add_test(NAME exports_only_the_public_api
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:vsd>)

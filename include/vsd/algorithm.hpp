@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "vsd/camera.hpp"
+#include "vsd/export.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/options.hpp"
 #include "vsd/scene.hpp"
@@ -49,17 +50,17 @@ struct AlgorithmInfo {
 };
 
 // Every algorithm vsd has, in a stable order.
-const std::vector<AlgorithmInfo>& algorithms();
+VSD_API const std::vector<AlgorithmInfo>& algorithms();
 // Throws vsd::Error("unknown algorithm 'x' (known: ...)").
-const AlgorithmInfo& algorithm_info(std::string_view name);
+VSD_API const AlgorithmInfo& algorithm_info(std::string_view name);
 
 // Throw vsd::Error with one line naming what the algorithm cannot do and the algorithms that can:
 // an object of the scene it cannot draw; an option it does not honour (named as the CLI spells
 // it: --samples, --max-depth, --depth-format, --svg / --visible-polygons, --option NAME=VALUE).
-void check_scene(const AlgorithmInfo& info, const Scene& scene);
-void check_options(const AlgorithmInfo& info, const RenderOptions& options);
+VSD_API void check_scene(const AlgorithmInfo& info, const Scene& scene);
+VSD_API void check_options(const AlgorithmInfo& info, const RenderOptions& options);
 
-class Algorithm {
+class VSD_API Algorithm {
  public:
   virtual ~Algorithm() = default;
   Algorithm(const Algorithm&) = delete;
@@ -96,9 +97,9 @@ class Algorithm {
 };
 
 // Throws vsd::Error("unknown algorithm 'x' (known: ...)").
-std::unique_ptr<Algorithm> make_algorithm(std::string_view name);
+VSD_API std::unique_ptr<Algorithm> make_algorithm(std::string_view name);
 
 // The name the CLI gives a depth format: float32, unorm24, unorm16, reversed.
-std::string_view depth_format_name(DepthFormat format);
+VSD_API std::string_view depth_format_name(DepthFormat format);
 
 }  // namespace vsd

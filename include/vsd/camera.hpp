@@ -14,6 +14,8 @@
 
 #include <glm/glm.hpp>
 
+#include "vsd/export.hpp"
+
 namespace vsd {
 
 struct Bounds {
@@ -51,13 +53,14 @@ struct View {
 struct CameraBasis {
   glm::dvec3 right, up, forward;
 };
-CameraBasis camera_basis(const Camera& camera);
+VSD_API CameraBasis camera_basis(const Camera& camera);
 
-glm::dmat4 view_matrix(const Camera& camera);                       // world -> eye (gluLookAt)
-glm::dmat4 projection_matrix(const Camera& camera, double aspect);  // eye -> clip (OpenGL style)
+VSD_API glm::dmat4 view_matrix(const Camera& camera);  // world -> eye (gluLookAt)
+VSD_API glm::dmat4 projection_matrix(const Camera& camera,
+                                     double aspect);  // eye -> clip (OpenGL style)
 
 // View-axis depth of a world point.
-double view_depth(const Camera& camera, const glm::dvec3& world);
+VSD_API double view_depth(const Camera& camera, const glm::dvec3& world);
 
 // The ray through the centre of pixel (x, y) (any real x, y in pixel units, e.g. x+0.5): origin and
 // a direction whose component along the viewing axis is exactly 1, so the ray parameter t of a
@@ -65,14 +68,14 @@ double view_depth(const Camera& camera, const glm::dvec3& world);
 struct PixelRay {
   glm::dvec3 origin, direction;
 };
-PixelRay pixel_ray(const View& view, double px, double py);
+VSD_API PixelRay pixel_ray(const View& view, double px, double py);
 
 // Throws vsd::Error naming the bad field: width/height <= 0, near <= 0 or near >= far, fovy outside
 // (0, 180), ortho <= 0, eye == target, up parallel to the view direction, non-finite values.
-void validate(const View& view);
+VSD_API void validate(const View& view);
 
 // A camera that frames `bounds` from a pleasant three-quarter view, with near/far hugging the
 // bounds.
-Camera frame_bounds(const Bounds& bounds, double aspect);
+VSD_API Camera frame_bounds(const Bounds& bounds, double aspect);
 
 }  // namespace vsd

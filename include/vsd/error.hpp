@@ -5,9 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "vsd/export.hpp"
+
 namespace vsd {
 
-class Error : public std::runtime_error {
+class VSD_API Error : public std::runtime_error {
  public:
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };

@@ -13,13 +13,15 @@
 
 #include <glm/glm.hpp>
 
+#include "vsd/export.hpp"
+
 namespace vsd {
 
 struct Rgba8 {
   uint8_t r = 0, g = 0, b = 0, a = 255;
 };
 
-class Stats {
+class VSD_API Stats {
  public:
   void set(const std::string& name, double value);
   void add(const std::string& name, double value);
@@ -37,7 +39,7 @@ class Stats {
 // corner; polygon i has the corners [offsets[i], offsets[i + 1]) of `points`, with the view-axis
 // depth of each corner in `depth`, and belongs to face[i]. Simple and planar in 3-D, convex or
 // not, wound as the viewer sees them (counter-clockwise on the screen is a front face).
-struct PolygonList {
+struct VSD_API PolygonList {
   std::vector<int32_t> face;
   std::vector<uint32_t> offsets{0};
   std::vector<glm::dvec2> points;
@@ -53,7 +55,7 @@ struct PolygonList {
   void clear();
 };
 
-struct Frame {
+struct VSD_API Frame {
   int width = 0, height = 0;
   std::vector<int32_t> face;
   std::vector<float> depth;

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "vsd/export.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/scene.hpp"
 #include "vsd/shade.hpp"
@@ -12,28 +13,29 @@ namespace vsd {
 // Loads a mesh file (.obj, .off, .ply, .stl, .gltf, .glb) as a one-object scene, or a scene JSON
 // (.json, see docs/scene-format.md). Face order and polygons stay as the file has them. Throws
 // vsd::Error naming the file, the element (line, face, vertex) and the reason.
-Scene load_scene(const std::string& path);
+VSD_API Scene load_scene(const std::string& path);
 
 // Loads one mesh file (no scene JSON). Materials the file declares are appended to `materials`.
-Mesh load_mesh(const std::string& path, std::vector<Material>& materials);
+VSD_API Mesh load_mesh(const std::string& path, std::vector<Material>& materials);
 
 // Checks a scene after construction: finite coordinates, indices in range, faces with >= 3 corners,
 // material indices in range. Throws vsd::Error naming the element.
-void validate(const Scene& scene);
+VSD_API void validate(const Scene& scene);
 
 // The built-in default scene: interpenetrating and overlapping objects, a visibility cycle and, if
 // the CGAL meshes are installed (see `make deps`), a real mesh.
-Scene default_scene();
+VSD_API Scene default_scene();
 
 // Writers: PNG (8-bit sRGB), NPY (ids <i4 (H, W); depth <f4 (H, W)), statistics JSON.
-void write_png(const std::string& path, const Frame& frame);
-void write_ids_npy(const std::string& path, const Frame& frame);
-void write_depth_npy(const std::string& path, const Frame& frame);
-void write_stats_json(const std::string& path, const Frame& frame, const std::string& algorithm);
+VSD_API void write_png(const std::string& path, const Frame& frame);
+VSD_API void write_ids_npy(const std::string& path, const Frame& frame);
+VSD_API void write_depth_npy(const std::string& path, const Frame& frame);
+VSD_API void write_stats_json(const std::string& path, const Frame& frame,
+                              const std::string& algorithm);
 
 // SVG of the frame's vector output (Frame::polygons, in drawing order), coloured with `colors`
 // (vsd::flat_colors of the scene and view, as the PNG's flat shading): one path per run of
 // consecutive polygons of a face, with its face id as the attribute data-face.
-void write_svg(const std::string& path, const Frame& frame, const FlatColors& colors);
+VSD_API void write_svg(const std::string& path, const Frame& frame, const FlatColors& colors);
 
 }  // namespace vsd

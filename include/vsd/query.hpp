@@ -20,6 +20,7 @@
 #include <glm/glm.hpp>
 
 #include "vsd/camera.hpp"
+#include "vsd/export.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd {
@@ -47,7 +48,7 @@ struct FaceCount {
   uint64_t pixels;
 };
 
-class SceneQuery {
+class VSD_API SceneQuery {
  public:
   // Builds the BVH (in parallel). The scene may be discarded afterwards.
   explicit SceneQuery(const Scene& scene);

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "vsd/camera.hpp"
+#include "vsd/export.hpp"
 
 namespace vsd {
 
@@ -34,7 +35,7 @@ struct Material {
 
 // A polygon mesh: face f has the vertex indices indices[face_offsets[f] .. face_offsets[f + 1]).
 // Faces are planar polygons with three or more corners, kept exactly as the file gave them.
-struct Mesh {
+struct VSD_API Mesh {
   std::string name;  // the file it came from, or a generated name
   std::vector<glm::vec3> positions;
   std::vector<uint32_t> indices;
@@ -83,7 +84,7 @@ struct CsgLeaf {
 
 // A CSG tree (the solid is the root's): nodes[0] is the root, every other node is the child of
 // exactly one node and comes after it in the list (vsd::validate checks this).
-struct CsgTree {
+struct VSD_API CsgTree {
   std::vector<CsgNode> nodes;
   // The leaves depth first, left to right (face-id order). Children that break the rules above
   // are not followed, so this terminates on any tree.
@@ -115,7 +116,7 @@ struct PointLight {
   float intensity = 1.0f;
 };
 
-struct Scene {
+struct VSD_API Scene {
   std::vector<Mesh> meshes;
   std::vector<Material> materials{Material{}};
   std::vector<Object> objects;

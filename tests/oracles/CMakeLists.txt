@@ -5,7 +5,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(vsd_references STATIC embree_reference.cpp mesa_reference.cpp)
 target_include_directories(vsd_references PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vsd_references PUBLIC vsd embree PkgConfig::OSMESA PRIVATE vsd_warnings TBB::tbb)
+target_link_libraries(vsd_references PUBLIC vsd_internal embree PkgConfig::OSMESA PRIVATE vsd_warnings)
 
 file(GLOB VSD_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(vsd_oracles ${VSD_ORACLE_SOURCES})

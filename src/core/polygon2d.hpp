@@ -1,0 +1,63 @@
+// Polygons in the image plane (pixel coordinates, doubles): area, winding, convexity, point in
+// polygon and triangulation. Every decision (a sign, inside or out, an ear) is made with the exact
+// orient2d of core/predicates.hpp, so these never contradict each other or the overlap and
+// clipping code built on them (core/overlap2d.hpp, core/clip2d.hpp).
+//
+// Polygons are corner lists in order, either winding, not closed (the last corner is not repeated).
+// "Simple" means the boundary does not cross or touch itself; collinear and repeated consecutive
+// corners are allowed everywhere.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace vsd {
+
+// Many small polygons in one array: polygon i has corners points[offsets[i] .. offsets[i + 1]).
+struct PolygonList {
+  std::vector<glm::dvec2> points;
+  std::vector<uint32_t> offsets{0};
+
+  size_t size() const { return offsets.size() - 1; }
+  bool empty() const { return offsets.size() == 1; }
+  std::span<const glm::dvec2> operator[](size_t i) const {
+    return {points.data() + offsets[i], points.data() + offsets[i + 1]};
+  }
+  void push_back(std::span<const glm::dvec2> polygon);
+  void clear();
+};
+
+// The closed axis-aligned rectangle [min.x, max.x] x [min.y, max.y].
+struct Rect {
+  glm::dvec2 min{0.0}, max{0.0};
+};
+
+// The shoelace area: positive when the corners turn from +x towards +y (orient2d's +1), negative
+// for the other winding. Rounded like any sum of products (not exact).
+double signed_area(std::span<const glm::dvec2> polygon);
+
+// The exact winding of a convex polygon: +1 or -1 as orient2d, 0 when it has no area (all corners
+// collinear).
+int convex_orientation(std::span<const glm::dvec2> convex);
+
+// Exactly whether the corners in order bound a convex region, either winding: no turn against the
+// others, no turn back on itself, winding once. A polygon with no area counts as convex.
+bool is_convex(std::span<const glm::dvec2> polygon);
+
+enum class Containment : uint8_t { kOutside, kBoundary, kInside };
+
+// Exact point in polygon (winding number, D. Sunday's crossing rules, decided by orient2d) for a
+// simple polygon of either winding; kBoundary when p lies on an edge or is a corner.
+Containment point_in_polygon(const glm::dvec2& p, std::span<const glm::dvec2> polygon);
+
+// Triangulates a simple polygon into triangles of local corner indices appended to `out`, each
+// wound like the polygon: a fan for a convex polygon, exact ear clipping otherwise (O(n^2) per ear
+// in the worst case: meant for a face's handful of corners). Triangles may have no area where
+// corners are collinear; repeated corners are skipped. A polygon that is not simple still gets
+// triangles of its corners, but they need not cover it.
+void triangulate(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out);
+
+}  // namespace vsd

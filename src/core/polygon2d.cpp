@@ -1,6 +1,7 @@
 #include "core/polygon2d.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/predicates.hpp"
 
@@ -29,7 +30,17 @@ double signed_area(std::span<const glm::dvec2> p) {
 }
 
 int convex_orientation(std::span<const glm::dvec2> p) {
+  // The exact turn of the fan triangle that is largest in rounded arithmetic: any non-degenerate
+  // one would do for an exactly convex polygon, but a polygon convex only up to rounding (a
+  // clipped piece) can turn the wrong way by a hair where corners are nearly collinear.
+  size_t best = 0;
+  double largest = 0;
   for (size_t i = 1; i + 1 < p.size(); ++i) {
+    const glm::dvec2 u = p[i] - p[0], v = p[i + 1] - p[0];
+    if (const double a = std::abs(u.x * v.y - u.y * v.x); a > largest) largest = a, best = i;
+  }
+  if (best != 0) return orient2d(p[0], p[best], p[best + 1]);
+  for (size_t i = 1; i + 1 < p.size(); ++i) {  // all rounded to 0: tiny, or truly no area
     if (const int o = orient2d(p[0], p[i], p[i + 1]); o != 0) return o;
   }
   return 0;

@@ -40,7 +40,8 @@ struct Rect {
 double signed_area(std::span<const glm::dvec2> polygon);
 
 // The exact winding of a convex polygon: +1 or -1 as orient2d, 0 when it has no area (all corners
-// collinear).
+// collinear). For a polygon convex only up to rounding (a clipped piece), the winding of its
+// largest fan triangle, which a hair of non-convexity cannot flip.
 int convex_orientation(std::span<const glm::dvec2> convex);
 
 // Exactly whether the corners in order bound a convex region, either winding: no turn against the

@@ -1,6 +1,7 @@
 #include "core/clip2d.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/overlap2d.hpp"
 #include "core/predicates.hpp"
@@ -96,6 +97,21 @@ void split_convex(std::span<const glm::dvec2> poly, const HalfPlane& h,
 
 namespace {
 
+// The largest absolute coordinate.
+double magnitude(std::span<const glm::dvec2> p) {
+  double m = 0;
+  for (const glm::dvec2& q : p) m = std::max({m, std::abs(q.x), std::abs(q.y)});
+  return m;
+}
+
+// Whether the polygon's mean width, 2 area / perimeter, is at most `width` (so a polygon shrunk
+// to a point is).
+bool thinner_than(std::span<const glm::dvec2> p, double width) {
+  double perimeter = 0;
+  for (size_t i = 0, n = p.size(); i < n; ++i) perimeter += glm::length(p[(i + 1) % n] - p[i]);
+  return 2 * std::abs(signed_area(p)) <= width * perimeter;
+}
+
 // b's edges as the half-planes whose intersection is b, whatever b's winding (s = its sign).
 HalfPlane inner_side(const glm::dvec2& u, const glm::dvec2& v, int s) {
   return s > 0 ? HalfPlane{u, v} : HalfPlane{v, u};
@@ -135,13 +151,16 @@ void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2
     return;
   }
   const int sb = convex_orientation(b);  // not 0: b has an interior
+  const double noise = kSliverWidth * std::max(magnitude(a), magnitude(b));
   scratch.rest.assign(a.begin(), a.end());
   for (size_t i = 0, n = b.size(); i < n && !scratch.rest.empty(); ++i) {
     const glm::dvec2& u = b[i];
     const glm::dvec2& v = b[i + 1 == n ? 0 : i + 1];
     if (u == v) continue;
     split_convex(scratch.rest, inner_side(u, v, sb), scratch.inside, scratch.outside);
-    if (!scratch.outside.empty()) out.push_back(scratch.outside);
+    if (!scratch.outside.empty() && !thinner_than(scratch.outside, noise)) {
+      out.push_back(scratch.outside);
+    }
     scratch.rest.swap(scratch.inside);
   }
 }

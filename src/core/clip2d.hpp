@@ -45,6 +45,12 @@ void intersect_convex(std::span<const glm::dvec2> a, std::span<const glm::dvec2>
 // region and area, its separate pieces joined by zero-width bridges along the border.
 void clip_to_rect(std::span<const glm::dvec2> poly, const Rect& r, std::vector<glm::dvec2>& out);
 
+// A piece of a difference thinner than this times the coordinates' magnitude (about 1e-12 M:
+// far below anything a picture can show, far above the few 2^-53 M by which rounded corners
+// move) is rounding noise, not geometry: such slivers arise where b's edges meet a's corners
+// that lie on them, and convex_difference drops them.
+inline constexpr double kSliverWidth = 0x1p-40;
+
 // Buffers reused by convex_difference between calls (to keep hot loops free of allocation).
 struct ClipScratch {
   std::vector<glm::dvec2> rest, inside, outside;
@@ -54,9 +60,10 @@ struct ClipScratch {
 // a, with pairwise disjoint interiors, whose union is a minus the interior of b: cut by the line of
 // each edge of b in turn, the part outside it is a piece and the part inside goes on. Pieces that
 // meet share their corners bit for bit; being made of rounded corners, they are convex, disjoint
-// and outside b up to that rounding (a few 2^-53 of the coordinates). When the
-// interiors do not overlap (exactly, convex_overlap), that is a itself, as one piece; when a lies
-// within b, nothing.
+// and outside b up to that rounding (a few 2^-53 of the coordinates), and pieces thinner than
+// kSliverWidth times the coordinates' magnitude (mean width 2 area / perimeter) are dropped. When
+// the interiors do not overlap (exactly, convex_overlap), that is a itself, as one piece; when a
+// lies within b, nothing.
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
                        PolygonList& out, ClipScratch& scratch);
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,

@@ -177,6 +177,39 @@ TEST(Clip2d, ConvexDifferenceBasics) {
   EXPECT_NEAR(area(out[0]), 2.0, 1e-15);
 }
 
+// A polygon minus two polygons that share an edge and together cover it: the first difference
+// leaves pieces whose corners on the shared edge's line are rounded, a hair to either side of it;
+// the second must leave nothing, not slivers of that hair's width.
+TEST(Clip2d, DifferencesLeaveNoRoundingSlivers) {
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> u(0, 1);
+  int cut = 0;
+  for (int k = 0; k < 2000; ++k) {
+    // A big triangle split along a slanted line through a random point of its base; a smaller
+    // triangle inside it, crossing the line.
+    const glm::dvec2 p0(-10 * u(rng), -10 * u(rng)), p1(20 + 10 * u(rng), -10 * u(rng)),
+        p2(5 + 5 * u(rng), 20 + 10 * u(rng));
+    const glm::dvec2 m = p0 + (p1 - p0) * (0.2 + 0.6 * u(rng));
+    const Poly2 left{p0, m, p2}, right{m, p1, p2};
+    const glm::dvec2 c = m + (p2 - m) * (0.2 + 0.3 * u(rng));
+    const Poly2 small{c + glm::dvec2(-3 * u(rng) - 1, -u(rng)),
+                      c + glm::dvec2(3 * u(rng) + 1, -u(rng)),
+                      c + glm::dvec2(u(rng), 2 * u(rng) + 1)};
+    const Poly2 big{p0, p1, p2};
+    if (!std::all_of(small.begin(), small.end(), [&](const glm::dvec2& q) {
+          return point_in_polygon(q, big) == Containment::kInside;
+        })) {
+      continue;
+    }
+    PolygonList once, twice;
+    convex_difference(small, left, once);
+    for (size_t i = 0; i < once.size(); ++i) convex_difference(once[i], right, twice);
+    cut += once.size() > 0;
+    ASSERT_EQ(twice.size(), 0u) << k << ": a sliver of area " << area(twice[0]);
+  }
+  EXPECT_GT(cut, 1000);
+}
+
 // Random convex polygons, on the degenerate grid and in general position: the pieces of a \ b
 // are convex (up to rounding), wound like a, pairwise disjoint and disjoint from b (up to the
 // rounding of their new corners), their areas plus a ∩ b's add up to a's, and sampled points of a

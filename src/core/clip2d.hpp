@@ -58,12 +58,14 @@ struct ClipScratch {
 
 // Appends a \ b (a and b convex, either winding) to `out` as at most |b| convex pieces wound like
 // a, with pairwise disjoint interiors, whose union is a minus the interior of b: cut by the line of
-// each edge of b in turn, the part outside it is a piece and the part inside goes on. Pieces that
-// meet share their corners bit for bit; being made of rounded corners, they are convex, disjoint
-// and outside b up to that rounding (a few 2^-53 of the coordinates), and pieces thinner than
+// each edge of b in turn, the part outside it is a piece and the part inside goes on. The two
+// sides of each cut share their corners on it bit for bit, but pieces from different cuts that
+// meet along one line need not (their corners there were rounded apart), so a point exactly on
+// such a line can fall into a gap of a few 2^-53 of the coordinates. Being made of rounded
+// corners, pieces are convex, disjoint and outside b up to that rounding, and pieces thinner than
 // kSliverWidth times the coordinates' magnitude (mean width 2 area / perimeter) are dropped. When
-// the interiors do not overlap (exactly, convex_overlap), that is a itself, as one piece; when a
-// lies within b, nothing.
+// the interiors do not overlap (exactly, convex_overlap), the result is a itself, as one piece;
+// when a lies within b, nothing.
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
                        PolygonList& out, ClipScratch& scratch);
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,

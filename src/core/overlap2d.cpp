@@ -37,7 +37,9 @@ bool edge_separates(std::span<const glm::dvec2> p, int sp, std::span<const glm::
       const int o = orient2d(u, v, c);
       hi = std::max(hi, o);
       lo = std::min(lo, o);
-      if (hi > 0 && lo < 0) break;  // corners on both sides: this line separates nothing
+      // A corner strictly on p's inner side (or, for p without area, corners on both sides):
+      // this line separates nothing.
+      if (sp > 0 ? hi > 0 : (sp < 0 ? lo < 0 : hi > 0 && lo < 0)) break;
     }
     if (sp > 0) {  // counter-clockwise: the outside is where orient2d < 0
       if (hi < 0) return true;

@@ -145,7 +145,7 @@ void clip_to_rect(std::span<const glm::dvec2> poly, const Rect& r, std::vector<g
 }
 
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
-                       PolygonList& out, ClipScratch& scratch) {
+                       PolygonList2d& out, ClipScratch& scratch) {
   if (convex_overlap(a, b) != Overlap::kOverlapping) {
     out.push_back(a);
     return;
@@ -166,7 +166,7 @@ void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2
 }
 
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
-                       PolygonList& out) {
+                       PolygonList2d& out) {
   ClipScratch scratch;
   convex_difference(a, b, out, scratch);
 }

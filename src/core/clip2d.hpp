@@ -67,8 +67,8 @@ struct ClipScratch {
 // the interiors do not overlap (exactly, convex_overlap), the result is a itself, as one piece;
 // when a lies within b, nothing.
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
-                       PolygonList& out, ClipScratch& scratch);
+                       PolygonList2d& out, ClipScratch& scratch);
 void convex_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b,
-                       PolygonList& out);
+                       PolygonList2d& out);
 
 }  // namespace vsd

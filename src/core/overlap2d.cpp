@@ -54,15 +54,15 @@ bool edge_separates(std::span<const glm::dvec2> p, int sp, std::span<const glm::
   return false;
 }
 
-// A convex polygon whole (even without area, when triangulate would give nothing to test), a
-// non-convex one as its triangles.
-void convex_parts(std::span<const glm::dvec2> p, PolygonList& parts) {
+// A convex polygon whole (even without area, when triangulate_polygon would give nothing to test),
+// a non-convex one as its triangles.
+void convex_parts(std::span<const glm::dvec2> p, PolygonList2d& parts) {
   if (is_convex(p)) {
     parts.push_back(p);
     return;
   }
   std::vector<glm::uvec3> triangles;
-  triangulate(p, triangles);
+  triangulate_polygon(p, triangles);
   for (const glm::uvec3& t : triangles) {
     const glm::dvec2 tri[3] = {p[t.x], p[t.y], p[t.z]};
     parts.push_back(tri);
@@ -89,7 +89,7 @@ Overlap polygon_overlap(std::span<const glm::dvec2> a, std::span<const glm::dvec
   if (a.empty() || b.empty()) return Overlap::kDisjoint;
   if (closed_boxes_apart(bounds_of(a), bounds_of(b))) return Overlap::kDisjoint;
   if (is_convex(a) && is_convex(b)) return convex_overlap(a, b);
-  PolygonList pa, pb;
+  PolygonList2d pa, pb;
   convex_parts(a, pa);
   convex_parts(b, pb);
   Overlap result = Overlap::kDisjoint;

@@ -7,7 +7,7 @@
 
 namespace vsd {
 
-Plane polygon_plane(std::span<const glm::dvec3> corners) {
+Plane supporting_plane(std::span<const glm::dvec3> corners) {
   Plane plane;
   const glm::dvec3 n = newell_normal(corners);
   const double length = glm::length(n);

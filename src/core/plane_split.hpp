@@ -31,7 +31,7 @@ struct Plane {
 // The plane of a planar polygon: its Newell normal, normalised (front is the side from which the
 // polygon is counter-clockwise), through the corners' centroid. A polygon with no area gives a
 // zero normal, which classifies everything as on the plane.
-Plane polygon_plane(std::span<const glm::dvec3> corners);
+Plane supporting_plane(std::span<const glm::dvec3> corners);
 
 // The largest absolute coordinate of the corners (0 for none).
 double coordinate_magnitude(std::span<const glm::dvec3> corners);

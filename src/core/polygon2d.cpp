@@ -7,12 +7,12 @@
 
 namespace vsd {
 
-void PolygonList::push_back(std::span<const glm::dvec2> polygon) {
+void PolygonList2d::push_back(std::span<const glm::dvec2> polygon) {
   points.insert(points.end(), polygon.begin(), polygon.end());
   offsets.push_back(static_cast<uint32_t>(points.size()));
 }
 
-void PolygonList::clear() {
+void PolygonList2d::clear() {
   points.clear();
   offsets.assign(1, 0);
 }
@@ -129,7 +129,7 @@ Containment point_in_polygon(const glm::dvec2& p, std::span<const glm::dvec2> po
   return winding != 0 ? Containment::kInside : Containment::kOutside;
 }
 
-void triangulate(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out) {
+void triangulate_polygon(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out) {
   std::vector<uint32_t> ring;
   distinct_corners(polygon, ring);
   auto fan = [&] {

@@ -17,7 +17,7 @@
 namespace vsd {
 
 // Many small polygons in one array: polygon i has corners points[offsets[i] .. offsets[i + 1]).
-struct PolygonList {
+struct PolygonList2d {
   std::vector<glm::dvec2> points;
   std::vector<uint32_t> offsets{0};
 
@@ -59,6 +59,6 @@ Containment point_in_polygon(const glm::dvec2& p, std::span<const glm::dvec2> po
 // in the worst case: meant for a face's handful of corners). Triangles may have no area where
 // corners are collinear; repeated corners are skipped. A polygon that is not simple still gets
 // triangles of its corners, but they need not cover it.
-void triangulate(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out);
+void triangulate_polygon(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out);
 
 }  // namespace vsd

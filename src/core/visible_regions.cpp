@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/clip2d.hpp"
+#include "core/polygon2d.hpp"
 
 namespace vsd {
 namespace {
@@ -122,42 +123,72 @@ class BoxGrid {
   std::vector<Entry> entries_;
 };
 
-// One chunk of polygons' pieces, filled independently of the other chunks.
+// One chunk of convex parts' pieces, filled independently of the other chunks.
 struct ChunkResult {
-  PolygonList pieces;
-  std::vector<int32_t> tags;
-  std::vector<uint32_t> counts;
+  PolygonList2d pieces;
+  std::vector<uint32_t> counts;  // per part
+  std::vector<double> areas;     // per part
 };
+
+void check_list(std::span<const glm::dvec2> points, std::span<const uint32_t> offsets,
+                std::span<const int32_t> tags) {
+  if (offsets.size() != tags.size() + 1 || offsets[0] != 0 || offsets.back() > points.size()) {
+    throw std::invalid_argument("visible_regions: offsets must run from 0, one tag per polygon");
+  }
+  for (size_t i = 1; i < offsets.size(); ++i) {
+    if (offsets[i] < offsets[i - 1]) {
+      throw std::invalid_argument("visible_regions: offsets must not decrease");
+    }
+  }
+}
 
 }  // namespace
 
-VisibleRegions visible_regions(const PolygonList& polygons, std::span<const int32_t> tags) {
-  const size_t n = polygons.size();
-  if (tags.size() != n) {
-    throw std::invalid_argument("visible_regions: one tag per polygon expected");
-  }
-  std::vector<Rect> boxes(n);
-  std::vector<bool> used(n, false);  // has an interior: can show, and can hide
+VisibleRegions visible_regions(std::span<const glm::dvec2> points,
+                               std::span<const uint32_t> offsets, std::span<const int32_t> tags) {
+  check_list(points, offsets, tags);
+  const size_t n = tags.size();
+  // The painter's list as convex parts in the same order: a non-convex polygon becomes its
+  // triangles, which only touch one another, so they never cut each other.
+  PolygonList2d parts;
+  std::vector<uint32_t> source;
+  std::vector<glm::uvec3> triangles;
   for (size_t i = 0; i < n; ++i) {
-    if (polygons[i].empty()) continue;
-    boxes[i] = bounds_of(polygons[i]);
-    used[i] = convex_orientation(polygons[i]) != 0;
+    const std::span<const glm::dvec2> p = points.subspan(offsets[i], offsets[i + 1] - offsets[i]);
+    if (is_convex(p)) {
+      parts.push_back(p);
+      source.push_back(static_cast<uint32_t>(i));
+      continue;
+    }
+    triangles.clear();
+    triangulate_polygon(p, triangles);
+    for (const glm::uvec3& t : triangles) {
+      const glm::dvec2 tri[3] = {p[t.x], p[t.y], p[t.z]};
+      parts.push_back(tri);
+      source.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  const size_t m = parts.size();
+  std::vector<Rect> boxes(m);
+  std::vector<bool> used(m, false);  // has an interior: can show, and can hide
+  for (size_t i = 0; i < m; ++i) {
+    if (parts[i].empty()) continue;
+    boxes[i] = bounds_of(parts[i]);
+    used[i] = convex_orientation(parts[i]) != 0;
   }
   const BoxGrid grid(boxes, used);
 
-  VisibleRegions result;
-  result.visible_area.assign(n, 0.0);
   constexpr size_t kChunk = 256;  // fixed, so the work split never depends on the thread count
-  std::vector<ChunkResult> chunks((n + kChunk - 1) / kChunk);
+  std::vector<ChunkResult> chunks((m + kChunk - 1) / kChunk);
   tbb::parallel_for(size_t{0}, chunks.size(), [&](size_t k) {
     ChunkResult& chunk = chunks[k];
-    PolygonList current, next;
+    PolygonList2d current, next;
     ClipScratch scratch;
     std::vector<uint32_t> later;
-    for (size_t i = k * kChunk, end = std::min(n, i + kChunk); i < end; ++i) {
+    for (size_t i = k * kChunk, end = std::min(m, i + kChunk); i < end; ++i) {
       current.clear();
       if (used[i]) {
-        current.push_back(polygons[i]);
+        current.push_back(parts[i]);
         grid.later(boxes[i], uint32_t(i), later);
         for (uint32_t j : later) {
           if (current.empty()) break;
@@ -166,7 +197,7 @@ VisibleRegions visible_regions(const PolygonList& polygons, std::span<const int3
             if (apart(bounds_of(current[p]), boxes[j])) {
               next.push_back(current[p]);
             } else {
-              convex_difference(current[p], polygons[j], next, scratch);
+              convex_difference(current[p], parts[j], next, scratch);
             }
           }
           std::swap(current, next);
@@ -175,24 +206,26 @@ VisibleRegions visible_regions(const PolygonList& polygons, std::span<const int3
       double area = 0;
       for (size_t p = 0; p < current.size(); ++p) {
         chunk.pieces.push_back(current[p]);
-        chunk.tags.push_back(tags[i]);
         area += std::abs(signed_area(current[p]));
       }
-      result.visible_area[i] = area;
       chunk.counts.push_back(static_cast<uint32_t>(current.size()));
+      chunk.areas.push_back(area);
     }
   });
 
-  size_t points = 0, pieces = 0;
+  // Gather in part order, which is polygon order.
+  VisibleRegions result;
+  size_t total_points = 0, total_pieces = 0;
   for (const ChunkResult& chunk : chunks) {
-    points += chunk.pieces.points.size();
-    pieces += chunk.pieces.size();
+    total_points += chunk.pieces.points.size();
+    total_pieces += chunk.pieces.size();
   }
-  result.pieces.points.reserve(points);
-  result.pieces.offsets.reserve(pieces + 1);
-  result.piece_tag.reserve(pieces);
-  result.first_piece.reserve(n + 1);
-  result.first_piece.push_back(0);
+  result.pieces.points.reserve(total_points);
+  result.pieces.offsets.reserve(total_pieces + 1);
+  result.piece_tag.reserve(total_pieces);
+  result.first_piece.assign(n + 1, 0);
+  result.visible_area.assign(n, 0.0);
+  size_t part = 0;
   for (const ChunkResult& chunk : chunks) {
     const uint32_t base = static_cast<uint32_t>(result.pieces.points.size());
     result.pieces.points.insert(result.pieces.points.end(), chunk.pieces.points.begin(),
@@ -200,9 +233,14 @@ VisibleRegions visible_regions(const PolygonList& polygons, std::span<const int3
     for (size_t p = 1; p < chunk.pieces.offsets.size(); ++p) {
       result.pieces.offsets.push_back(base + chunk.pieces.offsets[p]);
     }
-    result.piece_tag.insert(result.piece_tag.end(), chunk.tags.begin(), chunk.tags.end());
-    for (uint32_t c : chunk.counts) result.first_piece.push_back(result.first_piece.back() + c);
+    for (size_t c = 0; c < chunk.counts.size(); ++c, ++part) {
+      const uint32_t i = source[part];
+      result.piece_tag.insert(result.piece_tag.end(), chunk.counts[c], tags[i]);
+      result.first_piece[i + 1] += chunk.counts[c];
+      result.visible_area[i] += chunk.areas[c];
+    }
   }
+  for (size_t i = 0; i < n; ++i) result.first_piece[i + 1] += result.first_piece[i];
   return result;
 }
 

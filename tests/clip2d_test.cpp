@@ -149,7 +149,7 @@ TEST(Clip2d, RectangleNewCornersLieExactlyOnTheBorder) {
 }
 
 TEST(Clip2d, ConvexDifferenceBasics) {
-  PolygonList out;
+  PolygonList2d out;
   // A hole in the middle: four pieces around it.
   convex_difference(kSquare, Poly2{{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}}, out);
   EXPECT_EQ(out.size(), 4u);
@@ -201,7 +201,7 @@ TEST(Clip2d, DifferencesLeaveNoRoundingSlivers) {
         })) {
       continue;
     }
-    PolygonList once, twice;
+    PolygonList2d once, twice;
     convex_difference(small, left, once);
     for (size_t i = 0; i < once.size(); ++i) convex_difference(once[i], right, twice);
     cut += once.size() > 0;
@@ -229,7 +229,7 @@ TEST(Clip2d, RandomConvexDifferences) {
       a = test::convex_hull(pa);
       b = test::reversed(test::convex_hull(pb));
     }
-    PolygonList pieces;
+    PolygonList2d pieces;
     convex_difference(a, b, pieces);
     const double scale = 100;  // squared extent of the coordinates
     const double tol = 1e-13 * scale;

@@ -199,14 +199,14 @@ TEST(Overlap2d, RandomNonConvexPolygonsAgainstIndependentChecks) {
     // Reference: the closed polygons meet iff corners or edges meet; the interiors overlap iff
     // some pair of triangles' do (each pair checked by reference_overlap).
     std::vector<glm::uvec3> ta, tb;
-    triangulate(a, ta);
+    triangulate_polygon(a, ta);
     auto tri = [](const Poly2& p, const glm::uvec3& t) { return Poly2{p[t.x], p[t.y], p[t.z]}; };
     Overlap expected = Overlap::kDisjoint;
     std::vector<Poly2> parts_b;
     if (is_convex(b)) {
       parts_b.push_back(b);
     } else {
-      triangulate(b, tb);
+      triangulate_polygon(b, tb);
       for (const glm::uvec3& t : tb) parts_b.push_back(tri(b, t));
     }
     for (const glm::uvec3& t : ta) {
@@ -277,7 +277,7 @@ TEST(RectRelation, RandomPolygonsAgainstCoveredArea) {
     const Rect r{{2.0 * std::min(x0, x1), 2.0 * std::min(y0, y1)},
                  {2.0 * std::max(x0, x1), 2.0 * std::max(y0, y1)}};
     std::vector<glm::uvec3> triangles;
-    triangulate(p, triangles);
+    triangulate_polygon(p, triangles);
     double covered = 0;
     std::vector<glm::dvec2> clipped;
     for (const glm::uvec3& t : triangles) {

@@ -55,14 +55,14 @@ TEST(PlaneSplit, ClassifiesPolygons) {
   EXPECT_EQ(classify_polygon(tilted, z, tol), PolygonSide::kCoplanarSame);
   EXPECT_EQ(classify_polygon(tilted, z, 1e-10), PolygonSide::kSpanning);
   // The polygon's own plane.
-  const Plane own = polygon_plane(spanning);
+  const Plane own = supporting_plane(spanning);
   EXPECT_EQ(classify_polygon(spanning, own, split_tolerance(own, 1)), PolygonSide::kCoplanarSame);
   EXPECT_NEAR(glm::length(own.normal), 1.0, 1e-15);
   // No area: a zero normal, and everything is on that "plane".
   const Poly line{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}};
-  EXPECT_EQ(polygon_plane(line).normal, glm::dvec3(0.0));
+  EXPECT_EQ(supporting_plane(line).normal, glm::dvec3(0.0));
   EXPECT_EQ(classify_polygon(line, z, tol), PolygonSide::kFront);
-  EXPECT_EQ(classify_polygon(above, polygon_plane(line), tol), PolygonSide::kCoplanarSame);
+  EXPECT_EQ(classify_polygon(above, supporting_plane(line), tol), PolygonSide::kCoplanarSame);
 }
 
 TEST(PlaneSplit, SplitsASquareAcrossTwoEdges) {
@@ -214,7 +214,7 @@ TEST(PlaneSplit, RandomPolygonsAndPlanesAreasAddUp) {
     const glm::dvec3 center = glm::dvec3(u(rng), u(rng), u(rng)) * scale * 5.0;
     const Poly poly = random_convex(rng, corners(rng), center, scale);
     const double m = coordinate_magnitude(poly);
-    const Plane own = polygon_plane(poly);
+    const Plane own = supporting_plane(poly);
     auto plane_through = [](const glm::dvec3& p, glm::dvec3 n) {
       n = glm::normalize(n);
       return Plane{n, -glm::dot(n, p)};

@@ -24,7 +24,7 @@ Poly reversed(Poly p) {
 }
 
 TEST(Polygon2d, PolygonListHoldsPolygonsInOneArray) {
-  PolygonList list;
+  PolygonList2d list;
   EXPECT_TRUE(list.empty());
   list.push_back(Poly{{0, 0}, {1, 0}, {0, 1}});
   list.push_back(Poly{{5, 5}, {6, 5}, {6, 6}, {5, 6}});
@@ -147,7 +147,7 @@ Poly random_star(std::mt19937_64& rng, int n) {
 // The triangles cover the polygon exactly: wound like it, areas adding up, interiors disjoint.
 void check_triangulation(const Poly& p) {
   std::vector<glm::uvec3> tris;
-  triangulate(p, tris);
+  triangulate_polygon(p, tris);
   const double area = signed_area(p);
   double sum = 0;
   for (size_t i = 0; i < tris.size(); ++i) {
@@ -165,13 +165,13 @@ void check_triangulation(const Poly& p) {
 
 TEST(Polygon2d, TriangulatesConvexAndNonConvexPolygons) {
   std::vector<glm::uvec3> tris;
-  triangulate(Poly{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, tris);
+  triangulate_polygon(Poly{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, tris);
   EXPECT_EQ(tris, (std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}}));  // a fan
   tris.clear();
-  triangulate(Poly{{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 0}}, tris);  // repeats dropped
+  triangulate_polygon(Poly{{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 0}}, tris);  // repeats dropped
   EXPECT_EQ(tris, (std::vector<glm::uvec3>{{0, 1, 3}}));
   tris.clear();
-  triangulate(Poly{{0, 0}, {1, 1}}, tris);
+  triangulate_polygon(Poly{{0, 0}, {1, 1}}, tris);
   EXPECT_TRUE(tris.empty());
   const Poly u{{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}};
   check_triangulation(u);

@@ -27,8 +27,8 @@ using test::Poly2;
 
 double area(std::span<const glm::dvec2> p) { return std::abs(signed_area(p)); }
 
-PolygonList list_of(const std::vector<Poly2>& polys) {
-  PolygonList list;
+PolygonList2d list_of(const std::vector<Poly2>& polys) {
+  PolygonList2d list;
   for (const Poly2& p : polys) list.push_back(p);
   return list;
 }
@@ -106,9 +106,27 @@ TEST(VisibleRegions, DegenerateInputs) {
   EXPECT_NEAR(v.visible_area[2], 0.5, 1e-12);
   EXPECT_NEAR(v.visible_area[4], 1.0, 1e-12);
   EXPECT_THROW(visible_regions(list_of(polys), iota_tags(2)), std::invalid_argument);
-  const VisibleRegions none = visible_regions(PolygonList{}, {});
+  const VisibleRegions none = visible_regions(PolygonList2d{}, {});
   EXPECT_TRUE(none.pieces.empty());
   EXPECT_EQ(none.first_piece, (std::vector<uint32_t>{0}));
+}
+
+TEST(VisibleRegions, TakesADisplayListsArraysAndChecksThem) {
+  const std::vector<glm::dvec2> points{{0, 0}, {2, 0}, {2, 2}, {1, 1}, {3, 1}, {3, 3}};
+  const std::vector<uint32_t> offsets{0, 3, 6};
+  const std::vector<int32_t> faces{7, 9};
+  const VisibleRegions v = visible_regions(points, offsets, faces);
+  EXPECT_NEAR(v.visible_area[0], 2.0 - 0.5, 1e-12);
+  EXPECT_NEAR(v.visible_area[1], 2.0, 1e-12);
+  EXPECT_EQ(v.piece_tag.back(), 9);
+  const std::vector<int32_t> one{7};
+  EXPECT_THROW(visible_regions(points, offsets, one), std::invalid_argument);
+  EXPECT_THROW(visible_regions(points, std::vector<uint32_t>{0, 4, 3}, faces),
+               std::invalid_argument);
+  EXPECT_THROW(visible_regions(points, std::vector<uint32_t>{0, 3, 7}, faces),
+               std::invalid_argument);
+  EXPECT_THROW(visible_regions(points, std::vector<uint32_t>{1, 3, 6}, faces),
+               std::invalid_argument);
 }
 
 // A point-sampling painter over [0, w) x [0, h) at spacing `step`. Per sample: the last polygon
@@ -139,7 +157,7 @@ void for_samples_in(const Samples& s, std::span<const glm::dvec2> p, F&& f) {
   }
 }
 
-Samples sample(const PolygonList& polys, const VisibleRegions& v, double w, double h, double step,
+Samples sample(const PolygonList2d& polys, const VisibleRegions& v, double w, double h, double step,
                double offset) {
   Samples s{int(w / step), int(h / step), step, offset, {}, {}, {}, {}};
   const size_t n = size_t(s.nx) * s.ny;
@@ -174,8 +192,8 @@ Samples sample(const PolygonList& polys, const VisibleRegions& v, double w, doub
 // sample exactly on the line of a cut (an edge of a later polygon, extended) may fall in the
 // sub-ulp gap between two pieces' independently rounded corners along it; `offset` keeps samples
 // off such lines where the polygons' corners are on a grid.
-size_t check_against_samples(const PolygonList& polys, const VisibleRegions& v, double w, double h,
-                             double step, double offset = 0) {
+size_t check_against_samples(const PolygonList2d& polys, const VisibleRegions& v, double w,
+                             double h, double step, double offset = 0) {
   const Samples s = sample(polys, v, w, h, step, offset);
   size_t compared = 0, covered = 0, overlaps = 0, wrong = 0, first_wrong = 0;
   for (size_t k = 0; k < s.top.size(); ++k) {
@@ -201,10 +219,29 @@ size_t check_against_samples(const PolygonList& polys, const VisibleRegions& v, 
   return compared;
 }
 
+TEST(VisibleRegions, NonConvexPolygonsHideAndShowAsTheirTriangles) {
+  const Poly2 u{{1, 1}, {4, 1}, {4, 4}, {3, 4}, {3, 2}, {2, 2}, {2, 4}, {1, 4}};  // area 7
+  const Poly2 bar{{0, 3}, {5, 3}, {5, 3.5}, {0, 3.5}};                            // area 2.5
+  // The bar under the U shows through the notch and beyond the arms; the U over it is whole.
+  VisibleRegions v = visible_regions(list_of({bar, u}), iota_tags(2));
+  EXPECT_NEAR(v.visible_area[0], 2.5 - 2 * 0.5, 1e-12);
+  EXPECT_NEAR(v.visible_area[1], 7.0, 1e-12);
+  for (uint32_t j = v.first_piece[1]; j < v.first_piece[2]; ++j) {
+    EXPECT_TRUE(is_convex(v.pieces[j]));
+    EXPECT_EQ(v.piece_tag[j], 101);
+  }
+  // The U under the bar loses the bar's strip across its arms.
+  v = visible_regions(list_of({u, bar}), iota_tags(2));
+  EXPECT_NEAR(v.visible_area[0], 7.0 - 2 * 0.5, 1e-12);
+  EXPECT_NEAR(v.visible_area[1], 2.5, 1e-12);
+  const PolygonList2d polys = list_of({u, bar});
+  EXPECT_GT(check_against_samples(polys, v, 6, 6, 1.0 / 64, 0.001), 140000u);
+}
+
 // n random convex polygons (triangles and quads) of about `size` in [0, w) x [0, h).
-PolygonList random_polygons(std::mt19937_64& rng, size_t n, double w, double h, double size) {
+PolygonList2d random_polygons(std::mt19937_64& rng, size_t n, double w, double h, double size) {
   std::uniform_real_distribution<double> x(0, w), y(0, h), d(-size, size);
-  PolygonList list;
+  PolygonList2d list;
   for (size_t i = 0; i < n; ++i) {
     const glm::dvec2 c(x(rng), y(rng));
     Poly2 pts;
@@ -219,7 +256,7 @@ PolygonList random_polygons(std::mt19937_64& rng, size_t n, double w, double h, 
 TEST(VisibleRegions, RandomListsAgreeWithAPointSamplingPainter) {
   std::mt19937_64 rng(37);
   for (int trial = 0; trial < 6; ++trial) {
-    const PolygonList polys = random_polygons(rng, 200 + 100 * trial, 64, 64, 3 + trial);
+    const PolygonList2d polys = random_polygons(rng, 200 + 100 * trial, 64, 64, 3 + trial);
     const VisibleRegions v = visible_regions(polys, iota_tags(polys.size()));
     double pieces_area = 0;
     for (size_t i = 0; i < polys.size(); ++i) {
@@ -242,7 +279,7 @@ TEST(VisibleRegions, RandomListsAgreeWithAPointSamplingPainter) {
 // the rule: the same checks (samples on any boundary are skipped).
 TEST(VisibleRegions, RandomGridListsAgreeWithAPointSamplingPainter) {
   std::mt19937_64 rng(41);
-  PolygonList polys;
+  PolygonList2d polys;
   for (int i = 0; i < 300; ++i) {
     Poly2 p = test::random_grid_convex(rng, 4);
     const glm::dvec2 shift(2 * std::uniform_int_distribution<int>(0, 8)(rng),
@@ -256,7 +293,7 @@ TEST(VisibleRegions, RandomGridListsAgreeWithAPointSamplingPainter) {
 
 TEST(VisibleRegions, ResultDoesNotDependOnTheThreadCount) {
   std::mt19937_64 rng(43);
-  const PolygonList polys = random_polygons(rng, 5000, 300, 300, 4);
+  const PolygonList2d polys = random_polygons(rng, 5000, 300, 300, 4);
   const VisibleRegions all = visible_regions(polys, iota_tags(polys.size()));
   tbb::task_arena one(1);
   VisibleRegions single;
@@ -272,7 +309,8 @@ double total_ms_since(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-void print_timing(const char* what, const PolygonList& polys, const VisibleRegions& v, double ms) {
+void print_timing(const char* what, const PolygonList2d& polys, const VisibleRegions& v,
+                  double ms) {
   double visible = 0;
   for (double a : v.visible_area) visible += a;
   std::printf(
@@ -285,7 +323,7 @@ void print_timing(const char* what, const PolygonList& polys, const VisibleRegio
 // against the sampling painter at every pixel centre, and timed (printed, not asserted).
 TEST(VisibleRegions, FiftyThousandSmallRandomTriangles) {
   std::mt19937_64 rng(47);
-  PolygonList polys;
+  PolygonList2d polys;
   std::uniform_real_distribution<double> x(0, 1000), d(-7, 7);
   for (int i = 0; i < 50000; ++i) {
     const glm::dvec2 c(x(rng), x(rng));
@@ -325,7 +363,7 @@ TEST(VisibleRegions, SphereMeshDrawnBackToFront) {
   std::sort(tris.begin(), tris.end(), [&](const auto& p, const auto& q) {
     return depth(p) < depth(q);  // the eye looks down -z: far (small z) first
   });
-  PolygonList polys;
+  PolygonList2d polys;
   for (const auto& t : tris) {
     Poly2 p;
     for (const glm::dvec3& c : t) p.push_back({500 + 450 * c.x, 500 - 450 * c.y});

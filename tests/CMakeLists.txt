@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit and CLI tests: one executable, every tests/*_test.cpp.
 file(GLOB VSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(vsd_tests ${VSD_TEST_SOURCES})
-target_link_libraries(vsd_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main)
+target_link_libraries(vsd_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(vsd_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(vsd_tests PRIVATE
   VSD_MESH_DIR="${VSD_MESH_DIR}"

@@ -165,6 +165,7 @@ TEST(Cli, BadInputGivesOneClearLine) {
                {"--samples: zbuffer does not supersample (algorithms that do: raycast)"});
   expect_error("render " + c + " --max-depth 3", {"--max-depth", "zbuffer", "raycast"});
   expect_error("render " + c + " --svg x.svg", {"--svg", "zbuffer makes no vector output"});
+  expect_error("render " + c + " --visible-polygons v.json", {"--visible-polygons", "zbuffer"});
   expect_error("render " + c + " --algo raycast --depth-format unorm16",
                {"--depth-format unorm16: raycast keeps no depth buffer", "zbuffer"});
   expect_error("render " + c + " --option nope=1", {"--option nope", "zbuffer", "bins"});

@@ -38,4 +38,11 @@ VSD_API void write_stats_json(const std::string& path, const Frame& frame,
 // consecutive polygons of a face, with its face id as the attribute data-face.
 VSD_API void write_svg(const std::string& path, const Frame& frame, const FlatColors& colors);
 
+// JSON of what each face of the frame's vector output shows: its exactly visible region as
+// disjoint convex polygons in pixel coordinates (the parts of its entries no later entry of
+// Frame::polygons covers), its projected and visible areas in pixels and their ratio:
+// {"width", "height", "faces": [{"face", "projected_area", "visible_area", "visible_share",
+// "polygons": [[[x, y], ...], ...]}, ...]} by face id, for every face the list has.
+VSD_API void write_visible_polygons_json(const std::string& path, const Frame& frame);
+
 }  // namespace vsd

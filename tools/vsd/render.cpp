@@ -13,7 +13,8 @@ namespace vsd::cli {
 namespace {
 
 struct RenderFlags {
-  std::string scene, algo = "zbuffer", out = "vsd.png", ids, depth, svg, stats, explain;
+  std::string scene, algo = "zbuffer", out = "vsd.png", ids, depth, svg, visible_polygons, stats,
+                     explain;
   std::string color = "lambert";
   ViewFlags view;
 };
@@ -46,7 +47,7 @@ void run_render(const RenderFlags& f) {
   std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;
-  options.vector_output = !f.svg.empty();
+  options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
   check_options(algo->info(), options);  // before the (possibly long) load
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = load_scene_or_default(f.scene);
@@ -73,6 +74,7 @@ void run_render(const RenderFlags& f) {
   if (!f.depth.empty()) write_depth_npy(f.depth, frame);
   if (!f.stats.empty()) write_stats_json(f.stats, frame, f.algo);
   if (!f.svg.empty()) write_svg(f.svg, frame, flat_colors(scene, view));
+  if (!f.visible_polygons.empty()) write_visible_polygons_json(f.visible_polygons, frame);
 }
 
 }  // namespace
@@ -92,6 +94,8 @@ void add_render(CLI::App& app) {
   cmd->add_option("--depth", flags->depth,
                   "view-axis depth as .npy (<f4, shape (H, W), inf = background)");
   cmd->add_option("--svg", flags->svg, "vector output (algorithms with vector output only)");
+  cmd->add_option("--visible-polygons", flags->visible_polygons,
+                  "JSON: each face's exactly visible region as polygons, and its visible share");
   cmd->add_option("--stats", flags->stats, "statistics as JSON");
   cmd->add_option("--explain", flags->explain, "folder for pictures of the algorithm's inside");
   flags->view.add_to(*cmd);

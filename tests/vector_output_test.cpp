@@ -1,8 +1,11 @@
-// Vector output: the SVG of a frame's polygons in drawing order, coloured as the PNG.
+// Vector output: the SVG of a frame's polygons in drawing order, coloured as the PNG, and each
+// face's visible region.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "test_util.hpp"
 #include "vsd/error.hpp"
@@ -12,7 +15,7 @@
 namespace vsd {
 namespace {
 
-class Svg : public test::ScratchDirTest {};
+class VectorOutput : public test::ScratchDirTest {};
 
 size_t count(const std::string& s, const std::string& what) {
   size_t n = 0;
@@ -20,7 +23,7 @@ size_t count(const std::string& s, const std::string& what) {
   return n;
 }
 
-TEST_F(Svg, PolygonsInDrawingOrderOnePathPerRunOfAFace) {
+TEST_F(VectorOutput, PolygonsInDrawingOrderOnePathPerRunOfAFace) {
   Scene s;
   test::MeshBuilder b;
   b.face({b.vertex(1, 1), b.vertex(1, 9), b.vertex(9, 9)});
@@ -59,7 +62,7 @@ TEST_F(Svg, PolygonsInDrawingOrderOnePathPerRunOfAFace) {
   EXPECT_NE(svg.find(std::string("fill=\"") + hex + "\" stroke"), std::string::npos);
 }
 
-TEST_F(Svg, AFaceIdOutsideTheSceneIsAnError) {
+TEST_F(VectorOutput, AFaceIdOutsideTheSceneIsAnError) {
   Frame f(4, 4);
   const glm::dvec2 tri[] = {{0, 0}, {1, 0}, {0, 1}};
   const float d[] = {1, 1, 1};
@@ -68,6 +71,36 @@ TEST_F(Svg, AFaceIdOutsideTheSceneIsAnError) {
   EXPECT_THROW(write_svg((dir_ / "x.svg").string(), f, colors), Error);
   const float two[] = {1, 1};
   EXPECT_THROW(f.polygons.add(0, tri, two), Error);
+}
+
+// Two squares, the second drawn over a quarter of the first: the first shows three quarters.
+TEST_F(VectorOutput, VisiblePolygonsAreWhatLaterPolygonsLeave) {
+  Frame f(20, 20);
+  const glm::dvec2 a[] = {{0, 0}, {0, 10}, {10, 10}, {10, 0}},
+                   b[] = {{5, 5}, {5, 15}, {15, 15}, {15, 5}};
+  const float d[] = {1, 1, 1, 1};
+  f.polygons.add(4, a, d);
+  f.polygons.add(2, b, d);
+  const std::string path = (dir_ / "v.json").string();
+  write_visible_polygons_json(path, f);
+  const auto j = nlohmann::json::parse(std::ifstream(path));
+  ASSERT_EQ(j["faces"].size(), 2u);
+  EXPECT_EQ(j["faces"][0]["face"], 2);  // by face id
+  EXPECT_DOUBLE_EQ(j["faces"][0]["visible_share"].get<double>(), 1.0);
+  const auto& first = j["faces"][1];
+  EXPECT_EQ(first["face"], 4);
+  EXPECT_DOUBLE_EQ(first["projected_area"].get<double>(), 100.0);
+  EXPECT_NEAR(first["visible_area"].get<double>(), 75.0, 1e-9);
+  EXPECT_NEAR(first["visible_share"].get<double>(), 0.75, 1e-12);
+  double area = 0;
+  for (const auto& poly : first["polygons"]) {
+    const size_t n = poly.size();
+    for (size_t k = 0; k < n; ++k) {
+      area += 0.5 * (poly[k][0].get<double>() * poly[(k + 1) % n][1].get<double>() -
+                     poly[(k + 1) % n][0].get<double>() * poly[k][1].get<double>());
+    }
+  }
+  EXPECT_NEAR(std::fabs(area), 75.0, 1e-9) << "the pieces are disjoint and cover what shows";
 }
 
 }  // namespace

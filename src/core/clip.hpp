@@ -10,10 +10,6 @@
 
 namespace vsd {
 
-struct ClipVertex {
-  glm::dvec4 clip;  // clip-space position
-};
-
 // A convex polygon of at most kMaxClipVertices corners (a triangle cut by six planes has at most
 // nine).
 inline constexpr int kMaxClipVertices = 16;

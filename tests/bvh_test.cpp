@@ -1,4 +1,4 @@
-// The ray caster's BVH build: the tree's invariants, known SAH costs, the exact sweep of small
+// The BVH build: the tree's invariants, known SAH costs, the exact sweep of small
 // nodes against a brute-force reference, a deep tree, and independence of the thread count.
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-#include "algorithms/raycast/bvh.hpp"
+#include "bvh/bvh.hpp"
 
-namespace vsd::raycast {
+namespace vsd::bvh {
 namespace {
 
 Bvh build(const std::vector<Box>& boxes) {
@@ -263,4 +263,4 @@ TEST(Bvh, TreeIsIdenticalForEveryThreadCount) {
 }
 
 }  // namespace
-}  // namespace vsd::raycast
+}  // namespace vsd::bvh

@@ -145,7 +145,7 @@ void expect_watertight(const Scene& s, size_t stride) {
     for (size_t k = i; k < std::min(rays.size(), i + raycast::kPacket); ++k) {
       packet.ray[packet.size++] = rays[k];
     }
-    rs.intersect(packet, raycast::Entry{});
+    rs.intersect(packet, bvh::Entry{});
     for (int l = 0; l < packet.size; ++l) {
       packet_missed +=
           packet.hit[l].prim == raycast::kTriangle || packet.hit[l].t > far * (1 + 1e-5f);
@@ -238,16 +238,16 @@ TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
 TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
   raycast::RayScene rs;
   rs.build(one_mesh(icosphere(4)));
-  const raycast::WideBvh& w = rs.wide_bvh();
+  const bvh::WideBvh& w = rs.wide_bvh();
   std::vector<int> seen(rs.bvh().order.size(), 0);
   size_t bad_boxes = 0;
-  std::vector<std::pair<uint32_t, raycast::Box>> todo = {{0, w.root_box}};
+  std::vector<std::pair<uint32_t, bvh::Box>> todo = {{0, w.root_box}};
   while (!todo.empty()) {
     const auto [ref, box] = todo.back();
     todo.pop_back();
-    if (raycast::is_leaf(ref)) {
-      for (uint32_t i = raycast::leaf_first(ref);
-           i < raycast::leaf_first(ref) + raycast::leaf_count(ref); ++i) {
+    if (bvh::is_leaf(ref)) {
+      for (uint32_t i = bvh::leaf_first(ref); i < bvh::leaf_first(ref) + bvh::leaf_count(ref);
+           ++i) {
         ++seen[i];
         const Prim& p = rs.prims()[i];
         for (const glm::vec3& c : {p.a, p.b, p.c}) {
@@ -256,11 +256,11 @@ TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
       }
       continue;
     }
-    const raycast::WideNode& n = w.nodes[ref];
-    for (int i = 0; i < raycast::kWidth; ++i) {
-      if (n.child[i] == raycast::kEmptyRef) continue;
-      todo.push_back({n.child[i], raycast::Box{{n.box[0][i], n.box[1][i], n.box[2][i]},
-                                               {n.box[3][i], n.box[4][i], n.box[5][i]}}});
+    const bvh::WideNode& n = w.nodes[ref];
+    for (int i = 0; i < bvh::kWidth; ++i) {
+      if (n.child[i] == bvh::kEmptyRef) continue;
+      todo.push_back({n.child[i], bvh::Box{{n.box[0][i], n.box[1][i], n.box[2][i]},
+                                           {n.box[3][i], n.box[4][i], n.box[5][i]}}});
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), ptrdiff_t(seen.size()));
@@ -294,7 +294,7 @@ void expect_packets_match_single_rays() {
       packet.hit[l].t = 20.0f;
     }
     const raycast::Packet alone = packet;
-    rs.intersect(packet, raycast::Entry{});
+    rs.intersect(packet, bvh::Entry{});
     bool same_permutation = true;
     for (int l = 0; l < packet.size; ++l) {
       same_permutation = same_permutation && packet.ray[l].kx == packet.ray[0].kx &&
@@ -536,9 +536,9 @@ TEST(RayCast, StatisticsAndExplainPictures) {
   std::filesystem::remove_all(o.explain_dir);
   const Frame f = render(s, v, o);
   EXPECT_EQ(f.stats.get("triangles"), 1280.0);
-  EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / raycast::kMaxLeafSize);
+  EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / bvh::kMaxLeafSize);
   EXPECT_EQ(f.stats.get("bvh_nodes"), 2 * f.stats.get("bvh_leaves") - 1);
-  EXPECT_LE(f.stats.get("bvh_max_leaf"), double(raycast::kMaxLeafSize));
+  EXPECT_LE(f.stats.get("bvh_max_leaf"), double(bvh::kMaxLeafSize));
   // A wide node stands for one to seven binary inner nodes.
   const double inner = f.stats.get("bvh_nodes") - f.stats.get("bvh_leaves");
   EXPECT_GE(f.stats.get("bvh_wide_nodes"), inner / 7);

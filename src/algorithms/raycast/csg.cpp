@@ -29,8 +29,8 @@ bool finite(const glm::vec3& v) {
 }
 
 // The world box of the leaf-space box [lo, hi] under m.
-Box world_box(const glm::dmat4& m, const glm::dvec3& lo, const glm::dvec3& hi) {
-  Box b;
+bvh::Box world_box(const glm::dmat4& m, const glm::dvec3& lo, const glm::dvec3& hi) {
+  bvh::Box b;
   for (int k = 0; k < 8; ++k) {
     const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
     b.grow(glm::vec3(m * glm::dvec4(corner, 1.0)));
@@ -40,18 +40,18 @@ Box world_box(const glm::dmat4& m, const glm::dvec3& lo, const glm::dvec3& hi) {
 
 // Widens the box by a few float ulps of its coordinates, which rounding its corners to float may
 // have taken off.
-void pad(Box& b) {
+void pad(bvh::Box& b) {
   const glm::vec3 m = glm::max(glm::abs(b.lo), glm::abs(b.hi));
   const float e = 8 * std::numeric_limits<float>::epsilon() * std::max({m.x, m.y, m.z});
   b.lo -= e;
   b.hi += e;
 }
 
-Box intersection(const Box& a, const Box& b) {
-  Box r;
+bvh::Box intersection(const bvh::Box& a, const bvh::Box& b) {
+  bvh::Box r;
   r.lo = glm::max(a.lo, b.lo);
   r.hi = glm::min(a.hi, b.hi);
-  if (r.lo.x > r.hi.x || r.lo.y > r.hi.y || r.lo.z > r.hi.z) return Box{};
+  if (r.lo.x > r.hi.x || r.lo.y > r.hi.y || r.lo.z > r.hi.z) return bvh::Box{};
   return r;
 }
 
@@ -76,7 +76,7 @@ struct Line {
     }
     return enter <= leave + 1e-9 * (std::fabs(enter) + std::fabs(leave));
   }
-  bool meets(const Box& b) const { return !b.empty() && meets(&b.lo.x, &b.hi.x); }
+  bool meets(const bvh::Box& b) const { return !b.empty() && meets(&b.lo.x, &b.hi.x); }
 };
 
 bool is_leaf(Op op) { return op >= Op::kSphere; }
@@ -136,19 +136,19 @@ struct Crossing {
 // BVH nodes the line meets. A crossing enters where the triangle faces the ray (the watertight
 // test's determinant has the front sign; mirrored: the other sign).
 template <int KX, int KY, int KZ>
-void collect_crossings(const Ray& line, const Bvh& bvh, const std::vector<Prim>& prims,
+void collect_crossings(const Ray& line, const bvh::Bvh& bvh, const std::vector<Prim>& prims,
                        uint32_t surface, bool mirrored, std::vector<Crossing>& out) {
-  const Node* nodes = bvh.nodes.data();
+  const bvh::Node* nodes = bvh.nodes.data();
   const Line whole(line);
-  auto meets = [&](const Node& n) { return whole.meets(n.box, n.box + 3); };
+  auto meets = [&](const bvh::Node& n) { return whole.meets(n.box, n.box + 3); };
   if (bvh.nodes.empty() || !meets(nodes[0])) return;
   Ray front = line;
   front.keep_sign = kFrontSign;
-  uint32_t stack[kMaxDepth];
+  uint32_t stack[bvh::kMaxDepth];
   int sp = 0;
   uint32_t index = 0;
   for (;;) {
-    const Node& n = nodes[index];
+    const bvh::Node& n = nodes[index];
     if (n.count == 0) {
       const uint32_t left = index + 1, right = n.offset;
       const bool l = meets(nodes[left]), r = meets(nodes[right]);
@@ -191,7 +191,7 @@ void CsgSolids::clear() {
   solids_.clear();
 }
 
-bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face, Box& box,
+bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face, bvh::Box& box,
                     bool& skipped) {
   skipped = false;
   const CsgTree& tree = object.csg;
@@ -209,7 +209,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     return false;
   };
   const glm::dmat4 world(object.transform);
-  std::vector<Box> leaf_box;
+  std::vector<bvh::Box> leaf_box;
   std::vector<uint32_t> leaf_index(tree.nodes.size(), 0);
   uint32_t surface = 0;
   for (const CsgLeaf& l : leaves) {
@@ -224,7 +224,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     }
     leaf.face = first_face + int32_t(l.first_face);
     leaf.surface = surface;
-    Box b;
+    bvh::Box b;
     if (n.op == Op::kSphere) {
       leaf.space.center = glm::dvec3(n.sphere.center);
       leaf.space.radius = n.sphere.radius;
@@ -265,8 +265,8 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
         }
       }
       LeafMesh lm;
-      lm.bvh = build_bvh(tris.size(), [&](size_t i) {
-        Box tb;
+      lm.bvh = bvh::build_bvh(tris.size(), [&](size_t i) {
+        bvh::Box tb;
         tb.grow(tris[i].a);
         tb.grow(tris[i].b);
         tb.grow(tris[i].c);
@@ -274,7 +274,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
       });
       lm.prims.resize(lm.bvh.order.size());
       for (size_t i = 0; i < lm.prims.size(); ++i) lm.prims[i] = tris[lm.bvh.order[i]];
-      if (!lm.bvh.nodes.empty()) b = Box{lm.bvh.nodes[0].lo(), lm.bvh.nodes[0].hi()};
+      if (!lm.bvh.nodes.empty()) b = bvh::Box{lm.bvh.nodes[0].lo(), lm.bvh.nodes[0].hi()};
       // Wound inside out (a mirroring transform, or a mesh facing inwards): the triangles face
       // into the solid they enclose, so entering and leaving swap.
       double volume = 0;
@@ -305,7 +305,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     const CsgNode& n = tree.nodes[t.node];
     const auto k = uint32_t(parts_.size()) - base;
     if (k > 0) (t.right ? parts_[base + t.parent].right : parts_[base + t.parent].left) = k;
-    Part p{n.op, 0, 0, 0, Box{}};
+    Part p{n.op, 0, 0, 0, bvh::Box{}};
     if (n.leaf()) {
       p.leaf = uint32_t(leaves0) + leaf_index[t.node];
       p.box = leaf_box[leaf_index[t.node]];

@@ -24,8 +24,8 @@
 
 #include <glm/glm.hpp>
 
-#include "algorithms/raycast/bvh.hpp"
 #include "algorithms/raycast/intersect.hpp"
+#include "bvh/bvh.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::raycast {
@@ -49,7 +49,8 @@ class CsgSolids {
   // intersection: their intersection, difference: the left one). Returns false and adds nothing
   // when the box is empty (the result is too) or a leaf's world transform is not finite
   // (`skipped` is then set).
-  bool add(const Scene& scene, const Object& object, int32_t first_face, Box& box, bool& skipped);
+  bool add(const Scene& scene, const Object& object, int32_t first_face, bvh::Box& box,
+           bool& skipped);
   void clear();
   size_t size() const { return solids_.size(); }
 
@@ -67,7 +68,7 @@ class CsgSolids {
     CsgNode::Op op;
     uint32_t left, right;  // operations: indices into parts_
     uint32_t leaf;         // leaves: index into leaves_
-    Box box;               // world space, conservative
+    bvh::Box box;          // world space, conservative
   };
   struct Leaf {
     CsgNode::Op kind;
@@ -79,7 +80,7 @@ class CsgSolids {
     uint32_t surface;   // the first surface within its solid
   };
   struct LeafMesh {  // world-space triangles in BVH leaf order, face = face id
-    Bvh bvh;
+    bvh::Bvh bvh;
     std::vector<Prim> prims;
   };
   struct Solid {

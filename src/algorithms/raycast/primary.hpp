@@ -45,8 +45,10 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, int thread
         corner_org[k] = rays.origin(cx[k], cy[k]);
         corner_dir[k] = rays.direction(cx[k], cy[k]);
       }
-      const Entry start = scene.entry_node(make_frustum(corner_org, corner_dir));
-      if (start.wide == kNoNode && scene.planes() == 0) {  // no ray of the tile can hit anything
+      const bvh::Entry start =
+          bvh::entry_node(scene.bvh(), scene.wide_bvh(), bvh::make_frustum(corner_org, corner_dir));
+      if (start.wide == bvh::kNoNode &&
+          scene.planes() == 0) {  // no ray of the tile can hit anything
         const Hit none;
         const RayCounts zero;
         for (int y = y0; y < y1; ++y) {

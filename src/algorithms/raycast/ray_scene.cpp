@@ -18,38 +18,7 @@ bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-// The box is wholly outside one of the planes, by more than the rays' float rounding (a few ulps
-// of the coordinates involved) could carry a ray.
-bool outside(const Frustum& f, const glm::vec3& lo, const glm::vec3& hi) {
-  for (int k = 0; k < 4; ++k) {
-    const glm::dvec3& n = f.normal[k];
-    // The corner farthest along the normal.
-    const glm::dvec3 p(n.x > 0 ? hi.x : lo.x, n.y > 0 ? hi.y : lo.y, n.z > 0 ? hi.z : lo.z);
-    const double slack = 4 * std::numeric_limits<float>::epsilon() * glm::length(n) *
-                         (2 * glm::length(f.point[k]) + glm::length(p));
-    if (glm::dot(n, p - f.point[k]) < -slack) return true;
-  }
-  return false;
-}
-
 }  // namespace
-
-Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction)[4]) {
-  Frustum f;
-  glm::dvec3 centre(0.0);
-  for (int k = 0; k < 4; ++k) centre += (origin[k] + direction[k]) * 0.25;
-  for (int k = 0; k < 4; ++k) {
-    const int j = (k + 1) % 4;
-    // Holds ray k and the point at t = 1 on ray j: for a common origin (perspective) that is the
-    // plane of the two directions, for a common direction (orthographic) the plane of the two
-    // parallel rays.
-    glm::dvec3 n = glm::cross(direction[k], origin[j] + direction[j] - origin[k]);
-    if (glm::dot(n, centre - origin[k]) < 0) n = -n;
-    f.point[k] = origin[k];
-    f.normal[k] = n;
-  }
-  return f;
-}
 
 std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners) {
   const size_t n = corners.size();
@@ -113,46 +82,14 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   return len > 0 ? n / len : glm::dvec3(0.0);
 }
 
-Entry RayScene::entry_node(const Frustum& frustum) const {
-  const auto meets = [&](const float* lo, const float* hi) {
-    return !outside(frustum, glm::vec3(lo[0], lo[1], lo[2]), glm::vec3(hi[0], hi[1], hi[2]));
-  };
-  if (wide_.nodes.empty() || !meets(&wide_.root_box.lo.x, &wide_.root_box.hi.x)) {
-    return {kNoNode, kNoNode};
-  }
-  Entry e;
-  while (!is_leaf(e.wide)) {
-    const WideNode& n = wide_.nodes[e.wide];
-    uint32_t only = kNoNode;
-    int reached = 0;
-    for (int i = 0; i < kWidth && n.child[i] != kEmptyRef; ++i) {
-      const float lo[3] = {n.box[0][i], n.box[1][i], n.box[2][i]};
-      const float hi[3] = {n.box[3][i], n.box[4][i], n.box[5][i]};
-      if (meets(lo, hi)) only = n.child[i], ++reached;
-    }
-    if (reached == 0) return {kNoNode, kNoNode};
-    if (reached > 1) break;
-    e.wide = only;
-  }
-  const Node* nodes = bvh_.nodes.data();
-  while (nodes[e.binary].count == 0) {
-    const uint32_t left = e.binary + 1, right = nodes[e.binary].offset;
-    const bool l = meets(nodes[left].box, nodes[left].box + 3);
-    const bool r = meets(nodes[right].box, nodes[right].box + 3);
-    if (l == r) break;  // both; or neither, and the packet's box tests find that out
-    e.binary = l ? left : right;
-  }
-  return e;
-}
-
-void RayScene::intersect(Packet& packet, const Entry& start) const {
+void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   if (!planes_.empty()) {
     for (int l = 0; l < packet.size; ++l) {
       if (packet.ray[l].valid)
         intersect_planes<false>(packet.ray[l], packet.hit[l], packet.counts[l]);
     }
   }
-  if (start.wide == kNoNode || wide_.nodes.empty()) return;
+  if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
   bool together = true;
   const Ray& r0 = packet.ray[0];
   for (int l = 0; l < packet.size; ++l) {
@@ -314,7 +251,7 @@ void RayScene::build(const Scene& scene) {
   skipped_ = all - tris.size();
   triangles_ = tris.size();
 
-  std::vector<Box> sphere_boxes;
+  std::vector<bvh::Box> sphere_boxes;
   std::vector<int32_t> sphere_faces, plane_faces;
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
@@ -338,7 +275,7 @@ void RayScene::build(const Scene& scene) {
     const glm::dmat4 inv = glm::inverse(m);
     const glm::dvec3 c(obj.sphere.center);
     const double r = obj.sphere.radius;
-    Box b;
+    bvh::Box b;
     bool ok = std::isfinite(r) && r > 0;
     // The world box of the object-space cube around the sphere (the ellipsoid lies inside it).
     for (int k = 0; k < 8; ++k) {
@@ -363,13 +300,13 @@ void RayScene::build(const Scene& scene) {
     spheres_.push_back(s);
   }
 
-  std::vector<Box> csg_boxes;
+  std::vector<bvh::Box> csg_boxes;
   std::vector<int32_t> csg_faces;
   csg_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind != Object::Kind::kCsg) continue;
-    Box b;
+    bvh::Box b;
     bool skipped = false;
     if (csg_.add(scene, obj, first_face[o], b, skipped)) {
       csg_boxes.push_back(b);
@@ -387,9 +324,9 @@ void RayScene::build(const Scene& scene) {
   // Primitive i < triangles_ is tris[i], then come the polygons, the spheres and the CSG solids.
   const size_t tri_polys = tris.size() + polygons_.size();
   const size_t csg_first = tri_polys + spheres_.size();
-  bvh_ = build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
+  bvh_ = bvh::build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
     if (i >= csg_first) return csg_boxes[i - csg_first];
-    Box b;
+    bvh::Box b;
     if (i >= tri_polys) return sphere_boxes[i - tri_polys];
     if (i >= tris.size()) {
       const PolygonPrim& p = polygons_[i - tris.size()];
@@ -399,7 +336,7 @@ void RayScene::build(const Scene& scene) {
     for (uint32_t v : tris[i].v) b.grow(world[v]);
     return b;
   });
-  wide_ = collapse(bvh_);
+  wide_ = bvh::collapse(bvh_);
   // The planes follow the BVH's primitives in prims_, so a hit on one is described like any other.
   planes_begin_ = uint32_t(bvh_.order.size());
   prims_.resize(bvh_.order.size() + planes_.size());

@@ -8,10 +8,11 @@
 #include <span>
 #include <vector>
 
-#include "algorithms/raycast/bvh.hpp"
 #include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
-#include "algorithms/raycast/wide_bvh.hpp"
+#include "bvh/bvh.hpp"
+#include "bvh/frustum.hpp"
+#include "bvh/wide_bvh.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/scene.hpp"
@@ -21,24 +22,6 @@ namespace vsd::raycast {
 // Traversal work of one ray.
 struct RayCounts {
   uint32_t nodes = 0, tests = 0;
-};
-
-// The volume swept by a bundle of rays (a tile's pixel-centre rays): four planes, inside where
-// dot(normal, p - point) >= 0.
-struct Frustum {
-  glm::dvec3 point[4], normal[4];
-};
-
-// The frustum around the rays origin(a) + t direction(a) for a in the corners, given in order
-// around the bundle (each plane holds two neighbouring corner rays).
-Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction)[4]);
-
-constexpr uint32_t kNoNode = kEmptyRef;
-
-// Where the traversal of rays begins: a reference into the wide tree (single rays) and a node of
-// the binary tree (packets). The root by default.
-struct Entry {
-  uint32_t wide = 0, binary = 0;
 };
 
 constexpr int kPacket = 8;
@@ -97,14 +80,14 @@ class RayScene {
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root (0), or an entry_node() for a bundle the ray is in
-  // (kNoNode: none; the planes are tested all the same). The traversal is compiled for several
-  // instruction sets and picked at run time (traverse.cpp).
+  // `start` is the node to begin at: the root (0), or a bvh::entry_node() for a bundle the ray is
+  // in (bvh::kNoNode: none; the planes are tested all the same). The traversal is compiled for
+  // several instruction sets and picked at run time (traverse.cpp).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {
     if (!ray.valid) return false;
     const bool on_plane = !planes_.empty() && intersect_planes<kAnyHit>(ray, hit, counts);
-    if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == kEmptyRef) return on_plane;
+    if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == bvh::kNoNode) return on_plane;
     return traverse(ray, hit, counts, start, kAnyHit) || on_plane;
   }
 
@@ -112,12 +95,7 @@ class RayScene {
   // find it: the nearest hit in [tnear, hit.t). Rays that share a direction permutation and a
   // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
   // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
-  void intersect(Packet& packet, const Entry& start) const;
-
-  // Where a bundle of rays inside the frustum begins: in each tree the deepest node (or leaf)
-  // whose subtree holds every primitive the frustum can reach (descending while only one child's
-  // box meets it); kNoNode in both when it reaches none.
-  Entry entry_node(const Frustum& frustum) const;
+  void intersect(Packet& packet, const bvh::Entry& start) const;
 
   int32_t face_of(const Hit& hit) const {
     const Prim& p = prims_[hit.prim];
@@ -133,8 +111,8 @@ class RayScene {
   // triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
-  const Bvh& bvh() const { return bvh_; }
-  const WideBvh& wide_bvh() const { return wide_; }
+  const bvh::Bvh& bvh() const { return bvh_; }
+  const bvh::WideBvh& wide_bvh() const { return wide_; }
   const Prim* prims() const { return prims_.data(); }
   size_t triangles() const { return triangles_; }
   size_t polygons() const { return polygons_.size(); }
@@ -186,8 +164,8 @@ class RayScene {
   std::vector<PlanePrim> planes_;
   uint32_t planes_begin_ = 0;
   CsgSolids csg_;
-  Bvh bvh_;
-  WideBvh wide_;
+  bvh::Bvh bvh_;
+  bvh::WideBvh wide_;
   size_t triangles_ = 0, skipped_ = 0;
 };
 

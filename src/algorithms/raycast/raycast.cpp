@@ -2,7 +2,7 @@
 // This work is based on: A. Appel, "Some Techniques for Shading Machine Renderings of Solids",
 // AFIPS 1968 (visibility by casting a ray per pixel), with the watertight ray/triangle test of
 // Woop, Benthin and Wald (JCGT 2013) and its extension to planar polygons (see intersect.hpp) and a
-// binned SAH BVH (Wald 2007, see bvh.hpp).
+// binned SAH BVH (Wald 2007, see bvh/bvh.hpp).
 //
 // The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
 // view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
@@ -93,7 +93,7 @@ class RayCast final : public Algorithm {
       total.hits += c.hits, total.nodes += c.nodes, total.tests += c.tests;
     }
     const double rays_cast = double(w) * h;
-    const raycast::BvhStats& b = scene_.bvh().stats;
+    const bvh::BvhStats& b = scene_.bvh().stats;
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles()));
     s.set("polygons", double(scene_.polygons()));
@@ -153,7 +153,7 @@ class RayCast final : public Algorithm {
     static constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 255},
                                                      {255, 120, 40, 255},  {230, 50, 90, 255},
                                                      {150, 80, 230, 255},  {60, 170, 255, 255}};
-    const HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
+    const HugeVector<bvh::Node>& nodes = scene_.bvh().nodes;
     if (nodes.empty()) return pic;
     // Deepest levels first, so the coarse boxes stay on top.
     std::vector<std::pair<uint32_t, int>> todo{{0u, 0}}, boxes;

@@ -1,5 +1,5 @@
-// The ray caster's traversal of the 8-wide BVH (wide_bvh.hpp): one ray against all children of a
-// node at once, in SIMD with Highway, compiled for every x86 (or other) target Highway knows and
+// The ray caster's traversal of the 8-wide BVH (bvh/wide_bvh.hpp): one ray against all children of
+// a node at once, in SIMD with Highway, compiled for every x86 (or other) target Highway knows and
 // dispatched at run time to the best one the CPU has — 8 lanes with AVX2 or AVX-512, two passes
 // of 4 with SSE4 or NEON.
 //
@@ -29,13 +29,13 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <bool kAnyHit, int KX, int KY, int KZ>
 bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& counts,
                    uint32_t start) {
-  const hn::CappedTag<float, kWidth> d;
+  const hn::CappedTag<float, bvh::kWidth> d;
   const size_t lanes = hn::Lanes(d);
   const auto widen = hn::Set(d, kSlabWiden);
   const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
   const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
   const auto tnear = hn::Set(d, ray.tnear);
-  const WideNode* nodes = scene.wide_bvh().nodes.data();
+  const bvh::WideNode* nodes = scene.wide_bvh().nodes.data();
   const Prim* prims = scene.prims();
   // Kept in locals: the compiler cannot tell that the stores to `hit` and `counts` leave the ray
   // alone, and would reload these on every node.
@@ -48,18 +48,18 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
     uint32_t ref;
     float t;
   };
-  Entry stack[(kWidth - 1) * kMaxDepth + 1];
+  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
   int sp = 0;
   bool found = false;
   uint32_t ref = start;
   for (;;) {
-    while (!is_leaf(ref)) {
-      const WideNode& n = nodes[ref];
+    while (!bvh::is_leaf(ref)) {
+      const bvh::WideNode& n = nodes[ref];
       ++visited;
-      alignas(64) float enter[kWidth];
+      alignas(64) float enter[bvh::kWidth];
       uint32_t bits = 0;
       const auto tmax = hn::Set(d, t_hit);
-      for (size_t i = 0; i < kWidth; i += lanes) {
+      for (size_t i = 0; i < bvh::kWidth; i += lanes) {
         const auto nx = hn::Mul(hn::Sub(hn::Load(d, n.box[n0] + i), ox), ix);
         const auto ny = hn::Mul(hn::Sub(hn::Load(d, n.box[n1] + i), oy), iy);
         const auto nz = hn::Mul(hn::Sub(hn::Load(d, n.box[n2] + i), oz), iz);
@@ -82,7 +82,7 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
       }
       // Two or more: insertion sort by entry distance, farthest first, then push all but the
       // nearest, which is visited next.
-      Entry hits[kWidth];
+      Entry hits[bvh::kWidth];
       int m = 0;
       for (;;) {
         const Entry e{n.child[k], enter[k]};
@@ -97,7 +97,7 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
       ref = hits[m - 1].ref;
     }
     {
-      const uint32_t first = leaf_first(ref), end = first + leaf_count(ref);
+      const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
       tested += end - first;
       for (uint32_t i = first; i < end; ++i) {
         if (scene.intersect_prim<KX, KY, KZ>(ray, prims[i], i, hit)) {
@@ -214,15 +214,15 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
     p.v[l] = in ? packet.hit[l].v : 0;
     p.sub[l] = in ? packet.hit[l].sub : 0;
   }
-  const Node* nodes = scene.bvh().nodes.data();
+  const bvh::Node* nodes = scene.bvh().nodes.data();
   const Prim* prims = scene.prims();
   const bool neg[3] = {packet.ray[0].dir.x < 0, packet.ray[0].dir.y < 0, packet.ray[0].dir.z < 0};
   uint32_t visited[kPacket] = {}, tested[kPacket] = {};
-  uint32_t stack[kMaxDepth];
+  uint32_t stack[bvh::kMaxDepth];
   int sp = 0;
   uint32_t index = start;
   for (;;) {
-    const Node& n = nodes[index];
+    const bvh::Node& n = nodes[index];
     uint32_t bits = 0;
     for (size_t g = 0; g < kPacket; g += lanes) {
       auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, kInf);

@@ -1,10 +1,10 @@
-#include "algorithms/raycast/wide_bvh.hpp"
+#include "bvh/wide_bvh.hpp"
 
 #include <chrono>
 #include <limits>
 #include <stdexcept>
 
-namespace vsd::raycast {
+namespace vsd::bvh {
 
 namespace {
 
@@ -84,4 +84,4 @@ WideBvh collapse(const Bvh& bvh) {
   return out;
 }
 
-}  // namespace vsd::raycast
+}  // namespace vsd::bvh

@@ -10,10 +10,10 @@
 
 #include <cstdint>
 
-#include "algorithms/raycast/bvh.hpp"
+#include "bvh/bvh.hpp"
 #include "core/huge_pages.hpp"
 
-namespace vsd::raycast {
+namespace vsd::bvh {
 
 constexpr int kWidth = 8;
 
@@ -51,4 +51,4 @@ struct WideBvh {
 // binary root that is a leaf becomes a root with one child.
 WideBvh collapse(const Bvh& bvh);
 
-}  // namespace vsd::raycast
+}  // namespace vsd::bvh

@@ -14,7 +14,7 @@
 // that thread's chunk of node memory; the depth-first layout then copies the pieces into place in
 // parallel. The chunks' order depends on the scheduling, the layout does not: the tree is the same
 // for every thread count.
-#include "algorithms/raycast/bvh.hpp"
+#include "bvh/bvh.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -28,7 +28,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
-namespace vsd::raycast {
+namespace vsd::bvh {
 
 namespace {
 
@@ -659,4 +659,4 @@ Bvh build_bvh(size_t count, const std::function<Box(size_t)>& box_of) {
   return bvh;
 }
 
-}  // namespace vsd::raycast
+}  // namespace vsd::bvh

@@ -14,7 +14,7 @@
 
 #include "core/huge_pages.hpp"
 
-namespace vsd::raycast {
+namespace vsd::bvh {
 
 struct Box {
   glm::vec3 lo{std::numeric_limits<float>::infinity()};
@@ -76,4 +76,4 @@ constexpr int kMaxDepth = 64;  // a traversal stack of this size never overflows
 // the number of threads.
 Bvh build_bvh(size_t count, const std::function<Box(size_t)>& box_of);
 
-}  // namespace vsd::raycast
+}  // namespace vsd::bvh

@@ -1,5 +1,6 @@
-// The BVH build: the tree's invariants, known SAH costs, the exact sweep of small
-// nodes against a brute-force reference, a deep tree, and independence of the thread count.
+// The BVH build: the tree's invariants, known SAH costs, the exact sweep of small nodes against a
+// brute-force reference, a deep tree, and independence of the thread count; the front-to-back
+// walk: its order, its coverage and its pruning.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "bvh/bvh.hpp"
+#include "bvh/walk.hpp"
 
 namespace vsd::bvh {
 namespace {
@@ -260,6 +262,95 @@ TEST(Bvh, TreeIsIdenticalForEveryThreadCount) {
         << threads << " threads";
     EXPECT_EQ(many.stats.sah_cost, one.stats.sah_cost);
   }
+}
+
+// The squared distance from `eye` to the box, computed another way: the nearest point of the box.
+double distance2(const glm::dvec3& eye, const Node& n) {
+  const glm::dvec3 c = glm::clamp(eye, glm::dvec3(n.lo()), glm::dvec3(n.hi()));
+  const glm::dvec3 d = glm::abs(c - eye);
+  return d.x * d.x + d.y * d.y + d.z * d.z;
+}
+
+// The least dot(corner - origin, direction) over the box's eight corners.
+double nearest_along(const glm::dvec3& origin, const glm::dvec3& dir, const Node& n) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 c(k & 1 ? n.box[3] : n.box[0], k & 2 ? n.box[4] : n.box[1],
+                       k & 4 ? n.box[5] : n.box[2]);
+    const glm::dvec3 e = c - origin;
+    best = std::min(best, dir.x * e.x + dir.y * e.y + dir.z * e.z);
+  }
+  return best;
+}
+
+// Without pruning every node is visited once, every primitive reached once, nearest first: the
+// keys are the boxes' distances and never decrease, from eyes inside and outside the boxes' cloud
+// and along directions.
+TEST(BvhWalk, VisitsEveryNodeOnceNearestFirst) {
+  const std::vector<Box> boxes = random_boxes(5000, 3);
+  const Bvh bvh = build(boxes);
+  const auto check = [&](const auto& key, const auto& expected_key) {
+    std::vector<int> nodes(bvh.nodes.size(), 0), prims(boxes.size(), 0);
+    double last = -std::numeric_limits<double>::infinity();
+    size_t out_of_order = 0, wrong_key = 0;
+    walk_front_to_back(bvh, key, [&](uint32_t i, const Node& n, double k) {
+      ++nodes[i];
+      wrong_key += k != expected_key(n);
+      out_of_order += k < last;
+      last = k;
+      for (uint32_t p = n.offset; n.count > 0 && p < n.offset + n.count; ++p) ++prims[bvh.order[p]];
+      return true;
+    });
+    EXPECT_EQ(std::count(nodes.begin(), nodes.end(), 1), ptrdiff_t(nodes.size()));
+    EXPECT_EQ(std::count(prims.begin(), prims.end(), 1), ptrdiff_t(prims.size()));
+    EXPECT_EQ(out_of_order, 0u);
+    EXPECT_EQ(wrong_key, 0u);
+  };
+  for (const glm::dvec3 eye : {glm::dvec3(0.5, 0.5, 0.5), glm::dvec3(2, -1, 0.3)}) {
+    SCOPED_TRACE(eye.x);
+    check(FromPoint{eye}, [&](const Node& n) { return distance2(eye, n); });
+  }
+  for (const glm::dvec3 dir : {glm::dvec3(0.3, -1, 0.2), glm::dvec3(-1, 0, 0)}) {
+    SCOPED_TRACE(dir.x);
+    const glm::dvec3 origin(0.5, 3, -0.5);
+    check(AlongDirection{origin, dir},
+          [&](const Node& n) { return nearest_along(origin, dir, n); });
+  }
+}
+
+// A subtree pruned at its root is never entered, everything else is still visited once and in
+// order: the visited nodes are exactly those whose ancestors the visitor all let through.
+TEST(BvhWalk, PruningSkipsExactlyTheSubtreesRefused) {
+  const std::vector<Box> boxes = random_boxes(5000, 4);
+  const Bvh bvh = build(boxes);
+  // Refused: inner nodes whose box centre lies at x < 0.4, and the root's right child.
+  const auto refuse = [&](uint32_t i, const Node& n) {
+    return n.count == 0 && (n.box[0] + n.box[3] < 0.8f || i == bvh.nodes[0].offset);
+  };
+  std::vector<int> want(bvh.nodes.size(), 0);
+  const auto mark = [&](auto&& self, uint32_t i) -> void {
+    want[i] = 1;
+    const Node& n = bvh.nodes[i];
+    if (n.count > 0 || refuse(i, n)) return;
+    self(self, i + 1);
+    self(self, n.offset);
+  };
+  mark(mark, 0);
+  std::vector<int> got(bvh.nodes.size(), 0);
+  double last = -1;
+  size_t out_of_order = 0;
+  walk_front_to_back(bvh, FromPoint{glm::dvec3(1.5, 0.5, 0.5)},
+                     [&](uint32_t i, const Node& n, double key) {
+                       ++got[i];
+                       out_of_order += key < last;
+                       last = key;
+                       return !refuse(i, n);
+                     });
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(out_of_order, 0u);
+  const auto visited = std::count(got.begin(), got.end(), 1);
+  EXPECT_GT(visited, 10);
+  EXPECT_LT(visited, ptrdiff_t(bvh.nodes.size()) / 2);
 }
 
 }  // namespace

@@ -60,14 +60,14 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   } else {
     switch (shape_kind(p.shape)) {
       case Shape::kCsg:
-        n = csg_.normal(shape_index(p.shape), hit.sub, point);
+        n = shapes_.csg.normal(shape_index(p.shape), hit.sub, point);
         break;
       case Shape::kPolygon:
-        return polygons_[shape_index(p.shape)].normal;
+        return shapes_.polygons[shape_index(p.shape)].normal;
       case Shape::kPlane:
         return planes_[shape_index(p.shape)].normal;
       case Shape::kSphere: {
-        const SpherePrim& s = spheres_[shape_index(p.shape)];
+        const SpherePrim& s = shapes_.spheres[shape_index(p.shape)];
         const glm::dvec4 q(point, 1.0);
         const glm::dvec3 local =
             glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) -
@@ -96,10 +96,10 @@ void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
     const Ray& r = packet.ray[l];
     together = together && r.valid && r.kx == r0.kx && r.ky == r0.ky && r.keep_sign == r0.keep_sign;
   }
-  if (together) return traverse_packet(packet, start.binary);
+  if (together) return traverse_packet(tree(), packet, start.binary);
   for (int l = 0; l < packet.size; ++l) {
     if (packet.ray[l].valid)
-      traverse(packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
+      traverse(tree(), packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
   }
 }
 
@@ -210,8 +210,8 @@ void RayScene::build(const Scene& scene) {
   HugeVector<glm::vec3> world;
   HugeVector<Tri> tris;  // scene order
   std::vector<int32_t> polygon_faces;
-  polygons_.clear();
-  corners_.clear();
+  shapes_.polygons.clear();
+  shapes_.corners.clear();
   // Sized once: growing them object by object would copy them and touch fresh pages each time.
   size_t positions = 0, triangles = 0;
   for (const Object& obj : scene.objects) {
@@ -222,13 +222,13 @@ void RayScene::build(const Scene& scene) {
   }
   world.reserve(positions);
   tris.reserve(triangles);
-  spheres_.clear();
+  shapes_.spheres.clear();
   planes_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind == Object::Kind::kMesh) {
-      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, polygons_,
-               polygon_faces, corners_);
+      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, shapes_.polygons,
+               polygon_faces, shapes_.corners);
     }
   }
   // Only when some position is not finite do the triangles need a (sequential) filtering pass.
@@ -297,40 +297,40 @@ void RayScene::build(const Scene& scene) {
     }
     sphere_boxes.push_back(b);
     sphere_faces.push_back(first_face[o]);
-    spheres_.push_back(s);
+    shapes_.spheres.push_back(s);
   }
 
   std::vector<bvh::Box> csg_boxes;
   std::vector<int32_t> csg_faces;
-  csg_.clear();
+  shapes_.csg.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind != Object::Kind::kCsg) continue;
     bvh::Box b;
     bool skipped = false;
-    if (csg_.add(scene, obj, first_face[o], b, skipped)) {
+    if (shapes_.csg.add(scene, obj, first_face[o], b, skipped)) {
       csg_boxes.push_back(b);
       csg_faces.push_back(first_face[o]);
     }
     skipped_ += skipped;
   }
 
-  if (std::max({polygons_.size(), spheres_.size(), planes_.size(), csg_boxes.size()}) >
-      shape_index(kTriangle)) {
+  if (std::max({shapes_.polygons.size(), shapes_.spheres.size(), planes_.size(),
+                csg_boxes.size()}) > shape_index(kTriangle)) {
     throw Error(
         "raycast: more polygons, spheres, planes or CSG solids than a shape reference can index "
         "(2^28)");
   }
   // Primitive i < triangles_ is tris[i], then come the polygons, the spheres and the CSG solids.
-  const size_t tri_polys = tris.size() + polygons_.size();
-  const size_t csg_first = tri_polys + spheres_.size();
+  const size_t tri_polys = tris.size() + shapes_.polygons.size();
+  const size_t csg_first = tri_polys + shapes_.spheres.size();
   bvh_ = bvh::build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
     if (i >= csg_first) return csg_boxes[i - csg_first];
     bvh::Box b;
     if (i >= tri_polys) return sphere_boxes[i - tri_polys];
     if (i >= tris.size()) {
-      const PolygonPrim& p = polygons_[i - tris.size()];
-      for (uint32_t k = p.first; k < p.first + p.count; ++k) b.grow(corners_[k]);
+      const PolygonPrim& p = shapes_.polygons[i - tris.size()];
+      for (uint32_t k = p.first; k < p.first + p.count; ++k) b.grow(shapes_.corners[k]);
       return b;
     }
     for (uint32_t v : tris[i].v) b.grow(world[v]);

@@ -1,5 +1,5 @@
 // The scene as the ray caster sees it: every triangle, planar polygon and sphere in one BVH, the
-// primitives stored in leaf order next to each other (the traversal is in traverse.cpp); infinite
+// primitives stored in leaf order next to each other (the traversal is in traverse.hpp); infinite
 // planes, which no finite box holds, in a short list every ray tests besides the BVH.
 #pragma once
 
@@ -10,6 +10,7 @@
 
 #include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
+#include "algorithms/raycast/traverse.hpp"
 #include "bvh/bvh.hpp"
 #include "bvh/frustum.hpp"
 #include "bvh/wide_bvh.hpp"
@@ -18,21 +19,6 @@
 #include "vsd/scene.hpp"
 
 namespace vsd::raycast {
-
-// Traversal work of one ray.
-struct RayCounts {
-  uint32_t nodes = 0, tests = 0;
-};
-
-constexpr int kPacket = 8;
-
-// Rays traced together (the first `size` lanes), with their hits and counts.
-struct Packet {
-  Ray ray[kPacket];
-  Hit hit[kPacket];
-  RayCounts counts[kPacket];
-  int size = 0;
-};
 
 // Pixel-centre rays of a view (core/ray_generator), which are affine in the pixel coordinates: set
 // up once, then stepped per pixel, in double, rounded to float for the tests.
@@ -68,6 +54,39 @@ constexpr double kDegenerate = 1e-12;
 // degenerate by the rule above; nullopt otherwise (non-finite corners too).
 std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners);
 
+// The primitives other than triangles, each kind in a list of its own that Prim::shape indexes.
+struct Shapes {
+  std::vector<PolygonPrim> polygons;
+  HugeVector<glm::vec3> corners;  // the polygons' corners
+  std::vector<SpherePrim> spheres;
+  CsgSolids csg;
+
+  // The test of primitive p (leaf-order index i), which is not a triangle.
+  template <int KX, int KY, int KZ>
+  bool intersect(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
+    switch (shape_kind(p.shape)) {
+      case Shape::kSphere:
+        return intersect_sphere(ray, spheres[shape_index(p.shape)], i, hit);
+      case Shape::kPolygon:
+        return intersect_polygon<KX, KY, KZ>(ray, polygons[shape_index(p.shape)], corners.data(), i,
+                                             hit);
+      case Shape::kCsg:
+        return csg.intersect(ray, shape_index(p.shape), i, hit);
+      case Shape::kPlane:  // never in a leaf: RayScene tests the planes beside the BVH
+        break;
+    }
+    return false;
+  }
+};
+
+// The test of leaf primitive i of the tree, whatever its kind.
+template <int KX, int KY, int KZ>
+inline bool intersect_prim(const PrimTree& tree, const Ray& ray, uint32_t i, Hit& hit) {
+  const Prim& p = tree.prims[i];
+  if (p.shape == kTriangle) return intersect_triangle<KX, KY, KZ>(ray, p, i, hit);
+  return tree.shapes->intersect<KX, KY, KZ>(ray, p, i, hit);
+}
+
 class RayScene {
  public:
   // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
@@ -81,14 +100,13 @@ class RayScene {
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
   // `start` is the node to begin at: the root (0), or a bvh::entry_node() for a bundle the ray is
-  // in (bvh::kNoNode: none; the planes are tested all the same). The traversal is compiled for
-  // several instruction sets and picked at run time (traverse.cpp).
+  // in (bvh::kNoNode: none; the planes are tested all the same).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {
     if (!ray.valid) return false;
     const bool on_plane = !planes_.empty() && intersect_planes<kAnyHit>(ray, hit, counts);
     if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == bvh::kNoNode) return on_plane;
-    return traverse(ray, hit, counts, start, kAnyHit) || on_plane;
+    return traverse(tree(), ray, hit, counts, start, kAnyHit) || on_plane;
   }
 
   // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
@@ -100,7 +118,7 @@ class RayScene {
   int32_t face_of(const Hit& hit) const {
     const Prim& p = prims_[hit.prim];
     if (p.shape != kTriangle && shape_kind(p.shape) == Shape::kCsg) {
-      return csg_.face_of(shape_index(p.shape), hit.sub);
+      return shapes_.csg.face_of(shape_index(p.shape), hit.sub);
     }
     return p.face;
   }
@@ -114,34 +132,16 @@ class RayScene {
   const bvh::Bvh& bvh() const { return bvh_; }
   const bvh::WideBvh& wide_bvh() const { return wide_; }
   const Prim* prims() const { return prims_.data(); }
+  // The trees and primitives, as the traversals read them.
+  PrimTree tree() const { return {bvh_.nodes.data(), wide_.nodes.data(), prims_.data(), &shapes_}; }
   size_t triangles() const { return triangles_; }
-  size_t polygons() const { return polygons_.size(); }
-  size_t spheres() const { return spheres_.size(); }
+  size_t polygons() const { return shapes_.polygons.size(); }
+  size_t spheres() const { return shapes_.spheres.size(); }
   size_t planes() const { return planes_.size(); }
-  const CsgSolids& csg() const { return csg_; }
+  const CsgSolids& csg() const { return shapes_.csg; }
   size_t skipped() const { return skipped_; }
 
-  // The test of one leaf primitive (leaf-order index i), whatever its kind.
-  template <int KX, int KY, int KZ>
-  bool intersect_prim(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
-    if (p.shape == kTriangle) return intersect_triangle<KX, KY, KZ>(ray, p, i, hit);
-    switch (shape_kind(p.shape)) {
-      case Shape::kSphere:
-        return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
-      case Shape::kPolygon:
-        return intersect_polygon<KX, KY, KZ>(ray, polygons_[shape_index(p.shape)], corners_.data(),
-                                             i, hit);
-      case Shape::kPlane:  // never in a leaf: intersect() tests the planes beside the BVH
-        break;
-      case Shape::kCsg:
-        return csg_.intersect(ray, shape_index(p.shape), i, hit);
-    }
-    return false;
-  }
-
  private:
-  bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start, bool any_hit) const;
-  void traverse_packet(Packet& packet, uint32_t start) const;
   // The planes, for one ray: before the traversal, since a hit there shortens it (a ground plane
   // hides all below it).
   template <bool kAnyHit>
@@ -158,12 +158,9 @@ class RayScene {
   }
 
   HugeVector<Prim> prims_;  // leaf order, then the planes (from index planes_begin_)
-  std::vector<PolygonPrim> polygons_;
-  HugeVector<glm::vec3> corners_;  // the polygons' corners
-  std::vector<SpherePrim> spheres_;
+  Shapes shapes_;
   std::vector<PlanePrim> planes_;
   uint32_t planes_begin_ = 0;
-  CsgSolids csg_;
   bvh::Bvh bvh_;
   bvh::WideBvh wide_;
   size_t triangles_ = 0, skipped_ = 0;

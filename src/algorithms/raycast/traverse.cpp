@@ -21,13 +21,14 @@
 #include <utility>
 
 #include "algorithms/raycast/ray_scene.hpp"
+#include "algorithms/raycast/traverse.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vsd::raycast::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 template <bool kAnyHit, int KX, int KY, int KZ>
-bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& counts,
+bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
                    uint32_t start) {
   const hn::CappedTag<float, bvh::kWidth> d;
   const size_t lanes = hn::Lanes(d);
@@ -35,8 +36,7 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
   const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
   const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
   const auto tnear = hn::Set(d, ray.tnear);
-  const bvh::WideNode* nodes = scene.wide_bvh().nodes.data();
-  const Prim* prims = scene.prims();
+  const bvh::WideNode* nodes = tree.wide;
   // Kept in locals: the compiler cannot tell that the stores to `hit` and `counts` leave the ray
   // alone, and would reload these on every node.
   const int n0 = ray.near[0], n1 = ray.near[1], n2 = ray.near[2];
@@ -100,7 +100,7 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
       const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
       tested += end - first;
       for (uint32_t i = first; i < end; ++i) {
-        if (scene.intersect_prim<KX, KY, KZ>(ray, prims[i], i, hit)) {
+        if (intersect_prim<KX, KY, KZ>(tree, ray, i, hit)) {
           found = true;
           if constexpr (kAnyHit) break;
         }
@@ -196,7 +196,7 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
 // the first ray's direction on the split axis) goes first. The slab test takes the min and max
 // of both slabs per lane, which for each lane equals the near/far choice of hit_box bit for bit.
 template <int KX, int KY, int KZ>
-void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
+void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
   const hn::CappedTag<float, kPacket> d;
   const size_t lanes = hn::Lanes(d);
   constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -214,8 +214,8 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
     p.v[l] = in ? packet.hit[l].v : 0;
     p.sub[l] = in ? packet.hit[l].sub : 0;
   }
-  const bvh::Node* nodes = scene.bvh().nodes.data();
-  const Prim* prims = scene.prims();
+  const bvh::Node* nodes = tree.binary;
+  const Prim* prims = tree.prims;
   const bool neg[3] = {packet.ray[0].dir.x < 0, packet.ray[0].dir.y < 0, packet.ray[0].dir.z < 0};
   uint32_t visited[kPacket] = {}, tested[kPacket] = {};
   uint32_t stack[bvh::kMaxDepth];
@@ -257,7 +257,7 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
         for (uint32_t b = bits; b != 0; b &= b - 1) {
           const int l = std::countr_zero(b);
           Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
-          if (scene.intersect_prim<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
+          if (tree.shapes->intersect<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
             p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
           }
         }
@@ -273,17 +273,17 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
   }
 }
 
-void TraversePacket(const RayScene& scene, Packet& packet, uint32_t start) {
+void TraversePacket(const PrimTree& tree, Packet& packet, uint32_t start) {
   with_permutation(packet.ray[0], [&]<int KX, int KY, int KZ>() {
-    traverse_packet<KX, KY, KZ>(scene, packet, start);
+    traverse_packet<KX, KY, KZ>(tree, packet, start);
   });
 }
 
-bool Traverse(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
+bool Traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit) {
   return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
-    return any_hit ? traverse_wide<true, KX, KY, KZ>(scene, ray, hit, counts, start)
-                   : traverse_wide<false, KX, KY, KZ>(scene, ray, hit, counts, start);
+    return any_hit ? traverse_wide<true, KX, KY, KZ>(tree, ray, hit, counts, start)
+                   : traverse_wide<false, KX, KY, KZ>(tree, ray, hit, counts, start);
   });
 }
 
@@ -296,13 +296,13 @@ namespace vsd::raycast {
 HWY_EXPORT(Traverse);
 HWY_EXPORT(TraversePacket);
 
-void RayScene::traverse_packet(Packet& packet, uint32_t start) const {
-  HWY_DYNAMIC_DISPATCH(TraversePacket)(*this, packet, start);
+void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
+  HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
 }
 
-bool RayScene::traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
-                        bool any_hit) const {
-  return HWY_DYNAMIC_DISPATCH(Traverse)(*this, ray, hit, counts, start, any_hit);
+bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
+              bool any_hit) {
+  return HWY_DYNAMIC_DISPATCH(Traverse)(tree, ray, hit, counts, start, any_hit);
 }
 
 }  // namespace vsd::raycast

@@ -210,6 +210,43 @@ TEST(RayCast, PacketsFindWhatSingleRaysFind) {
   hwy::SetSupportedTargetsForTest(0);  // back to what the CPU has
 }
 
+// A packet lane whose ray does not enter a leaf's box takes no hit in that leaf, since its ray
+// alone would not reach it. The leaf's box here is deliberately smaller than its triangle (no build
+// makes such a tree, but box and triangle tests round independently, so a lane can miss a box by a
+// rounding and still hit what is inside it): the lanes aimed inside the box hit, those aimed
+// beside it on the triangle miss, in packets as alone.
+TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
+  bvh::Bvh tree;
+  tree.nodes.resize(1);
+  tree.nodes[0] = bvh::Node{{0, 0, -1, 1, 1, 1}, 0, 1, 0};  // a leaf holding primitive 0
+  tree.order.assign(1, 0u);
+  const bvh::WideBvh wide = bvh::collapse(tree);
+  const Prim tri{{0, 0, 0}, 0, {4, 0, 0}, raycast::kTriangle, {0, 4, 0}};
+  const raycast::PrimTree t{tree.nodes.data(), wide.nodes.data(), &tri, nullptr};
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    raycast::Packet packet;
+    for (int l = 0; l < raycast::kPacket; ++l) {
+      const float x = l % 2 == 0 ? 0.25f + 0.1f * float(l) : 1.5f + 0.1f * float(l);
+      packet.ray[l] = make_ray({x, 0.5f, 5}, {0, 0, -1}, 0.0f, Cull::kNone);
+      packet.size = l + 1;
+    }
+    raycast::traverse_packet(t, packet, 0);
+    int hits = 0;
+    for (int l = 0; l < packet.size; ++l) {
+      Hit alone;
+      raycast::RayCounts counts;
+      raycast::traverse(t, packet.ray[l], alone, counts, 0, false);
+      EXPECT_EQ(packet.hit[l].prim, alone.prim) << "lane " << l;
+      EXPECT_EQ(packet.hit[l].t, alone.t) << "lane " << l;
+      hits += alone.prim != raycast::kTriangle;
+    }
+    EXPECT_EQ(hits, raycast::kPacket / 2);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 // The frame is the same bit for bit whichever instruction set the traversal runs on.
 TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
   Scene s = one_mesh(icosphere(4));

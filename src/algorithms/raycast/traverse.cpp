@@ -129,9 +129,10 @@ struct alignas(64) PacketSoA {
   uint32_t prim[kPacket], sub[kPacket];  // sub: as Hit::sub (only a CSG hit reads it)
 };
 
-// Woop's test of one triangle against every lane, the same float operations in the same order as
-// intersect_triangle, so each lane's answer is bit for bit the single ray's. Lanes with an edge
-// function exactly 0 take the scalar test (its exact fallback and tie rule).
+// Woop's test of one triangle against the lanes in `lanes_in` (those whose rays entered the leaf's
+// box), the same float operations in the same order as intersect_triangle, so each lane's answer is
+// bit for bit the single ray's. Lanes with an edge function exactly 0 take the scalar test (its
+// exact fallback and tie rule).
 template <int KX, int KY, int KZ>
 void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32_t index,
                      uint32_t lanes_in) {
@@ -169,6 +170,9 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
     const auto t = hn::Mul(T, rcp);
     const auto t_hit = hn::Load(d, p.t + g);
     ok = hn::And(ok, hn::And(hn::Ge(t, hn::Load(d, p.tnear + g)), hn::Lt(t, t_hit)));
+    // Only lanes whose ray entered the leaf's box: a ray alone would not test the triangle.
+    const auto in_bits = uint8_t((lanes_in >> g) & ((1u << lanes) - 1));
+    ok = hn::And(ok, hn::LoadMaskBits(d, &in_bits));
     uint8_t bits[8] = {};
     hn::StoreMaskBits(d, is_zero, bits);
     exact |= uint32_t(bits[0]) << g;

@@ -19,6 +19,7 @@
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
+#include "vsd/query.hpp"
 #include "vsd/shade.hpp"
 
 namespace vsd {
@@ -417,6 +418,52 @@ TEST(Csg, RealMeshLeafAgreesWithTheMeshObject) {
   EXPECT_GT(inside, 40u);
 }
 
+// Rays aimed at every vertex of a real mesh from a few directions all hit it, as a plain object
+// and as a CSG leaf (minus a sphere far away, so the result is the mesh): a leaf mesh is traversed
+// with the scene's own traversal, so it has no cracks the plain mesh has not.
+TEST(Csg, RaysAtEveryVertexOfAMeshLeafHit) {
+  for (const char* name : {"armadillo.off", "bunny00.off"}) {
+    const std::string path = std::string(VSD_MESH_DIR) + "/" + name;
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+    const Scene plain = load_scene(path);
+    const Bounds b = plain.bounds();
+    const double r = b.radius();
+    Scene solid = plain;
+    solid.objects[0] =
+        csg2(Op::kDifference, mesh_leaf(0),
+             sphere_leaf(glm::vec3(b.center() + glm::dvec3(10 * r, 0, 0)), float(0.5 * r)));
+    // Along the vertex normal (area weighted), inwards, and tilted from it: rays that enter the
+    // mesh at the vertex.
+    const Mesh& m = plain.meshes[0];
+    std::vector<glm::dvec3> normal(m.positions.size(), glm::dvec3(0.0));
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      const uint32_t* v = m.indices.data() + m.face_offsets[f];
+      const glm::dvec3 a(m.positions[v[0]]), e1 = glm::dvec3(m.positions[v[1]]) - a,
+                                             e2 = glm::dvec3(m.positions[v[2]]) - a;
+      for (size_t k = 0; k < m.face_size(f); ++k) normal[v[k]] += glm::cross(e1, e2);
+    }
+    std::vector<Ray> rays;
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+      if (glm::length(normal[i]) == 0) continue;
+      const glm::dvec3 n = glm::normalize(normal[i]);
+      const glm::dvec3 t1 = glm::normalize(
+          glm::cross(n, std::fabs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+      const glm::dvec3 t2 = glm::cross(n, t1);
+      for (const glm::dvec3& d : {-n, -n + 0.4 * t1, -n - 0.3 * t1 + 0.3 * t2, -n - 0.4 * t2}) {
+        const glm::dvec3 u = glm::normalize(d);
+        rays.push_back({glm::dvec3(m.positions[i]) - 4 * r * u, u});  // world = mesh positions
+      }
+    }
+    for (const Scene* s : {&plain, static_cast<const Scene*>(&solid)}) {
+      const std::vector<RayHit> hits = SceneQuery(*s).first_hit(rays);
+      const auto missed =
+          std::count_if(hits.begin(), hits.end(), [](const RayHit& h) { return !h.hit(); });
+      EXPECT_EQ(missed, 0) << name << (s == &plain ? " as a mesh object" : " as a CSG leaf")
+                           << ", of " << rays.size() << " rays";
+    }
+  }
+}
+
 TEST(Csg, IntervalsFollowTheCombinationTable) {
   // Boxes A = [0, 2] and B = [1, 3] in x (surfaces 0..5 the left leaf's, 6..11 the right's),
   // along the line y = z = 0.5 from x = 1.5: t = x - 1.5 on the whole line.
@@ -484,6 +531,34 @@ TEST(Csg, MeshLeafLinesThroughEdgesAndVerticesCountOnce) {
     ASSERT_EQ(got.size(), 2u) << l.o.x;
     EXPECT_NEAR(got[0].t, l.enter, 1e-6);
     EXPECT_NEAR(got[1].t, l.leave, 1e-6);
+  }
+}
+
+// Lines from inside a mesh leaf find its crossings behind their origin as well as ahead: the
+// cube's faces are flat boxes in its BVH, and a flat box behind the origin is met only when its
+// (negative) far distance is widened towards +inf.
+TEST(Csg, MeshLeafLinesFromInsideFindCrossingsBehind) {
+  Scene s;
+  s.meshes.push_back(test::box_mesh());
+  s.objects.push_back(csg({mesh_leaf(0)}));
+  raycast::RayScene rs;
+  rs.build(s);
+  const glm::vec3 o(0.1f, 0.2f, 0.3f);
+  for (const glm::vec3 d : {glm::vec3(0.2f, 0.1f, 1), glm::vec3(-1, 0.3f, 0.2f),
+                            glm::vec3(0.1f, -1, -0.2f), glm::vec3(0, 0, -1)}) {
+    // The analytic slab interval of the cube [-1, 1]^3 along o + t d.
+    double enter = -INFINITY, leave = INFINITY;
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] == 0) continue;
+      const double a = (-1 - double(o[k])) / d[k], b = (1 - double(o[k])) / d[k];
+      enter = std::max(enter, std::min(a, b));
+      leave = std::min(leave, std::max(a, b));
+    }
+    std::vector<CsgBound> got;
+    rs.csg().intervals(make_ray(o, d, 0, Cull::kNone), 0, got);
+    ASSERT_EQ(got.size(), 2u) << d.x << "," << d.y << "," << d.z;
+    EXPECT_NEAR(got[0].t, enter, 1e-6);
+    EXPECT_NEAR(got[1].t, leave, 1e-6);
   }
 }
 

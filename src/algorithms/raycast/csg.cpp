@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "algorithms/raycast/traverse.hpp"
 #include "core/polygon.hpp"
 
 namespace vsd::raycast {
@@ -55,29 +56,20 @@ bvh::Box intersection(const bvh::Box& a, const bvh::Box& b) {
   return r;
 }
 
-// A ray's whole line in double, with 1 / direction (inf for a zero component) for slab tests.
-struct Line {
-  glm::dvec3 o, d, inv;
-  explicit Line(const Ray& r) : o(r.org), d(r.dir), inv(1.0 / d.x, 1.0 / d.y, 1.0 / d.z) {}
+// The ray's whole line (tnear = -inf), unculled: what leaf intervals are computed on.
+Ray whole_line(const Ray& ray) {
+  Ray line = ray;
+  line.tnear = -std::numeric_limits<float>::infinity();
+  line.keep_sign = 0;
+  return line;
+}
 
-  // Whether the line meets the box (any t): the slab test in double, with slack far above its
-  // rounding, so a box the line touches is never lost.
-  bool meets(const float* lo, const float* hi) const {
-    double enter = -kInf, leave = kInf;
-    for (int k = 0; k < 3; ++k) {
-      if (d[k] == 0) {
-        if (o[k] < lo[k] || o[k] > hi[k]) return false;
-        continue;
-      }
-      double t0 = (lo[k] - o[k]) * inv[k], t1 = (hi[k] - o[k]) * inv[k];
-      if (t0 > t1) std::swap(t0, t1);
-      enter = std::max(enter, t0);
-      leave = std::min(leave, t1);
-    }
-    return enter <= leave + 1e-9 * (std::fabs(enter) + std::fabs(leave));
-  }
-  bool meets(const bvh::Box& b) const { return !b.empty() && meets(&b.lo.x, &b.hi.x); }
-};
+// Whether the line meets the box anywhere: the traversal's robust slab test.
+bool meets(const Ray& line, const bvh::Box& b) {
+  const float box[6] = {b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z};
+  float enter;
+  return !b.empty() && hit_box(box, line, std::numeric_limits<float>::infinity(), enter);
+}
 
 bool is_leaf(Op op) { return op >= Op::kSphere; }
 
@@ -132,42 +124,23 @@ struct Crossing {
   int step;
 };
 
-// Every crossing of `line` (tnear = -inf) with the mesh's triangles: a plain stack walk over the
-// BVH nodes the line meets. A crossing enters where the triangle faces the ray (the watertight
-// test's determinant has the front sign; mirrored: the other sign).
-template <int KX, int KY, int KZ>
-void collect_crossings(const Ray& line, const bvh::Bvh& bvh, const std::vector<Prim>& prims,
-                       uint32_t surface, bool mirrored, std::vector<Crossing>& out) {
-  const bvh::Node* nodes = bvh.nodes.data();
-  const Line whole(line);
-  auto meets = [&](const bvh::Node& n) { return whole.meets(n.box, n.box + 3); };
-  if (bvh.nodes.empty() || !meets(nodes[0])) return;
+// Every crossing of `line` (tnear = -inf) with the mesh's triangles (`hits`: scratch). A crossing
+// enters where the triangle faces the ray (the watertight test's determinant has the front sign;
+// mirrored: the other sign).
+void collect_crossings(const Ray& line, const bvh::WideBvh& wide, const std::vector<Prim>& prims,
+                       uint32_t surface, bool mirrored, std::vector<Hit>& hits,
+                       std::vector<Crossing>& out) {
+  if (wide.nodes.empty()) return;
+  hits.clear();
+  RayCounts counts;
+  traverse_all({nullptr, wide.nodes.data(), prims.data(), nullptr}, line,
+               std::numeric_limits<float>::infinity(), hits, counts);
   Ray front = line;
   front.keep_sign = kFrontSign;
-  uint32_t stack[bvh::kMaxDepth];
-  int sp = 0;
-  uint32_t index = 0;
-  for (;;) {
-    const bvh::Node& n = nodes[index];
-    if (n.count == 0) {
-      const uint32_t left = index + 1, right = n.offset;
-      const bool l = meets(nodes[left]), r = meets(nodes[right]);
-      if (l && r) stack[sp++] = right;
-      if (l || r) {
-        index = l ? left : right;
-        continue;
-      }
-    } else {
-      for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
-        Hit h;
-        if (!intersect_triangle<KX, KY, KZ>(line, prims[i], i, h)) continue;
-        Hit facing;
-        const bool front_face = intersect_triangle<KX, KY, KZ>(front, prims[i], i, facing);
-        out.push_back({double(h.t), surface + i, front_face != mirrored ? 1 : -1});
-      }
-    }
-    if (sp == 0) return;
-    index = stack[--sp];
+  for (const Hit& h : hits) {
+    Hit facing;
+    const bool front_face = intersect_triangle(front, prims[h.prim], h.prim, facing);
+    out.push_back({double(h.t), surface + h.prim, front_face != mirrored ? 1 : -1});
   }
 }
 
@@ -177,6 +150,7 @@ struct CsgSolids::Scratch {
   std::vector<std::vector<CsgBound>> lists;  // per part of the solid being tested
   std::vector<uint8_t> live;                 // per part: its box meets the line
   std::vector<Crossing> crossings;
+  std::vector<Hit> hits;
 };
 
 CsgSolids::Scratch& CsgSolids::scratch() {
@@ -264,17 +238,18 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
           tris.push_back({at[idx[t.x]], face, at[idx[t.y]], kTriangle, at[idx[t.z]]});
         }
       }
-      LeafMesh lm;
-      lm.bvh = bvh::build_bvh(tris.size(), [&](size_t i) {
+      const bvh::Bvh binary = bvh::build_bvh(tris.size(), [&](size_t i) {
         bvh::Box tb;
         tb.grow(tris[i].a);
         tb.grow(tris[i].b);
         tb.grow(tris[i].c);
         return tb;
       });
-      lm.prims.resize(lm.bvh.order.size());
-      for (size_t i = 0; i < lm.prims.size(); ++i) lm.prims[i] = tris[lm.bvh.order[i]];
-      if (!lm.bvh.nodes.empty()) b = bvh::Box{lm.bvh.nodes[0].lo(), lm.bvh.nodes[0].hi()};
+      LeafMesh lm;
+      lm.wide = bvh::collapse(binary);
+      lm.prims.resize(binary.order.size());
+      for (size_t i = 0; i < lm.prims.size(); ++i) lm.prims[i] = tris[binary.order[i]];
+      if (!lm.wide.nodes.empty()) b = lm.wide.root_box;
       // Wound inside out (a mirroring transform, or a mesh facing inwards): the triangles face
       // into the solid they enclose, so entering and leaving swap.
       double volume = 0;
@@ -340,19 +315,19 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
   return true;
 }
 
-void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, Scratch& sc,
+void CsgSolids::leaf_intervals(const Ray& line, const Leaf& leaf, Scratch& sc,
                                std::vector<CsgBound>& out) const {
   out.clear();
   if (leaf.kind == Op::kSphere) {
     double t0, t1;
-    if (sphere_roots(ray, leaf.space, t0, t1) && t0 < t1) {
+    if (sphere_roots(line, leaf.space, t0, t1) && t0 < t1) {
       out.push_back({t0, leaf.surface});
       out.push_back({t1, leaf.surface});
     }
     return;
   }
   if (leaf.kind == Op::kBox) {
-    const glm::dvec4 o4(glm::dvec3(ray.org), 1.0), d4(glm::dvec3(ray.dir), 0.0);
+    const glm::dvec4 o4(glm::dvec3(line.org), 1.0), d4(glm::dvec3(line.dir), 0.0);
     double enter = -kInf, leave = kInf;
     uint32_t face_in = 0, face_out = 0;
     for (uint32_t k = 0; k < 3; ++k) {
@@ -386,12 +361,7 @@ void CsgSolids::leaf_intervals(const Ray& ray, const Leaf& leaf, Scratch& sc,
   const LeafMesh& mesh = meshes_[leaf.mesh];
   std::vector<Crossing>& cross = sc.crossings;
   cross.clear();
-  Ray line = ray;
-  line.tnear = -std::numeric_limits<float>::infinity();
-  line.keep_sign = 0;
-  with_permutation(line, [&]<int KX, int KY, int KZ>() {
-    collect_crossings<KX, KY, KZ>(line, mesh.bvh, mesh.prims, leaf.surface, leaf.mirrored, cross);
-  });
+  collect_crossings(line, mesh.wide, mesh.prims, leaf.surface, leaf.mirrored, sc.hits, cross);
   std::sort(cross.begin(), cross.end(), [](const Crossing& a, const Crossing& b) {
     return a.t < b.t || (a.t == b.t && a.sub < b.sub);
   });
@@ -414,13 +384,13 @@ void CsgSolids::evaluate(const Ray& ray, const Solid& s, Scratch& sc) const {
   if (sc.lists.size() < s.parts) sc.lists.resize(s.parts);
   sc.live.assign(s.parts, 0);
   const Part* parts = parts_.data() + s.part;
-  const Line line(ray);
+  const Ray line = whole_line(ray);
   // Top down: a part is tested only if its parent's box meets the line.
-  sc.live[0] = line.meets(parts[0].box);
+  sc.live[0] = meets(line, parts[0].box);
   for (uint32_t k = 0; k < s.parts; ++k) {
     if (!sc.live[k] || is_leaf(parts[k].op)) continue;
-    sc.live[parts[k].left] = line.meets(parts[parts[k].left].box);
-    sc.live[parts[k].right] = line.meets(parts[parts[k].right].box);
+    sc.live[parts[k].left] = meets(line, parts[parts[k].left].box);
+    sc.live[parts[k].right] = meets(line, parts[parts[k].right].box);
   }
   // Bottom up: children come after their parents.
   for (uint32_t k = s.parts; k-- > 0;) {
@@ -429,7 +399,7 @@ void CsgSolids::evaluate(const Ray& ray, const Solid& s, Scratch& sc) const {
     if (!sc.live[k]) {
       out.clear();
     } else if (is_leaf(p.op)) {
-      leaf_intervals(ray, leaves_[p.leaf], sc, out);
+      leaf_intervals(line, leaves_[p.leaf], sc, out);
     } else {
       combine(p.op, sc.lists[p.left], sc.lists[p.right], out);
     }
@@ -466,6 +436,24 @@ bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hi
     return true;
   }
   return false;
+}
+
+void CsgSolids::intersect_all(const Ray& ray, uint32_t solid, uint32_t prim, float tmax,
+                              std::vector<Hit>& out) const {
+  const Solid& s = solids_[solid];
+  float enter;
+  if (!hit_box(s.box, ray, tmax, enter)) return;
+  Scratch& sc = scratch();
+  evaluate(ray, s, sc);
+  const std::vector<CsgBound>& result = sc.lists[0];
+  for (size_t k = 0; k < result.size(); ++k) {
+    const auto t = static_cast<float>(result[k].t);
+    if (t < ray.tnear) continue;
+    if (!(t < tmax)) return;
+    const int8_t sign = k % 2 == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);
+    if (ray.keep_sign != 0 && sign != ray.keep_sign) continue;
+    out.push_back({t, prim, 0, 0, result[k].sub});
+  }
 }
 
 const CsgSolids::Leaf& CsgSolids::leaf_of(const Solid& s, uint32_t surface) const {

@@ -11,7 +11,9 @@
 // stable quadratic of intersect.hpp; a box by the slab test in the box's own space (the face that
 // gives each end); a closed mesh by every crossing of the line with its triangles (its own BVH,
 // the watertight test with the tie rule, so an edge or vertex crossing counts once), sorted, a
-// crossing entering where the triangle faces the ray, inside where the winding count is > 0.
+// crossing entering where the triangle faces the ray, inside where the winding count is > 0. A
+// mesh's crossings come from the scene's own traversal in its all-hits mode (traverse.hpp), so a
+// line finds exactly the triangles the scene's rays would: no cracks of a test of its own.
 //
 // Every list is regularised as it is made: intervals of zero length (a tangent line) vanish and
 // intervals that touch merge (the shared face of two unioned boxes is no boundary). Bounds at
@@ -26,6 +28,7 @@
 
 #include "algorithms/raycast/intersect.hpp"
 #include "bvh/bvh.hpp"
+#include "bvh/wide_bvh.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::raycast {
@@ -57,6 +60,10 @@ class CsgSolids {
   // The first boundary of the solid's result with ray.tnear <= t < hit.t that culling keeps (an
   // entering one is a front face): hit gets t, `prim` and the surface in `sub`.
   bool intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hit) const;
+  // Every boundary of the solid's result with ray.tnear <= t < tmax that culling keeps, appended to
+  // `out` in t order as hits on primitive `prim`.
+  void intersect_all(const Ray& ray, uint32_t solid, uint32_t prim, float tmax,
+                     std::vector<Hit>& out) const;
   // The result's inside intervals along the ray's whole line: start, end, start, end ...
   void intervals(const Ray& ray, uint32_t solid, std::vector<CsgBound>& out) const;
   int32_t face_of(uint32_t solid, uint32_t sub) const;
@@ -80,7 +87,7 @@ class CsgSolids {
     uint32_t surface;   // the first surface within its solid
   };
   struct LeafMesh {  // world-space triangles in BVH leaf order, face = face id
-    bvh::Bvh bvh;
+    bvh::WideBvh wide;
     std::vector<Prim> prims;
   };
   struct Solid {
@@ -94,7 +101,8 @@ class CsgSolids {
   const Leaf& leaf_of(const Solid& s, uint32_t surface) const;
   // Leaves the solid's intervals in scratch.lists[0].
   void evaluate(const Ray& ray, const Solid& s, Scratch& scratch) const;
-  void leaf_intervals(const Ray& ray, const Leaf& leaf, Scratch& scratch,
+  // The leaf's inside intervals along `line` (tnear = -inf, unculled).
+  void leaf_intervals(const Ray& line, const Leaf& leaf, Scratch& scratch,
                       std::vector<CsgBound>& out) const;
 
   std::vector<Part> parts_;

@@ -30,7 +30,8 @@
 // i.e. ellipsoids, included) is exact.
 //
 // Slab test: T. Ize, "Robust BVH Ray Traversal", JCGT 2(2), 2013 — the far distance is widened by
-// 1 + 2 gamma(3) so rounding can never make a box the ray touches look missed.
+// 1 + 2 gamma(3) (1 - 2 gamma(3) when it is negative) so rounding can never make a box the ray
+// touches look missed.
 #pragma once
 
 #include <algorithm>
@@ -38,6 +39,7 @@
 #include <cstdint>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -369,22 +371,45 @@ inline bool intersect_sphere(const Ray& ray, const SpherePrim& s, uint32_t index
   return false;
 }
 
-// The factor 1 + 2 gamma(3) (Ize 2013) by which every slab test (hit_box and the SIMD traversals)
-// widens its far distance, so rounding never loses a box the ray touches.
-constexpr float kSlabWiden =
-    1.0f + 2.0f * ((3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
-                   (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f));
+// Both roots of the sphere in [ray.tnear, tmax), appended to `out` (one where the line is
+// tangent), honouring culling as intersect_sphere does.
+inline void intersect_sphere_all(const Ray& ray, const SpherePrim& s, uint32_t index, float tmax,
+                                 std::vector<Hit>& out) {
+  double t0, t1;
+  if (!sphere_roots(ray, s, t0, t1)) return;
+  const double roots[2] = {t0, t1};
+  for (int i = 0; i < (t0 < t1 ? 2 : 1); ++i) {
+    const int8_t sign = i == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);
+    if (ray.keep_sign != 0 && sign != ray.keep_sign) continue;
+    const auto t = static_cast<float>(roots[i]);
+    if (t >= ray.tnear && t < tmax) out.push_back({t, index, 0, 0, 0});
+  }
+}
+
+// Ize (2013) widens the far distance of every slab test (hit_box and the SIMD traversals) by the
+// factor 1 + 2 gamma(3), so rounding never loses a box the ray touches. That is for a far
+// distance >= 0; a negative one (a box behind the origin, which a ray with tnear < 0 can still
+// reach: a whole line has tnear = -inf) is widened towards +inf too, by 1 - 2 gamma(3).
+constexpr float kGamma3 = (3.0f * std::numeric_limits<float>::epsilon() * 0.5f) /
+                          (1.0f - 3.0f * std::numeric_limits<float>::epsilon() * 0.5f);
+constexpr float kSlabWiden = 1.0f + 2.0f * kGamma3;
+constexpr float kSlabWidenNegative = 1.0f - 2.0f * kGamma3;
+
+// The far distance `leave` widened towards +inf, whatever its sign.
+inline float widen_far(float leave) {
+  return std::max(leave * kSlabWiden, leave * kSlabWidenNegative);
+}
 
 // Slab test (Ize 2013): true when the box (min x, y, z, max x, y, z) is entered before tmax and
 // left after ray.tnear; `enter` gets the entry distance. The near and far slab of each axis are
-// picked by the ray's direction signs (no min/max per axis); the far distance is widened by
-// 1 + 2 gamma(3), so rounding never loses a box the ray touches.
+// picked by the ray's direction signs (no min/max per axis); the far distance is widened
+// (widen_far), so rounding never loses a box the ray touches.
 inline bool hit_box(const float* box, const Ray& r, float tmax, float& enter) {
   const float nx = (box[r.near[0]] - r.org.x) * r.inv.x, fx = (box[r.far[0]] - r.org.x) * r.inv.x;
   const float ny = (box[r.near[1]] - r.org.y) * r.inv.y, fy = (box[r.far[1]] - r.org.y) * r.inv.y;
   const float nz = (box[r.near[2]] - r.org.z) * r.inv.z, fz = (box[r.far[2]] - r.org.z) * r.inv.z;
   enter = std::max(std::max(nx, ny), std::max(nz, r.tnear));
-  const float leave = std::min(std::min(fx, fy), fz) * kSlabWiden;
+  const float leave = widen_far(std::min(std::min(fx, fy), fz));
   return enter <= std::min(leave, tmax);
 }
 

@@ -77,6 +77,29 @@ struct Shapes {
     }
     return false;
   }
+
+  // Every hit of primitive p (not a triangle) with ray.tnear <= t < tmax, appended to `out`.
+  template <int KX, int KY, int KZ>
+  void intersect_all(const Ray& ray, const Prim& p, uint32_t i, float tmax,
+                     std::vector<Hit>& out) const {
+    switch (shape_kind(p.shape)) {
+      case Shape::kSphere:
+        return intersect_sphere_all(ray, spheres[shape_index(p.shape)], i, tmax, out);
+      case Shape::kPolygon: {
+        Hit h;
+        h.t = tmax;
+        if (intersect_polygon<KX, KY, KZ>(ray, polygons[shape_index(p.shape)], corners.data(), i,
+                                          h)) {
+          out.push_back(h);
+        }
+        return;
+      }
+      case Shape::kCsg:
+        return csg.intersect_all(ray, shape_index(p.shape), i, tmax, out);
+      case Shape::kPlane:
+        break;
+    }
+  }
 };
 
 // The test of leaf primitive i of the tree, whatever its kind.
@@ -133,7 +156,10 @@ class RayScene {
   const bvh::WideBvh& wide_bvh() const { return wide_; }
   const Prim* prims() const { return prims_.data(); }
   // The trees and primitives, as the traversals read them.
-  PrimTree tree() const { return {bvh_.nodes.data(), wide_.nodes.data(), prims_.data(), &shapes_}; }
+  PrimTree tree() const {
+    return {bvh_.nodes.data(), wide_.nodes.empty() ? nullptr : wide_.nodes.data(), prims_.data(),
+            &shapes_};
+  }
   size_t triangles() const { return triangles_; }
   size_t polygons() const { return shapes_.polygons.size(); }
   size_t spheres() const { return shapes_.spheres.size(); }

@@ -6,9 +6,9 @@
 // Ordered traversal (Wald, Benthin, Boulos 2008): the children whose boxes the ray enters before
 // the nearest hit so far are sorted by entry distance; the nearest is visited next and the others
 // are pushed farthest first with their distances, so a popped entry farther than the hit found
-// meanwhile is dropped untouched. The slab test is Ize's robust one (intersect.hpp, hit_box), lane
-// by lane the same arithmetic: (bound - origin) * inverse, the far distance widened by
-// 1 + 2 gamma(3).
+// meanwhile is dropped untouched. The same walk, unordered, collects every hit (the all-hits mode:
+// CSG mesh leaves, queries). The slab test is Ize's robust one (intersect.hpp, hit_box), lane by
+// lane the same arithmetic: (bound - origin) * inverse, the far distance widened towards +inf.
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "algorithms/raycast/traverse.cpp"
@@ -27,12 +27,31 @@ HWY_BEFORE_NAMESPACE();
 namespace vsd::raycast::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <bool kAnyHit, int KX, int KY, int KZ>
-bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
-                   uint32_t start) {
+enum class Mode { kNearest, kAny, kAll };
+
+// Every hit of leaf primitive i with ray.tnear <= t < tmax, appended to `out`.
+template <int KX, int KY, int KZ>
+void intersect_prim_all(const PrimTree& tree, const Ray& ray, uint32_t i, float tmax,
+                        std::vector<Hit>& out) {
+  const Prim& p = tree.prims[i];
+  if (p.shape == kTriangle) {
+    Hit h;
+    h.t = tmax;
+    if (intersect_triangle<KX, KY, KZ>(ray, p, i, h)) out.push_back(h);
+    return;
+  }
+  tree.shapes->intersect_all<KX, KY, KZ>(ray, p, i, tmax, out);
+}
+
+// One ray down the wide tree. kNearest: the nearest hit before hit.t, into hit; kAny: any, then
+// stop; kAll: every hit before hit.t, appended to *all (the children's order does not matter then,
+// so they are not sorted).
+template <Mode kMode, int KX, int KY, int KZ>
+bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<Hit>* all,
+                   RayCounts& counts, uint32_t start) {
   const hn::CappedTag<float, bvh::kWidth> d;
   const size_t lanes = hn::Lanes(d);
-  const auto widen = hn::Set(d, kSlabWiden);
+  const auto widen = hn::Set(d, kSlabWiden), widen_negative = hn::Set(d, kSlabWidenNegative);
   const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
   const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
   const auto tnear = hn::Set(d, ray.tnear);
@@ -67,7 +86,8 @@ bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& co
         const auto fy = hn::Mul(hn::Sub(hn::Load(d, n.box[f1] + i), oy), iy);
         const auto fz = hn::Mul(hn::Sub(hn::Load(d, n.box[f2] + i), oz), iz);
         const auto in = hn::Max(hn::Max(nx, ny), hn::Max(nz, tnear));
-        const auto out = hn::Mul(hn::Min(hn::Min(fx, fy), fz), widen);
+        const auto leave = hn::Min(hn::Min(fx, fy), fz);
+        const auto out = hn::Max(hn::Mul(leave, widen), hn::Mul(leave, widen_negative));
         hn::Store(in, d, enter + i);
         uint8_t mask[8] = {};
         hn::StoreMaskBits(d, hn::Le(in, hn::Min(out, tmax)), mask);
@@ -78,6 +98,14 @@ bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& co
       bits &= bits - 1;
       if (bits == 0) {  // one child: no ordering, no stack
         ref = n.child[k];
+        continue;
+      }
+      if constexpr (kMode == Mode::kAll) {
+        ref = n.child[k];
+        for (; bits != 0; bits &= bits - 1) {
+          const int j = std::countr_zero(bits);
+          stack[sp++] = {n.child[j], enter[j]};
+        }
         continue;
       }
       // Two or more: insertion sort by entry distance, farthest first, then push all but the
@@ -99,14 +127,21 @@ bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& co
     {
       const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
       tested += end - first;
-      for (uint32_t i = first; i < end; ++i) {
-        if (intersect_prim<KX, KY, KZ>(tree, ray, i, hit)) {
-          found = true;
-          if constexpr (kAnyHit) break;
+      if constexpr (kMode == Mode::kAll) {
+        const size_t before = all->size();
+        for (uint32_t i = first; i < end; ++i)
+          intersect_prim_all<KX, KY, KZ>(tree, ray, i, t_hit, *all);
+        found = found || all->size() > before;
+      } else {
+        for (uint32_t i = first; i < end; ++i) {
+          if (intersect_prim<KX, KY, KZ>(tree, ray, i, hit)) {
+            found = true;
+            if constexpr (kMode == Mode::kAny) break;
+          }
         }
+        t_hit = hit.t;
+        if (kMode == Mode::kAny && found) break;
       }
-      t_hit = hit.t;
-      if (kAnyHit && found) break;
     }
   pop:
     do {
@@ -286,8 +321,18 @@ void TraversePacket(const PrimTree& tree, Packet& packet, uint32_t start) {
 bool Traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit) {
   return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
-    return any_hit ? traverse_wide<true, KX, KY, KZ>(tree, ray, hit, counts, start)
-                   : traverse_wide<false, KX, KY, KZ>(tree, ray, hit, counts, start);
+    return any_hit
+               ? traverse_wide<Mode::kAny, KX, KY, KZ>(tree, ray, hit, nullptr, counts, start)
+               : traverse_wide<Mode::kNearest, KX, KY, KZ>(tree, ray, hit, nullptr, counts, start);
+  });
+}
+
+void TraverseAll(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
+                 RayCounts& counts) {
+  with_permutation(ray, [&]<int KX, int KY, int KZ>() {
+    Hit bound;
+    bound.t = tmax;
+    traverse_wide<Mode::kAll, KX, KY, KZ>(tree, ray, bound, &out, counts, 0);
   });
 }
 
@@ -298,6 +343,7 @@ HWY_AFTER_NAMESPACE();
 namespace vsd::raycast {
 
 HWY_EXPORT(Traverse);
+HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 
 void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
@@ -307,6 +353,12 @@ void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit) {
   return HWY_DYNAMIC_DISPATCH(Traverse)(tree, ray, hit, counts, start, any_hit);
+}
+
+void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
+                  RayCounts& counts) {
+  if (!ray.valid || tree.wide == nullptr) return;
+  HWY_DYNAMIC_DISPATCH(TraverseAll)(tree, ray, tmax, out, counts);
 }
 
 }  // namespace vsd::raycast

@@ -1,5 +1,5 @@
 // The ray caster's traversals of a BVH over leaf-ordered primitives (SIMD, in traverse.cpp): the
-// nearest hit and any hit of one ray down the 8-wide tree, and the nearest hits of a
+// nearest hit, any hit and every hit of one ray down the 8-wide tree, and the nearest hits of a
 // packet of rays down the binary tree. The scene's tree and every CSG mesh leaf's tree are
 // traversed by the same code.
 #pragma once
@@ -44,6 +44,13 @@ struct Packet {
 // True if it found one.
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit);
+
+// Every hit of one ray with ray.tnear <= t < tmax, appended to `out` in no particular order: each
+// triangle and polygon hit at most once (so a ray through an edge or a vertex of a consistently
+// oriented mesh once in all), a sphere at both roots (once where tangent), a CSG solid at every
+// boundary of its result there. ray.tnear may be -inf (the whole line).
+void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
+                  RayCounts& counts);
 
 // Up to kPacket rays that share an axis permutation and a culling mode, from node `start` of the
 // binary tree, each lane getting bit for bit the hit traverse() finds for its ray alone. Every

@@ -455,9 +455,9 @@ TEST(Csg, RaysAtEveryVertexOfAMeshLeafHit) {
       }
     }
     for (const Scene* s : {&plain, static_cast<const Scene*>(&solid)}) {
-      const std::vector<RayHit> hits = SceneQuery(*s).first_hit(rays);
-      const auto missed =
-          std::count_if(hits.begin(), hits.end(), [](const RayHit& h) { return !h.hit(); });
+      std::vector<int32_t> face(rays.size());
+      SceneQuery(*s).first_hit(rays, {.face = face});
+      const auto missed = std::count(face.begin(), face.end(), -1);
       EXPECT_EQ(missed, 0) << name << (s == &plain ? " as a mesh object" : " as a CSG leaf")
                            << ", of " << rays.size() << " rays";
     }

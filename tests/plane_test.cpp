@@ -198,8 +198,9 @@ TEST(Plane, QueriesSeeTheTransformedPlane) {
   // From behind too (queries do not cull); parallel rays miss; tmax counts.
   EXPECT_EQ(q.first_hit({{1, -4, 0}, {0, 1, 0}}).face, 0);
   EXPECT_FALSE(q.first_hit({{0, 1, 0}, {-2, 1, 0}}).hit());
-  EXPECT_TRUE(q.occluded({{1, 4, 0}, {0, -1, 0}}, 4.5));
-  EXPECT_FALSE(q.occluded({{1, 4, 0}, {0, -1, 0}}, 4.4));
+  EXPECT_TRUE(q.occluded({{1, 4, 0}, {0, -1, 0}, 0, 4.5}));
+  EXPECT_FALSE(q.occluded({{1, 4, 0}, {0, -1, 0}, 0, 4.4}));
+  EXPECT_FALSE(q.occluded({{1, 4, 0}, {0, -1, 0}, 4.6, 10}));  // tnear counts too
   EXPECT_FALSE(q.line_of_sight({1, 4, 0}, {1, -4, 0}));
   EXPECT_TRUE(q.line_of_sight({1, 4, 0}, {-3, 4, 7}));
 }

@@ -1,14 +1,23 @@
-// vsd::SceneQuery: first hit (face, t, point, normal, barycentrics), occlusion, line of sight,
-// visible faces and the batch versions.
+// vsd::SceneQuery: first hit (face, object, t, point, normal, barycentrics) between tnear and tmax,
+// occlusion, every hit along a ray, line of sight, visible faces, the batch versions into spans,
+// their arenas, threads and errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <random>
+#include <thread>
 
+#include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
 #include "vsd/io.hpp"
 #include "vsd/query.hpp"
 
@@ -32,13 +41,123 @@ TEST(RayCastQuery, FirstHitReportsFacePointNormalAndBarycentrics) {
   EXPECT_NEAR(glm::length(h.point - glm::dvec3(0.25, -0.5, 1)), 0.0, 1e-6);
   EXPECT_NEAR(glm::length(h.normal - glm::dvec3(0, 0, 1)), 0.0, 1e-6);
   EXPECT_EQ(h.barycentric, glm::dvec2(0.0));  // a quad has none (triangles: the next test)
+  EXPECT_EQ(h.object, 0);
   // From inside, the far wall; beyond tmax, nothing.
   const RayHit inside = q.first_hit({{0, 0, 0}, {1, 0, 0}});
   EXPECT_EQ(inside.face, 1);
   EXPECT_NEAR(inside.t, 1.0, 1e-6);
-  EXPECT_FALSE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}}, 3.9).hit());
-  EXPECT_TRUE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}}, 4.0).hit());  // tmax is inclusive
-  EXPECT_FALSE(q.first_hit({{0, 0, 5}, {0, 0, 0}}).hit());             // zero direction
+  EXPECT_FALSE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}, 0, 3.9}).hit());
+  EXPECT_TRUE(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}, 0, 4.0}).hit());  // tmax is inclusive
+  // tnear is inclusive too, and skips what lies before it: from outside, the far side.
+  EXPECT_EQ(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}, 4.0, 10}).face, 5);
+  EXPECT_EQ(q.first_hit({{0.25, -0.5, 5}, {0, 0, -1}, 4.5, 10}).face, 4);
+  // Behind the origin with a negative tnear: the whole line's first crossing.
+  const RayHit behind = q.first_hit({{0, 0, 0}, {1, 0, 0}, -INFINITY, INFINITY});
+  EXPECT_EQ(behind.face, 0);
+  EXPECT_NEAR(behind.t, -1.0, 1e-6);
+  EXPECT_FALSE(q.first_hit({{0, 0, 5}, {0, 0, 0}}).hit());  // zero direction
+  // No hit, never an error: tnear > tmax, a NaN bound, a non-finite origin.
+  EXPECT_FALSE(q.first_hit({{0, 0, 5}, {0, 0, -1}, 5, 3}).hit());
+  EXPECT_FALSE(q.first_hit({{0, 0, 5}, {0, 0, -1}, NAN, 10}).hit());
+  EXPECT_FALSE(q.first_hit({{0, 0, 5}, {0, 0, -1}, 0, NAN}).hit());
+  EXPECT_FALSE(q.occluded({{0, 0, 5}, {0, 0, -1}, 5, 3}));
+  EXPECT_FALSE(q.first_hit({{INFINITY, 0, 5}, {0, 0, -1}}).hit());
+}
+
+// The object beside the face: its index in Scene::objects, faces counted across objects.
+TEST(RayCastQuery, HitsNameTheirObject) {
+  Scene s;
+  test::add_mesh_object(s, test::box_mesh());  // object 0, faces 0..5
+  Object ball;
+  ball.kind = Object::Kind::kSphere;
+  ball.sphere = {{5, 0, 0}, 1};
+  s.objects.push_back(ball);         // object 1, face 6
+  test::add_mesh_object(s, Mesh{});  // object 2: no faces
+  test::add_mesh_object(s, test::box_mesh(), glm::translate(glm::mat4(1.0f), {10, 0, 0}));
+  const SceneQuery q(s);  // object 3, faces 7..12
+  const RayHit a = q.first_hit({{0, 0, 5}, {0, 0, -1}});
+  const RayHit b = q.first_hit({{5, 0, 5}, {0, 0, -1}});
+  const RayHit c = q.first_hit({{10, 0, 5}, {0, 0, -1}});
+  EXPECT_EQ(std::pair(a.face, a.object), std::pair(5, 0));
+  EXPECT_EQ(std::pair(b.face, b.object), std::pair(6, 1));
+  EXPECT_EQ(std::pair(c.face, c.object), std::pair(12, 3));
+  EXPECT_EQ(q.first_hit({{20, 0, 5}, {0, 0, -1}}).object, -1);
+}
+
+// Every crossing, sorted by t: the cube in and out (once each, also through its edges and
+// vertices), a sphere at both roots, an infinite plane, a CSG object at its result's boundaries
+// only; tnear and tmax bound them inclusively.
+TEST(RayCastQuery, AllHitsListEveryCrossingInOrder) {
+  Scene s;
+  test::add_mesh_object(s, test::box_mesh());  // faces 0..5
+  Object ball;
+  ball.kind = Object::Kind::kSphere;
+  ball.sphere = {{0, 0, -5}, 1};
+  s.objects.push_back(ball);  // face 6
+  Object ground;
+  ground.kind = Object::Kind::kPlane;
+  ground.plane = {{0, 0, -10}, {0, 0, 1}};
+  s.objects.push_back(ground);  // face 7
+  // A box [-1, 1] x [-1, 1] x [-18, -14] minus a box through its middle z in [-17, -15]: faces
+  // 8..13 and 14..19.
+  Object cut;
+  cut.kind = Object::Kind::kCsg;
+  CsgNode diff, outer, inner;
+  diff.op = CsgNode::Op::kDifference;
+  diff.left = 1, diff.right = 2;
+  outer.op = inner.op = CsgNode::Op::kBox;
+  outer.min = {-1, -1, -18}, outer.max = {1, 1, -14};
+  inner.min = {-2, -2, -17}, inner.max = {2, 2, -15};
+  cut.csg.nodes = {diff, outer, inner};
+  s.objects.push_back(cut);
+  validate(s);
+  const SceneQuery q(s);
+  std::vector<RayHit> hits;
+  q.all_hits({{0.25, 0.5, 5}, {0, 0, -1}}, hits);
+  const std::vector<std::pair<int32_t, double>> want = {{5, 4},
+                                                        {4, 6},
+                                                        {6, 10 - std::sqrt(0.6875)},
+                                                        {6, 10 + std::sqrt(0.6875)},
+                                                        {7, 15},
+                                                        {13, 19},
+                                                        {12 + 6 + 1, 20},
+                                                        {18, 22},
+                                                        {12, 23}};
+  ASSERT_EQ(hits.size(), want.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    EXPECT_EQ(hits[i].face, want[i].first) << i;
+    EXPECT_NEAR(hits[i].t, want[i].second, 1e-5) << i;
+  }
+  EXPECT_EQ(hits[7].object, 3);
+  // A CSG boundary from the subtracted box faces the ray's side outside the result.
+  EXPECT_NEAR(hits[6].normal.z, -1, 1e-9);
+  // The first of them is first_hit; tnear and tmax cut the list, inclusively.
+  EXPECT_EQ(q.first_hit({{0.25, 0.5, 5}, {0, 0, -1}}).face, hits[0].face);
+  q.all_hits({{0.25, 0.5, 5}, {0, 0, -1}, 6, 15}, hits);
+  ASSERT_EQ(hits.size(), 4u);
+  EXPECT_EQ(hits.front().face, 4);
+  EXPECT_EQ(hits.back().face, 7);
+  // Through the cube's vertices (along its diagonal), its edges, its quads' diagonals: once in,
+  // once out.
+  struct Line {
+    glm::dvec3 o, d;
+    double tmax, enter, leave;
+  };
+  for (const Line& l :
+       {Line{{-3, -3, -3}, {1, 1, 1}, 4, 2, 4}, Line{{3, 3, 0.3}, {-1, -1, 0}, 5, 2, 4},
+        Line{{0, 0, 5}, {0, 0, -1}, 7, 4, 6}}) {
+    q.all_hits({l.o, l.d, 0, l.tmax}, hits);
+    ASSERT_EQ(hits.size(), 2u) << l.o.x;
+    EXPECT_NEAR(hits[0].t, l.enter, 1e-6);
+    EXPECT_NEAR(hits[1].t, l.leave, 1e-6);
+  }
+  // The whole line, behind the origin too (the plane is parallel to it: no hit at -inf).
+  q.all_hits({{0, 0, 0}, {1, 0, 0}, -INFINITY, INFINITY}, hits);
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_EQ(std::pair(hits[0].face, hits[0].t), std::pair(0, -1.0));
+  EXPECT_EQ(std::pair(hits[1].face, hits[1].t), std::pair(1, 1.0));
+  q.all_hits({{0, 0, 5}, {0, 0, 0}}, hits);
+  EXPECT_TRUE(hits.empty());
 }
 
 TEST(RayCastQuery, BarycentricsReconstructThePoint) {
@@ -77,7 +196,7 @@ TEST(RayCastQuery, SphereNormalIsOutwardUnderAnyTransform) {
 TEST(RayCastQuery, OcclusionAndLineOfSight) {
   const SceneQuery q(cube());
   EXPECT_TRUE(q.occluded({{0, 0, 5}, {0, 0, -1}}));
-  EXPECT_FALSE(q.occluded({{0, 0, 5}, {0, 0, -1}}, 3.5));
+  EXPECT_FALSE(q.occluded({{0, 0, 5}, {0, 0, -1}, 0, 3.5}));
   EXPECT_FALSE(q.occluded({{3, 0, 5}, {0, 0, -1}}));
   EXPECT_FALSE(q.line_of_sight({0, 0, 5}, {0, 0, -5}));  // through the cube
   EXPECT_TRUE(q.line_of_sight({3, 0, 5}, {3, 0, -5}));   // beside it
@@ -109,22 +228,103 @@ TEST(RayCastQuery, VisibleFacesMatchTheRenderedFrame) {
 }
 
 TEST(RayCastQuery, BatchesEqualSingleQueriesForAnyThreadCount) {
-  const SceneQuery q(cube());
+  Scene s = cube();
+  Object ball;
+  ball.kind = Object::Kind::kSphere;
+  ball.sphere = {{2, 0, 0}, 1};
+  s.objects.push_back(ball);
+  const SceneQuery q(s);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-3, 3);
   std::vector<Ray> rays(1000);
-  for (Ray& r : rays) r = {{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}};
-  for (int threads : {1, 2, 5}) {
-    const std::vector<RayHit> hits = q.first_hit(rays, 2.0, threads);
-    const std::vector<uint8_t> occ = q.occluded(rays, 2.0, threads);
-    ASSERT_EQ(hits.size(), rays.size());
-    for (size_t i = 0; i < rays.size(); ++i) {
-      const RayHit one = q.first_hit(rays[i], 2.0);
-      EXPECT_EQ(hits[i].face, one.face);
-      EXPECT_EQ(hits[i].t, one.t);
+  for (Ray& r : rays) r = {{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 0, 2.0};
+  const size_t n = rays.size();
+  for (int threads : {0, 1, 2, 5}) {
+    std::vector<int32_t> face(n), object(n);
+    std::vector<double> t(n);
+    std::vector<glm::dvec3> point(n), normal(n);
+    std::vector<glm::dvec2> bary(n);
+    std::vector<uint8_t> occ(n);
+    q.first_hit(rays, {face, object, t, point, normal, bary}, threads);
+    q.occluded(rays, occ, threads);
+    size_t hits = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const RayHit one = q.first_hit(rays[i]);
+      EXPECT_EQ(face[i], one.face);
+      EXPECT_EQ(object[i], one.object);
+      EXPECT_EQ(t[i], one.t);
+      EXPECT_EQ(point[i], one.point);
+      EXPECT_EQ(normal[i], one.normal);
+      EXPECT_EQ(bary[i], one.barycentric);
       EXPECT_EQ(occ[i] != 0, one.hit());
+      hits += one.hit();
     }
+    EXPECT_GT(hits, n / 10);
+    EXPECT_LT(hits, n);
   }
+  // Only the spans asked for are written.
+  std::vector<double> t(n, -1);
+  q.first_hit(rays, {.t = t});
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(t[i], q.first_hit(rays[i]).t);
+}
+
+// Counts the worker threads that join an arena's work.
+struct WorkerJoins : tbb::task_scheduler_observer {
+  explicit WorkerJoins(tbb::task_arena& a) : tbb::task_scheduler_observer(a) { observe(true); }
+  ~WorkerJoins() override { observe(false); }
+  void on_scheduler_entry(bool worker) override { joins += worker; }
+  std::atomic<int> joins{0};
+};
+
+// A batch with threads = 0 runs in the caller's arena: a worker joins that arena to help (with an
+// arena of its own, workers would join that one); many threads may query one SceneQuery at once.
+TEST(RayCastQuery, BatchesRunInTheCallersArenaAndConcurrently) {
+  const SceneQuery q(cube());
+  std::vector<Ray> rays(20000, Ray{{0, 0, 5}, {0, 0, -1}});
+  std::vector<int32_t> face(rays.size());
+  tbb::task_arena two(2);
+  WorkerJoins joined(two);
+  // A worker may linger in the arena it last worked in before it comes: allow it time.
+  const auto start = std::chrono::steady_clock::now();
+  two.execute([&] {
+    while (joined.joins == 0 &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(30)) {
+      q.first_hit(rays, {.face = face}, 0);
+    }
+  });
+  EXPECT_GT(joined.joins, 0);
+  EXPECT_EQ(std::count(face.begin(), face.end(), 5), ptrdiff_t(rays.size()));
+  std::vector<std::thread> pool;
+  std::vector<int> wrong(4, 0);
+  for (int k = 0; k < 4; ++k) {
+    pool.emplace_back([&, k] {
+      std::vector<int32_t> f(rays.size());
+      std::vector<RayHit> all;
+      for (int rep = 0; rep < 20; ++rep) {
+        q.first_hit(rays, {.face = f}, k % 2 == 0 ? 0 : 2);
+        wrong[size_t(k)] += int(std::count(f.begin(), f.end(), 5) != ptrdiff_t(f.size()));
+        q.all_hits(rays[0], all);
+        wrong[size_t(k)] += int(all.size() != 2);
+      }
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  EXPECT_EQ(wrong, std::vector<int>(4, 0));
+}
+
+TEST(RayCastQuery, BadBatchesAndViewsAreErrors) {
+  const SceneQuery q(cube());
+  const std::vector<Ray> rays(10);
+  std::vector<int32_t> face(9);
+  std::vector<double> t(10);
+  std::vector<uint8_t> occ(11);
+  EXPECT_THROW(q.first_hit(rays, {.face = face, .t = t}), Error);
+  EXPECT_THROW(q.occluded(rays, occ), Error);
+  EXPECT_THROW(q.first_hit(rays, {.t = t}, -1), Error);
+  q.first_hit({}, {});  // nothing to do
+  View v = test::pixel_view(10, 10);
+  v.width = 0;
+  EXPECT_THROW(q.visible_faces(v), Error);
 }
 
 }  // namespace

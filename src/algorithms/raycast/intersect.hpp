@@ -285,13 +285,13 @@ inline bool intersect_polygon(const Ray& ray, const PolygonPrim& poly, const glm
   return true;
 }
 
-// An infinite plane: the ray meets it once unless parallel (then t is infinite or NaN: a miss). The
-// front (normal . dir < 0) counts as a front face for culling.
+// An infinite plane: the ray meets it once unless parallel (then t is infinite or NaN: a miss, also
+// for a ray whose tnear is -inf). The front (normal . dir < 0) counts as a front face for culling.
 inline bool intersect_plane(const Ray& ray, const PlanePrim& plane, uint32_t index, Hit& hit) {
   const double dn = glm::dot(plane.normal, glm::dvec3(ray.dir));
   if (ray.keep_sign != 0 && (dn < 0) != (ray.keep_sign > 0)) return false;
   const auto t = static_cast<float>(glm::dot(plane.normal, plane.point - glm::dvec3(ray.org)) / dn);
-  if (!(t >= ray.tnear && t < hit.t)) return false;
+  if (!(t >= ray.tnear && t < hit.t) || std::isinf(t)) return false;
   hit.t = t;
   hit.prim = index;
   hit.u = hit.v = 0;

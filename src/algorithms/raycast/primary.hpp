@@ -1,6 +1,6 @@
 // The camera's rays, one through every pixel centre, cast the fast way: 16 x 16 tiles in parallel
-// (oneTBB, in an arena of `threads` workers), each tile starting at the deepest BVH node its
-// frustum needs (none: the tile is background without a ray), its rays in 4 x 2 packets.
+// (oneTBB, in the caller's task arena), each tile starting at the deepest BVH node its frustum
+// needs (none: the tile is background without a ray), its rays in 4 x 2 packets.
 #pragma once
 
 #include <algorithm>
@@ -8,7 +8,6 @@
 #include <limits>
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "algorithms/raycast/ray_scene.hpp"
 
@@ -24,57 +23,53 @@ inline int tile_count(const View& view) {
 // [0, tile_count(view))); hit.prim == kTriangle for the background. Hits are kept for
 // near <= t <= far, t being view-axis depth.
 template <class F>
-void cast_primary(const RayScene& scene, const View& view, Cull cull, int threads, F&& on_pixel) {
+void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pixel) {
   const int w = view.width, h = view.height;
   const int tiles_x = (w + kTile - 1) / kTile;
   const PixelRays rays(view);
   const auto tnear = float(view.camera.near);
   // t < tmax keeps the far plane itself.
   const float tmax = std::nextafter(float(view.camera.far), std::numeric_limits<float>::infinity());
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(0, tile_count(view), [&](int tile) {
-      const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-      const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
-      // The tile's rays, widened by 1/64 pixel so rounding in the rays cannot leave the frustum.
-      constexpr double kPad = 1.0 / 64;
-      const double cx[4] = {x0 - kPad, x1 - 1 + kPad, x1 - 1 + kPad, x0 - kPad};
-      const double cy[4] = {y0 - kPad, y0 - kPad, y1 - 1 + kPad, y1 - 1 + kPad};
-      glm::dvec3 corner_org[4], corner_dir[4];
-      for (int k = 0; k < 4; ++k) {
-        corner_org[k] = rays.origin(cx[k], cy[k]);
-        corner_dir[k] = rays.direction(cx[k], cy[k]);
+  tbb::parallel_for(0, tile_count(view), [&](int tile) {
+    const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
+    // The tile's rays, widened by 1/64 pixel so rounding in the rays cannot leave the frustum.
+    constexpr double kPad = 1.0 / 64;
+    const double cx[4] = {x0 - kPad, x1 - 1 + kPad, x1 - 1 + kPad, x0 - kPad};
+    const double cy[4] = {y0 - kPad, y0 - kPad, y1 - 1 + kPad, y1 - 1 + kPad};
+    glm::dvec3 corner_org[4], corner_dir[4];
+    for (int k = 0; k < 4; ++k) {
+      corner_org[k] = rays.origin(cx[k], cy[k]);
+      corner_dir[k] = rays.direction(cx[k], cy[k]);
+    }
+    const bvh::Entry start =
+        bvh::entry_node(scene.bvh(), scene.wide_bvh(), bvh::make_frustum(corner_org, corner_dir));
+    if (start.wide == bvh::kNoNode && scene.planes() == 0) {  // no ray of the tile can hit anything
+      const Hit none;
+      const RayCounts zero;
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) on_pixel(tile, x, y, none, zero);
       }
-      const bvh::Entry start =
-          bvh::entry_node(scene.bvh(), scene.wide_bvh(), bvh::make_frustum(corner_org, corner_dir));
-      if (start.wide == bvh::kNoNode &&
-          scene.planes() == 0) {  // no ray of the tile can hit anything
-        const Hit none;
-        const RayCounts zero;
-        for (int y = y0; y < y1; ++y) {
-          for (int x = x0; x < x1; ++x) on_pixel(tile, x, y, none, zero);
-        }
-        return;
-      }
-      for (int by = y0; by < y1; by += 2) {
-        for (int bx = x0; bx < x1; bx += 4) {
-          Packet packet;
-          int px[kPacket], py[kPacket];
-          for (int y = by; y < std::min(y1, by + 2); ++y) {
-            for (int x = bx; x < std::min(x1, bx + 4); ++x) {
-              const int l = packet.size++;
-              packet.ray[l] = rays.ray(x, y, tnear, cull);
-              packet.hit[l].t = tmax;
-              px[l] = x, py[l] = y;
-            }
-          }
-          scene.intersect(packet, start);
-          for (int l = 0; l < packet.size; ++l) {
-            on_pixel(tile, px[l], py[l], packet.hit[l], packet.counts[l]);
+      return;
+    }
+    for (int by = y0; by < y1; by += 2) {
+      for (int bx = x0; bx < x1; bx += 4) {
+        Packet packet;
+        int px[kPacket], py[kPacket];
+        for (int y = by; y < std::min(y1, by + 2); ++y) {
+          for (int x = bx; x < std::min(x1, bx + 4); ++x) {
+            const int l = packet.size++;
+            packet.ray[l] = rays.ray(x, y, tnear, cull);
+            packet.hit[l].t = tmax;
+            px[l] = x, py[l] = y;
           }
         }
+        scene.intersect(packet, start);
+        for (int l = 0; l < packet.size; ++l) {
+          on_pixel(tile, px[l], py[l], packet.hit[l], packet.counts[l]);
+        }
       }
-    });
+    }
   });
 }
 

@@ -2,13 +2,18 @@
 // public queries.
 #include "vsd/query.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "algorithms/raycast/primary.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 
@@ -18,23 +23,25 @@ using raycast::Cull;
 using raycast::Hit;
 using raycast::RayCounts;
 
-// hit.t for "t <= tmax": the traversal keeps t < hit.t.
-float upper(double tmax) {
-  return std::nextafter(static_cast<float>(tmax), std::numeric_limits<float>::infinity());
-}
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
-raycast::Ray prepare(const Ray& ray) {
-  return raycast::make_ray(glm::vec3(ray.origin), glm::vec3(ray.direction), 0.0f, Cull::kNone);
-}
+// The ray for the float tests and its bounds: tnear rounded down, hit.t just above tmax rounded
+// up (the traversal keeps t < hit.t, so tmax stays inclusive). Invalid (no hit) for a NaN bound
+// or tnear > tmax.
+struct Prepared {
+  raycast::Ray ray;
+  float tmax;
+};
 
-template <class F>
-void parallel(size_t n, int threads, F&& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const auto& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) body(i);
-    });
-  });
+Prepared prepare(const Ray& r) {
+  float tnear = static_cast<float>(r.tnear);
+  if (double(tnear) > r.tnear) tnear = std::nextafter(tnear, -kInf);
+  float tmax = static_cast<float>(r.tmax);
+  if (double(tmax) < r.tmax) tmax = std::nextafter(tmax, kInf);
+  Prepared p{raycast::make_ray(glm::vec3(r.origin), glm::vec3(r.direction), tnear, Cull::kNone),
+             std::nextafter(tmax, kInf)};
+  if (!(r.tnear <= r.tmax)) p.ray.valid = false;
+  return p;
 }
 
 }  // namespace
@@ -42,16 +49,49 @@ void parallel(size_t n, int threads, F&& body) {
 struct SceneQuery::Impl {
   raycast::RayScene scene;
   size_t faces = 0;
+  // Arenas of a fixed worker count, kept from batch to batch (never removed, so a reference stays
+  // valid while other threads add theirs).
+  mutable std::mutex arenas_mutex;
+  mutable std::map<int, tbb::task_arena> arenas;
 
+  glm::dvec3 point(const Ray& ray, const Hit& h) const {
+    return ray.origin + double(h.t) * ray.direction;
+  }
+  glm::dvec2 barycentric(const Hit& h) const {
+    return scene.prim(h.prim).shape == raycast::kTriangle ? glm::dvec2(h.u, h.v) : glm::dvec2(0.0);
+  }
   RayHit describe(const Ray& ray, const Hit& h) const {
-    const raycast::Prim& p = scene.prim(h.prim);
     RayHit r;
     r.face = scene.face_of(h);
+    r.object = scene.object_of(r.face);
     r.t = h.t;
-    r.point = ray.origin + r.t * ray.direction;
+    r.point = point(ray, h);
     r.normal = scene.normal(h, r.point);
-    if (p.shape == raycast::kTriangle) r.barycentric = {h.u, h.v};
+    r.barycentric = barycentric(h);
     return r;
+  }
+
+  // Runs f in the caller's arena (threads = 0) or in the kept arena of `threads` workers.
+  template <class F>
+  void run(int threads, F&& f) const {
+    if (threads < 0)
+      throw Error("SceneQuery: threads must be >= 0, not " + std::to_string(threads));
+    if (threads == 0) return f();
+    tbb::task_arena* arena;
+    {
+      const std::lock_guard<std::mutex> lock(arenas_mutex);
+      arena = &arenas.try_emplace(threads, threads).first->second;
+    }
+    arena->execute(f);
+  }
+
+  template <class F>
+  void parallel(size_t n, int threads, F&& body) const {
+    run(threads, [&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const auto& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) body(i);
+      });
+    });
   }
 };
 
@@ -64,19 +104,34 @@ SceneQuery::~SceneQuery() = default;
 SceneQuery::SceneQuery(SceneQuery&&) noexcept = default;
 SceneQuery& SceneQuery::operator=(SceneQuery&&) noexcept = default;
 
-RayHit SceneQuery::first_hit(const Ray& ray, double tmax) const {
+RayHit SceneQuery::first_hit(const Ray& ray) const {
+  const Prepared p = prepare(ray);
   Hit h;
-  h.t = upper(tmax);
+  h.t = p.tmax;
   RayCounts counts;
-  if (!impl_->scene.intersect<false>(prepare(ray), h, counts)) return {};
+  if (!impl_->scene.intersect<false>(p.ray, h, counts)) return {};
   return impl_->describe(ray, h);
 }
 
-bool SceneQuery::occluded(const Ray& ray, double tmax) const {
+bool SceneQuery::occluded(const Ray& ray) const {
+  const Prepared p = prepare(ray);
   Hit h;
-  h.t = upper(tmax);
+  h.t = p.tmax;
   RayCounts counts;
-  return impl_->scene.intersect<true>(prepare(ray), h, counts);
+  return impl_->scene.intersect<true>(p.ray, h, counts);
+}
+
+void SceneQuery::all_hits(const Ray& ray, std::vector<RayHit>& out) const {
+  out.clear();
+  const Prepared p = prepare(ray);
+  thread_local std::vector<Hit> hits;
+  hits.clear();
+  RayCounts counts;
+  impl_->scene.intersect_all(p.ray, p.tmax, hits, counts);
+  for (const Hit& h : hits) out.push_back(impl_->describe(ray, h));
+  std::sort(out.begin(), out.end(), [](const RayHit& a, const RayHit& b) {
+    return a.t < b.t || (a.t == b.t && a.face < b.face);
+  });
 }
 
 bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
@@ -92,13 +147,14 @@ bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
 std::vector<FaceCount> SceneQuery::visible_faces(const View& view, int threads) const {
   validate(view);
   std::vector<int32_t> seen(size_t(view.width) * view.height, -1);
-  raycast::cast_primary(impl_->scene, view, Cull::kNone, threads,
-                        [&](int, int x, int y, const Hit& h, const RayCounts&) {
-                          if (h.prim != raycast::kTriangle) {
-                            seen[size_t(y) * size_t(view.width) + size_t(x)] =
-                                impl_->scene.face_of(h);
-                          }
-                        });
+  impl_->run(threads, [&] {
+    raycast::cast_primary(
+        impl_->scene, view, Cull::kNone, [&](int, int x, int y, const Hit& h, const RayCounts&) {
+          if (h.prim != raycast::kTriangle) {
+            seen[size_t(y) * size_t(view.width) + size_t(x)] = impl_->scene.face_of(h);
+          }
+        });
+  });
   std::vector<uint64_t> count(impl_->faces, 0);
   for (int32_t f : seen) {
     if (f >= 0) ++count[size_t(f)];
@@ -110,18 +166,60 @@ std::vector<FaceCount> SceneQuery::visible_faces(const View& view, int threads) 
   return out;
 }
 
-std::vector<RayHit> SceneQuery::first_hit(std::span<const Ray> rays, double tmax,
-                                          int threads) const {
-  std::vector<RayHit> out(rays.size());
-  parallel(rays.size(), threads, [&](size_t i) { out[i] = first_hit(rays[i], tmax); });
-  return out;
+namespace {
+
+template <class T>
+void check_size(std::span<T> out, size_t rays, const char* name) {
+  if (!out.empty() && out.size() != rays) {
+    throw Error(std::string("SceneQuery: output span ") + name + " has " +
+                std::to_string(out.size()) + " elements for " + std::to_string(rays) + " rays");
+  }
 }
 
-std::vector<uint8_t> SceneQuery::occluded(std::span<const Ray> rays, double tmax,
-                                          int threads) const {
-  std::vector<uint8_t> out(rays.size());
-  parallel(rays.size(), threads, [&](size_t i) { out[i] = occluded(rays[i], tmax) ? 1 : 0; });
-  return out;
+}  // namespace
+
+void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, int threads) const {
+  check_size(out.face, rays.size(), "face");
+  check_size(out.object, rays.size(), "object");
+  check_size(out.t, rays.size(), "t");
+  check_size(out.point, rays.size(), "point");
+  check_size(out.normal, rays.size(), "normal");
+  check_size(out.barycentric, rays.size(), "barycentric");
+  const raycast::RayScene& scene = impl_->scene;
+  impl_->parallel(rays.size(), threads, [&](size_t i) {
+    const Prepared p = prepare(rays[i]);
+    Hit h;
+    h.t = p.tmax;
+    RayCounts counts;
+    if (!scene.intersect<false>(p.ray, h, counts)) {
+      if (!out.face.empty()) out.face[i] = -1;
+      if (!out.object.empty()) out.object[i] = -1;
+      if (!out.t.empty()) out.t[i] = std::numeric_limits<double>::infinity();
+      if (!out.point.empty()) out.point[i] = glm::dvec3(0.0);
+      if (!out.normal.empty()) out.normal[i] = glm::dvec3(0.0);
+      if (!out.barycentric.empty()) out.barycentric[i] = glm::dvec2(0.0);
+      return;
+    }
+    // Only what is asked for: the normal and the object take a look-up each.
+    const int32_t face = scene.face_of(h);
+    if (!out.face.empty()) out.face[i] = face;
+    if (!out.object.empty()) out.object[i] = scene.object_of(face);
+    if (!out.t.empty()) out.t[i] = h.t;
+    if (!out.point.empty() || !out.normal.empty()) {
+      const glm::dvec3 point = impl_->point(rays[i], h);
+      if (!out.point.empty()) out.point[i] = point;
+      if (!out.normal.empty()) out.normal[i] = scene.normal(h, point);
+    }
+    if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);
+  });
+}
+
+void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int threads) const {
+  if (out.size() != rays.size()) {
+    throw Error("SceneQuery: output span has " + std::to_string(out.size()) + " elements for " +
+                std::to_string(rays.size()) + " rays");
+  }
+  impl_->parallel(rays.size(), threads, [&](size_t i) { out[i] = occluded(rays[i]) ? 1 : 0; });
 }
 
 }  // namespace vsd

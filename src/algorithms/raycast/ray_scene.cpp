@@ -103,6 +103,18 @@ void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   }
 }
 
+void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,
+                             RayCounts& counts) const {
+  if (!ray.valid) return;
+  counts.tests += uint32_t(planes_.size());
+  for (uint32_t k = 0; k < planes_.size(); ++k) {
+    Hit h;
+    h.t = tmax;
+    if (intersect_plane(ray, planes_[k], planes_begin_ + k, h)) out.push_back(h);
+  }
+  traverse_all(tree(), ray, tmax, out, counts);
+}
+
 namespace {
 
 // A triangle before the BVH: corners as indices into the world positions. Small, because the
@@ -206,7 +218,8 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
 }  // namespace
 
 void RayScene::build(const Scene& scene) {
-  const std::vector<int32_t> first_face = scene.first_face_ids();
+  first_face_ = scene.first_face_ids();
+  const std::vector<int32_t>& first_face = first_face_;
   HugeVector<glm::vec3> world;
   HugeVector<Tri> tris;  // scene order
   std::vector<int32_t> polygon_faces;

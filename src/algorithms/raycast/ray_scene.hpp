@@ -3,6 +3,7 @@
 // planes, which no finite box holds, in a short list every ray tests besides the BVH.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -138,12 +139,21 @@ class RayScene {
   // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
   void intersect(Packet& packet, const bvh::Entry& start) const;
 
+  // Every hit with ray.tnear <= t < tmax (traverse_all's, and the planes'), appended to `out` in
+  // no particular order.
+  void intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out, RayCounts& counts) const;
+
   int32_t face_of(const Hit& hit) const {
     const Prim& p = prims_[hit.prim];
     if (p.shape != kTriangle && shape_kind(p.shape) == Shape::kCsg) {
       return shapes_.csg.face_of(shape_index(p.shape), hit.sub);
     }
     return p.face;
+  }
+  // The index in Scene::objects of the object face id `face` belongs to.
+  int32_t object_of(int32_t face) const {
+    const auto it = std::upper_bound(first_face_.begin(), first_face_.end(), face);
+    return int32_t(it - first_face_.begin()) - 1;
   }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
   // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
@@ -189,6 +199,7 @@ class RayScene {
   uint32_t planes_begin_ = 0;
   bvh::Bvh bvh_;
   bvh::WideBvh wide_;
+  std::vector<int32_t> first_face_;  // per object, Scene::first_face_ids()
   size_t triangles_ = 0, skipped_ = 0;
 };
 

@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <limits>
 
+#include <tbb/task_arena.h>
+
 #include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/trace.hpp"
 #include "explain/pictures.hpp"
@@ -71,22 +73,25 @@ class RayCast final : public Algorithm {
     visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
     const Cull cull = to_cull(options.cull);
-    raycast::cast_primary(scene_, view, cull, options.threads,
-                          [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
-                            TileCounts& tc = tile_counts_[size_t(tile)];
-                            const size_t p = frame.pixel(x, y);
-                            if (hit.prim != raycast::kTriangle) {
-                              frame.face[p] = scene_.face_of(hit);
-                              frame.depth[p] = hit.t;
-                              ++tc.hits;
-                            } else {
-                              frame.face[p] = -1;
-                              frame.depth[p] = std::numeric_limits<float>::infinity();
-                            }
-                            visited_[p] = counts.nodes;
-                            tc.nodes += counts.nodes;
-                            tc.tests += counts.tests;
-                          });
+    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      raycast::cast_primary(scene_, view, cull,
+                            [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
+                              TileCounts& tc = tile_counts_[size_t(tile)];
+                              const size_t p = frame.pixel(x, y);
+                              if (hit.prim != raycast::kTriangle) {
+                                frame.face[p] = scene_.face_of(hit);
+                                frame.depth[p] = hit.t;
+                                ++tc.hits;
+                              } else {
+                                frame.face[p] = -1;
+                                frame.depth[p] = std::numeric_limits<float>::infinity();
+                              }
+                              visited_[p] = counts.nodes;
+                              tc.nodes += counts.nodes;
+                              tc.tests += counts.tests;
+                            });
+    });
 
     TileCounts total;
     for (const TileCounts& c : tile_counts_) {

@@ -204,6 +204,58 @@ TEST(RayCastQuery, OcclusionAndLineOfSight) {
   EXPECT_TRUE(q.line_of_sight({0, 0, 0}, {0, 0, 1}));    // from inside to that point
 }
 
+// Points on a mesh's surface see a point a short way out along their normal wherever the mesh is:
+// line_of_sight ignores only what the float rounding of the segment's ends cannot tell apart from
+// them, which grows with the coordinates. bunny00 at the origin and moved to x = 1000, the
+// centroids of its triangles (on its surface, in double) and segments of 0.8% of its size along
+// the triangles' normals; a small square across a segment's middle still blocks it.
+TEST(RayCastQuery, SurfacePointsSeeAlongTheirNormalAtAnyPosition) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+  for (const float x : {0.0f, 1000.0f}) {
+    Scene s = load_scene(path);
+    Mesh& m = s.meshes[0];
+    for (glm::vec3& p : m.positions) p.x += x;  // world positions, no transform
+    const double len = 0.008 * 2 * s.bounds().radius();
+    std::vector<std::pair<glm::dvec3, glm::dvec3>> segments;
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      const uint32_t* v = m.indices.data() + m.face_offsets[f];
+      const glm::dvec3 a(m.positions[v[0]]), b(m.positions[v[1]]), c(m.positions[v[2]]);
+      const glm::dvec3 n = glm::cross(b - a, c - a);
+      if (glm::length(n) == 0) continue;
+      const glm::dvec3 p = (a + b + c) / 3.0;
+      segments.emplace_back(p, p + len * glm::normalize(n));
+    }
+    const SceneQuery q(s);
+    size_t blocked = 0;
+    for (const auto& [p, e] : segments) blocked += !q.line_of_sight(p, e);
+    EXPECT_EQ(blocked, 0u) << "at x = " << x << ", of " << segments.size() << " segments";
+
+    // Squares of side len / 2 across the middles of every 500th segment.
+    Mesh squares;
+    std::vector<size_t> covered;
+    for (size_t i = 0; i < segments.size(); i += 500) {
+      const auto& [p, e] = segments[i];
+      const glm::dvec3 n = glm::normalize(e - p), mid = (p + e) * 0.5;
+      const glm::dvec3 t1 = glm::normalize(
+          glm::cross(n, std::fabs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+      const glm::dvec3 t2 = glm::cross(n, t1);
+      const auto first = uint32_t(squares.positions.size());
+      for (const auto& [a, b] : {std::pair(-1.0, -1.0), {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
+        squares.positions.emplace_back(mid + 0.25 * len * (a * t1 + b * t2));
+      }
+      squares.add_face({first, first + 1, first + 2, first + 3});
+      covered.push_back(i);
+    }
+    test::add_mesh_object(s, squares);
+    const SceneQuery with_squares(s);
+    size_t clear = 0;
+    for (size_t i : covered)
+      clear += with_squares.line_of_sight(segments[i].first, segments[i].second);
+    EXPECT_EQ(clear, 0u) << "at x = " << x << ", of " << covered.size() << " segments";
+  }
+}
+
 TEST(RayCastQuery, VisibleFacesMatchTheRenderedFrame) {
   const std::string path = std::string(VSD_MESH_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";

@@ -354,6 +354,104 @@ void expect_packets_match_single_rays() {
   EXPECT_LT(hits, lanes);
 }
 
+// Rays leaving a surface from offset_origin() never meet the same primitive again, to either side
+// and at any angle (grazing too), wherever the surface is: bunny00 at the origin, at x = 1000 and
+// scaled by 1e-4, as a CSG leaf at x = 1000, a big triangle with a corner at the origin, and far
+// from the origin a sphere, a box of quads (polygons) and a tilted infinite plane.
+TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+  std::vector<Scene> scenes;
+  const glm::mat4 at_1000 = glm::translate(glm::mat4(1.0f), {1000, 0, 0});
+  for (const glm::mat4& m :
+       {glm::mat4(1.0f), at_1000, glm::scale(glm::mat4(1.0f), glm::vec3(1e-4f))}) {
+    scenes.push_back(load_scene(path));
+    scenes.back().objects[0].transform = m;
+  }
+  scenes.push_back(load_scene(path));
+  Object leaf;
+  leaf.kind = Object::Kind::kCsg;
+  CsgNode diff, mesh, ball;
+  diff.op = CsgNode::Op::kDifference;
+  diff.left = 1, diff.right = 2;
+  mesh.op = CsgNode::Op::kMesh;
+  ball.op = CsgNode::Op::kSphere;
+  ball.sphere = {{0.3f, 0.2f, 0.2f}, 0.25f};
+  leaf.csg.nodes = {diff, mesh, ball};
+  leaf.transform = at_1000;
+  scenes.back().objects[0] = leaf;
+  Scene big;
+  test::MeshBuilder b;
+  b.face({b.vertex(0, 0), b.vertex(0, 100), b.vertex(100, 0)});
+  test::add_mesh_object(big, b.mesh, glm::rotate(glm::mat4(1.0f), 0.3f, {1, 2, 3}));
+  scenes.push_back(big);
+  for (int k = 0; k < 3; ++k) {
+    Scene far;
+    if (k == 0) {
+      Object sphere;
+      sphere.kind = Object::Kind::kSphere;
+      sphere.sphere = {{3e4f, -2e4f, 1e4f}, 3};
+      far.objects.push_back(sphere);
+    } else if (k == 1) {
+      test::add_mesh_object(far, test::box_mesh(),
+                            glm::translate(glm::mat4(1.0f), {-2e5f, 1e5f, 7}));
+    } else {
+      Object plane;
+      plane.kind = Object::Kind::kPlane;
+      plane.plane = {{-2e5f, 1e5f, 7}, glm::normalize(glm::vec3(1, 2, 3))};
+      far.objects.push_back(plane);
+      test::add_mesh_object(far, test::box_mesh(),
+                            glm::translate(glm::mat4(1.0f), {-2e5f, 1e5f, 7}));
+    }
+    scenes.push_back(far);
+  }
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    SCOPED_TRACE(k);
+    raycast::RayScene rs;
+    rs.build(scenes[k]);
+    const Bounds bounds = scenes[k].bounds();  // planes are not in it: the box beside the plane
+    size_t hits = 0, again = 0;
+    for (int i = 0; i < 10000; ++i) {
+      // A ray from outside towards a random point of the bounds, then rays off its hit point.
+      const glm::dvec3 aim =
+          bounds.center() + 0.3 * bounds.radius() * glm::dvec3(g(rng), g(rng), g(rng));
+      const glm::dvec3 from =
+          aim + 3 * bounds.radius() * glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      const raycast::Ray ray = make_ray(glm::vec3(from), glm::vec3(aim - from), 0.0f, Cull::kNone);
+      Hit hit;
+      raycast::RayCounts counts;
+      if (!rs.intersect<false>(ray, hit, counts)) continue;
+      ++hits;
+      const raycast::SurfacePoint sp = rs.surface_point(ray, hit);
+      for (int j = 0; j < 4; ++j) {
+        glm::dvec3 w = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+        if (j == 0) w = glm::normalize(w - sp.normal * glm::dot(w, sp.normal) * 0.999);  // grazing
+        const raycast::Ray leave = make_ray(raycast::offset_origin(sp, w), glm::vec3(w),
+                                            std::numeric_limits<float>::denorm_min(), Cull::kNone);
+        // A sphere left inwards, and a CSG solid's curved surfaces, are met again on their far
+        // side: count planar surfaces, and spheres left outwards.
+        const Prim& prim = rs.prim(hit.prim);
+        const bool csg = prim.shape != raycast::kTriangle &&
+                         raycast::shape_kind(prim.shape) == raycast::Shape::kCsg;
+        const bool sphere = prim.shape != raycast::kTriangle &&
+                            raycast::shape_kind(prim.shape) == raycast::Shape::kSphere;
+        if (csg && rs.csg().triangle(raycast::shape_index(prim.shape), hit.sub) == nullptr)
+          continue;
+        if (sphere && glm::dot(w, sp.normal) < 0) continue;
+        Hit next;
+        if (rs.intersect<false>(leave, next, counts) && next.prim == hit.prim &&
+            next.sub == hit.sub) {
+          ++again;
+        }
+      }
+    }
+    EXPECT_GT(hits, 1000u);
+    EXPECT_EQ(again, 0u) << "of " << 4 * hits << " rays";
+  }
+}
+
 // Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one
 // triangle takes it.
 TEST(RayCast, RayThroughAVertexHitsOneTriangle) {

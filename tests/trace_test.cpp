@@ -10,10 +10,13 @@
 #include <thread>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "algorithms/raycast/trace.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
+#include "vsd/io.hpp"
 
 namespace vsd {
 namespace {
@@ -354,6 +357,42 @@ TEST(RayTrace, ReportsProgressByRows) {
   plain.progress = o.progress;
   render(s, test::pixel_view(32, 24), plain);
   EXPECT_TRUE(done.empty());
+}
+
+// The picture does not depend on the scene's scale: secondary rays leave a surface by the error
+// bound of their origin, which scales with the coordinates, not by a fixed distance. The scene
+// shrunk by 1e-4 (point lights' intensities by 1e-8, so 1 / d^2 is unchanged) gives the same
+// colours up to the rounding of the shrunk coordinates.
+TEST(RayTrace, PictureDoesNotDependOnTheScenesScale) {
+  const Scene s = load_scene(std::string(VSD_SOURCE_DIR) + "/scenes/mirror_and_glass.json");
+  ASSERT_TRUE(s.camera.has_value());
+  View v;
+  v.width = 200, v.height = 150;
+  v.camera = *s.camera;
+  const Frame want = render(s, v, traced(2, 4));
+  constexpr double kScale = 1e-4;
+  Scene small = s;
+  for (Object& o : small.objects) {
+    o.transform = glm::scale(glm::mat4(1.0f), glm::vec3(float(kScale))) * o.transform;
+  }
+  for (PointLight& l : small.point_lights) {
+    l.position *= float(kScale);
+    l.intensity *= float(kScale * kScale);
+  }
+  View sv = v;
+  sv.camera.eye *= kScale, sv.camera.target *= kScale;
+  sv.camera.near *= kScale, sv.camera.far *= kScale;
+  const Frame got = render(small, sv, traced(2, 4));
+  size_t lsb = 0, more = 0;
+  for (size_t p = 0; p < want.color.size(); ++p) {
+    const int d = std::max({std::abs(want.color[p].r - got.color[p].r),
+                            std::abs(want.color[p].g - got.color[p].g),
+                            std::abs(want.color[p].b - got.color[p].b)});
+    lsb += d == 1;
+    more += d > 1;
+  }
+  EXPECT_LE(double(lsb), 1e-3 * double(want.color.size()));
+  EXPECT_LE(double(more), 1e-4 * double(want.color.size()));
 }
 
 TEST(RayTrace, BadOptionsAreErrors) {

@@ -17,6 +17,11 @@
 //    1000, which is what "at the same place" means for a scene far from the origin.
 //  - t is computed in float: its error is a few ulps of the coordinates around the hit (relative
 //    to the ray's origin), divided by the direction's length; RayHit::t holds that float value.
+//  - RayHit::point is on the surface hit, computed in double (a triangle's float corners weighted
+//    by the barycentrics; a point projected onto a polygon's plane, a sphere or an infinite
+//    plane), not origin + t * direction, which carries the error of t times the ray's length.
+//  - line_of_sight ignores surfaces only within the float rounding of its segment's ends (see
+//    there), so it scales with the coordinates, not with the segment's length.
 //
 // Thread safety: a SceneQuery does not change after construction; its const methods may be called
 // from any number of threads at once (batches too, inside oneTBB tasks or not).
@@ -53,7 +58,7 @@ struct RayHit {
   int32_t face = -1;    // -1: no hit
   int32_t object = -1;  // the index in Scene::objects of the object the face belongs to
   double t = std::numeric_limits<double>::infinity();
-  glm::dvec3 point{0.0};   // origin + t * direction
+  glm::dvec3 point{0.0};  // on the surface (see Precision above), within rounding of origin + t dir
   glm::dvec3 normal{0.0};  // unit geometric normal: (b - a) x (c - a) of the triangle hit, the
                            // Newell normal of a polygon (so it faces the viewer of a
                            // counter-clockwise face), outward on a sphere, a plane's own normal,
@@ -99,8 +104,12 @@ class SceneQuery {
   // where the ray is tangent), a CSG object at every boundary of its result. `out` is cleared
   // first; its capacity is reused from call to call.
   void all_hits(const Ray& ray, std::vector<RayHit>& out) const;
-  // Whether the open segment between p and q is clear: surfaces within 1e-4 of the segment's
-  // length of either end do not block it, so points on surfaces can see each other.
+  // Whether the open segment between p and q is clear. Surfaces within the float rounding of an
+  // end (4 ulps of its largest coordinate plus 4 of the segment's, measured along the segment)
+  // do not block it, so points on surfaces see each other where the segment leaves the
+  // surface steeply; one leaving at a grazing angle a may still meet its own surface up to that
+  // distance / sin(a) away. A segment no longer than its ends' rounding, or with an end not
+  // finite, is clear (nothing is hit).
   bool line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const;
   // The faces seen through at least one pixel centre of the view (hits between the near and far
   // planes, as `vsd render --algo raycast` sees them), with their pixel counts, by face id.

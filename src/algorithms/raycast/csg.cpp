@@ -477,6 +477,12 @@ int32_t CsgSolids::face_of(uint32_t solid, uint32_t sub) const {
   }
 }
 
+const Prim* CsgSolids::triangle(uint32_t solid, uint32_t sub) const {
+  const uint32_t surface = sub & ~kFlip;
+  const Leaf& leaf = leaf_of(solids_[solid], surface);
+  return leaf.kind == Op::kMesh ? &meshes_[leaf.mesh].prims[surface - leaf.surface] : nullptr;
+}
+
 glm::dvec3 CsgSolids::normal(uint32_t solid, uint32_t sub, const glm::dvec3& point) const {
   const uint32_t surface = sub & ~kFlip;
   const Leaf& leaf = leaf_of(solids_[solid], surface);

@@ -67,6 +67,8 @@ class CsgSolids {
   // The result's inside intervals along the ray's whole line: start, end, start, end ...
   void intervals(const Ray& ray, uint32_t solid, std::vector<CsgBound>& out) const;
   int32_t face_of(uint32_t solid, uint32_t sub) const;
+  // The triangle the surface `sub` is when it lies on a mesh leaf; null on a sphere or a box.
+  const Prim* triangle(uint32_t solid, uint32_t sub) const;
   // The result's outward normal (not unit length) at `point` on the surface `sub`.
   glm::dvec3 normal(uint32_t solid, uint32_t sub, const glm::dvec3& point) const;
 

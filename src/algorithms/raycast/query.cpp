@@ -54,19 +54,18 @@ struct SceneQuery::Impl {
   mutable std::mutex arenas_mutex;
   mutable std::map<int, tbb::task_arena> arenas;
 
-  glm::dvec3 point(const Ray& ray, const Hit& h) const {
-    return ray.origin + double(h.t) * ray.direction;
-  }
   glm::dvec2 barycentric(const Hit& h) const {
     return scene.prim(h.prim).shape == raycast::kTriangle ? glm::dvec2(h.u, h.v) : glm::dvec2(0.0);
   }
-  RayHit describe(const Ray& ray, const Hit& h) const {
+  // The hit `h` that the float ray `ray` found.
+  RayHit describe(const raycast::Ray& ray, const Hit& h) const {
     RayHit r;
     r.face = scene.face_of(h);
     r.object = scene.object_of(r.face);
     r.t = h.t;
-    r.point = point(ray, h);
-    r.normal = scene.normal(h, r.point);
+    const raycast::SurfacePoint s = scene.surface_point(ray, h);
+    r.point = s.point;
+    r.normal = s.normal;
     r.barycentric = barycentric(h);
     return r;
   }
@@ -110,7 +109,7 @@ RayHit SceneQuery::first_hit(const Ray& ray) const {
   h.t = p.tmax;
   RayCounts counts;
   if (!impl_->scene.intersect<false>(p.ray, h, counts)) return {};
-  return impl_->describe(ray, h);
+  return impl_->describe(p.ray, h);
 }
 
 bool SceneQuery::occluded(const Ray& ray) const {
@@ -128,20 +127,24 @@ void SceneQuery::all_hits(const Ray& ray, std::vector<RayHit>& out) const {
   hits.clear();
   RayCounts counts;
   impl_->scene.intersect_all(p.ray, p.tmax, hits, counts);
-  for (const Hit& h : hits) out.push_back(impl_->describe(ray, h));
+  for (const Hit& h : hits) out.push_back(impl_->describe(p.ray, h));
   std::sort(out.begin(), out.end(), [](const RayHit& a, const RayHit& b) {
     return a.t < b.t || (a.t == b.t && a.face < b.face);
   });
 }
 
 bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
-  constexpr double kEnds = 1e-4;
-  raycast::Ray r =
-      raycast::make_ray(glm::vec3(p), glm::vec3(q - p), static_cast<float>(kEnds), Cull::kNone);
-  Hit h;
-  h.t = static_cast<float>(1.0 - kEnds);
-  RayCounts counts;
-  return !impl_->scene.intersect<true>(r, h, counts);
+  // What the float rounding of an end cannot tell apart from it: 4 ulps of its largest
+  // coordinate, or of the segment's (the direction is rounded too), as a fraction of the length.
+  const glm::dvec3 d = q - p;
+  const double length = glm::length(d);
+  const auto rounding = [&](const glm::dvec3& end) {
+    const glm::dvec3 a = glm::abs(end), e = glm::abs(d);
+    return 0x1p-21 * (std::max({a.x, a.y, a.z}) + std::max({e.x, e.y, e.z})) / length;
+  };
+  const double tnear = rounding(p), tmax = 1 - rounding(q);
+  if (!(tnear < tmax)) return true;  // shorter than its ends' rounding, or not finite
+  return !occluded({p, d, tnear, tmax});
 }
 
 std::vector<FaceCount> SceneQuery::visible_faces(const View& view, int threads) const {
@@ -206,9 +209,9 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
     if (!out.object.empty()) out.object[i] = scene.object_of(face);
     if (!out.t.empty()) out.t[i] = h.t;
     if (!out.point.empty() || !out.normal.empty()) {
-      const glm::dvec3 point = impl_->point(rays[i], h);
-      if (!out.point.empty()) out.point[i] = point;
-      if (!out.normal.empty()) out.normal[i] = scene.normal(h, point);
+      const raycast::SurfacePoint s = scene.surface_point(p.ray, h);
+      if (!out.point.empty()) out.point[i] = s.point;
+      if (!out.normal.empty()) out.normal[i] = s.normal;
     }
     if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);
   });

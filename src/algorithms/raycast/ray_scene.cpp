@@ -82,6 +82,93 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   return len > 0 ? n / len : glm::dvec3(0.0);
 }
 
+namespace {
+
+// pbrt's gamma(n) for float: n u / (1 - n u), u = 2^-24.
+constexpr double gamma_float(int n) {
+  const double u = 0x1p-24;
+  return n * u / (1 - n * u);
+}
+
+double max_abs(const glm::dvec3& v) {
+  return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+}
+
+// How far from `point` on the triangle the float watertight test may see the triangle's plane, in
+// any direction: its sheared corners are rounded relative to a ray origin at the point, so the
+// error grows with the corners' distances from it (for any ray direction: the same in every
+// coordinate).
+double triangle_rounding(const Prim& t, const glm::dvec3& point) {
+  return gamma_float(16) * (max_abs(glm::dvec3(t.a) - point) + max_abs(glm::dvec3(t.b) - point) +
+                            max_abs(glm::dvec3(t.c) - point));
+}
+
+}  // namespace
+
+glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w) {
+  const double d = glm::dot(glm::abs(s.normal), s.error);
+  const glm::dvec3 offset = s.normal * (glm::dot(w, s.normal) < 0 ? -d : d);
+  const glm::dvec3 p = s.point + offset;
+  glm::vec3 o;
+  for (int k = 0; k < 3; ++k) {
+    float f = static_cast<float>(p[k]);
+    if (offset[k] > 0 && double(f) < p[k])
+      f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    if (offset[k] < 0 && double(f) > p[k])
+      f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    o[k] = f;
+  }
+  return o;
+}
+
+SurfacePoint RayScene::surface_point(const Ray& ray, const Hit& hit) const {
+  const Prim& p = prims_[hit.prim];
+  const glm::dvec3 o(ray.org), d(ray.dir);
+  glm::dvec3 point = o + double(hit.t) * d;
+  if (p.shape == kTriangle) {
+    const double b1 = hit.u, b2 = hit.v, b0 = 1 - b1 - b2;
+    point = b0 * glm::dvec3(p.a) + b1 * glm::dvec3(p.b) + b2 * glm::dvec3(p.c);
+    return {point, glm::dvec3(triangle_rounding(p, point)), normal(hit, point)};
+  }
+  const auto onto_plane = [&](const glm::dvec3& n, const glm::dvec3& at) {
+    point -= n * glm::dot(n, point - at);
+  };
+  // The other tests work in double: their rounding is far below the point's own (pbrt's bound for
+  // a computed point, gamma(7) |p|).
+  glm::dvec3 error(0.0);
+  switch (shape_kind(p.shape)) {
+    case Shape::kPolygon: {
+      const PolygonPrim& poly = shapes_.polygons[shape_index(p.shape)];
+      onto_plane(poly.normal, poly.center);
+      break;
+    }
+    case Shape::kPlane: {
+      const PlanePrim& plane = planes_[shape_index(p.shape)];
+      onto_plane(plane.normal, plane.point);
+      break;
+    }
+    case Shape::kSphere: {
+      // The double root whose float is hit.t (the test rounded it): exact to double precision.
+      double t0, t1;
+      if (sphere_roots(ray, shapes_.spheres[shape_index(p.shape)], t0, t1)) {
+        point = o + (static_cast<float>(t0) == hit.t ? t0 : t1) * d;
+      }
+      break;
+    }
+    case Shape::kCsg: {
+      // Not moved onto the leaf's surface: the bound takes the rounding of t to float, and on a
+      // mesh leaf the triangle test's.
+      error = glm::dvec3(0x1p-24 * max_abs(double(hit.t) * d));
+      if (const Prim* t = shapes_.csg.triangle(shape_index(p.shape), hit.sub)) {
+        error += triangle_rounding(*t, point);
+      }
+      break;
+    }
+  }
+  error += gamma_float(7) * glm::abs(point);
+  return {point, error, normal(hit, point)};
+}
+
 void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   if (!planes_.empty()) {
     for (int l = 0; l < packet.size; ++l) {

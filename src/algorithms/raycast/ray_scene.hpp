@@ -111,6 +111,24 @@ inline bool intersect_prim(const PrimTree& tree, const Ray& ray, uint32_t i, Hit
   return tree.shapes->intersect<KX, KY, KZ>(ray, p, i, hit);
 }
 
+// Where a ray hit, for rays that leave the surface there: the point on the surface in double, a
+// bound per coordinate on how far from it the tests may find that surface (the point's own error
+// and the rounding of the test itself, which pbrt's tests take care of by rejecting t below
+// their error bound, and ours do not), and the unit geometric normal (RayScene::normal).
+struct SurfacePoint {
+  glm::dvec3 point, error, normal;
+};
+
+// The origin of a ray leaving `s` in direction w (M. Pharr, W. Jakob, G. Humphreys, "Physically
+// Based Rendering", 4th ed., 2023, section 6.8.6; C. Waechter, N. Binder, "A Fast and Robust
+// Method for Avoiding Self-Intersection", Ray Tracing Gems, 2019): the point moved along the
+// normal, to w's side, by its error bound projected on the normal, then rounded to float away
+// from the surface coordinate by coordinate, so the float origin is never back inside the bound.
+// Where the bound is 0 (a surface in an axis plane through 0, computed exactly) the origin stays
+// on the surface, which its tests then meet at t = 0 exactly: rays leaving a surface count hits
+// from t > 0.
+glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w);
+
 class RayScene {
  public:
   // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
@@ -161,6 +179,15 @@ class RayScene {
   // outward normal there (a subtracted solid's surface turned inside out). Zero for a degenerate
   // triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
+  // The surface point of `hit`, found by `ray`. On a triangle the corners weighted by the
+  // barycentrics, in double, and a bound of gamma(16) x the sum of the corners' distances from it
+  // in every coordinate (the watertight test's rounding grows with the corners' coordinates
+  // relative to the ray's origin, in the ray's sheared frame). Elsewhere the tests are in double
+  // and the bound is pbrt's for a computed point, gamma(7) |p|: on a polygon or a plane the point
+  // at t projected onto the plane, on a sphere the point at the double root, on a CSG solid the
+  // point at t (its bound adding the rounding of t to float, and on a mesh leaf the triangle's).
+  // Every bound scales with the coordinates, so offsets do not depend on the scene's scale.
+  SurfacePoint surface_point(const Ray& ray, const Hit& hit) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
   const bvh::Bvh& bvh() const { return bvh_; }
   const bvh::WideBvh& wide_bvh() const { return wide_; }

@@ -15,6 +15,10 @@
 // or leaves a refracting object is decided by the side of the geometric normal it arrives from
 // (outward for spheres and for counter-clockwise faces seen from outside).
 //
+// Rays leaving a surface (shadow, reflected, refracted) start off it by the error bound of the hit
+// point, rounded away from it (offset_origin, ray_scene.hpp: Pharr, Jakob and Humphreys, PBR 4th
+// ed.; Waechter and Binder, Ray Tracing Gems 2019), so no fixed epsilon ties them to a scale.
+//
 // Pixels are sampled on a regular N x N grid at offsets ((i + 0.5) / N) inside the pixel and
 // averaged with equal weights (a box filter) in linear RGB. Each pixel is computed by one task from
 // its own rays alone, so colours do not depend on the thread count.
@@ -45,6 +49,10 @@ uint8_t encode_srgb(double linear) {
 
 // The ray parameter of a secondary ray is world distance; this is its upper bound.
 constexpr float kFar = std::numeric_limits<float>::infinity();
+// Where rays leaving a surface start counting hits: t > 0, strictly (as pbrt's tests do). Where
+// the offset of offset_origin() is 0 (a surface in an axis plane through 0, whose point has no
+// rounding error), the surface itself is met at t = 0 exactly.
+constexpr float kLeaving = std::numeric_limits<float>::denorm_min();
 // Transmissive surfaces a shadow ray passes before the light counts as blocked.
 constexpr int kMaxShadowCrossings = 16;
 
@@ -76,7 +84,6 @@ struct Tracer::Context {
   const RayScene& rays;
   uint64_t& count;
   int max_depth;
-  Cull primary_cull;
 };
 
 void Tracer::build(const Scene& scene) {
@@ -125,29 +132,26 @@ void Tracer::build(const Scene& scene) {
   }
   any_transmissive_ = std::any_of(face_surface_.begin(), face_surface_.end(),
                                   [](const Surface& f) { return f.kt > 0; });
-  const Bounds b = scene.bounds();
-  scale_ = 1;
-  if (!b.empty()) {
-    scale_ = std::max({1.0, glm::length(glm::dvec3(b.max)), glm::length(glm::dvec3(b.min))});
-  }
 }
 
-glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dvec3& p,
+glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
                          const glm::dvec3& n) const {
   const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
-  const glm::dvec3 origin = p + n * (1e-5 * scale_);  // off the surface, so it cannot shadow itself
+  // Shadow rays leave from off the surface (by its error bound, offset_origin), so they cannot
+  // shadow it themselves: the origin is the same for every light, on n's side.
+  const glm::vec3 origin = offset_origin(s, n);
   // The share of the light that reaches the point: 1 unblocked, 0 behind an opaque surface, and
   // each transmissive surface in between passes its transmission (a filter: the shadow ray goes
   // straight on, no refraction, so no caustics). An opaque-only scene needs one any-hit ray.
   auto visible = [&](const glm::dvec3& to, float tmax) {
     double share = 1;
-    float from = 0;
+    float from = kLeaving;
     for (int crossings = 0; crossings < kMaxShadowCrossings; ++crossings) {
       ++c.count;
       Hit hit;
       hit.t = tmax;
       RayCounts counts;
-      const Ray ray = make_ray(glm::vec3(origin), glm::vec3(to), from, Cull::kNone);
+      const Ray ray = make_ray(origin, glm::vec3(to), from, Cull::kNone);
       if (!any_transmissive_) return c.rays.intersect<true>(ray, hit, counts) ? 0.0 : 1.0;
       if (!c.rays.intersect<false>(ray, hit, counts)) return share;
       share *= face_surface_[size_t(c.rays.face_of(hit))].kt;
@@ -165,7 +169,7 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dv
     if (cos > 0) light += glm::dvec3(light_.color) * (1 - ambient) * cos * visible(to_light, kFar);
   }
   for (const PointLight& l : point_lights_) {
-    const glm::dvec3 d = glm::dvec3(l.position) - origin;
+    const glm::dvec3 d = glm::dvec3(l.position) - glm::dvec3(origin);
     const double dist = glm::length(d);
     if (!(dist > 0)) continue;
     const double cos = glm::dot(n, d / dist);
@@ -178,38 +182,34 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const glm::dv
   return base * light;
 }
 
-glm::dvec3 Tracer::radiance(const Context& c, const glm::dvec3& org, const glm::dvec3& dir,
-                            float tnear, float tmax, int depth) const {
+glm::dvec3 Tracer::radiance(const Context& c, const Ray& ray, float tmax, int depth) const {
   ++c.count;
   Hit hit;
   hit.t = tmax;
   RayCounts counts;
-  // Culling applies to the camera's rays only: a mirror or a lens sees every face.
-  const Cull cull = depth == 0 ? c.primary_cull : Cull::kNone;
-  if (!c.rays.intersect<false>(make_ray(glm::vec3(org), glm::vec3(dir), tnear, cull), hit,
-                               counts)) {
-    return background_;
-  }
-  const glm::dvec3 p = org + double(hit.t) * dir;
-  const glm::dvec3 d = glm::normalize(dir);
-  const glm::dvec3 n = c.rays.normal(hit, p);
-  const bool entering = glm::dot(n, d) < 0;
-  const glm::dvec3 nf = entering ? n : -n;  // the side the ray arrives from
+  if (!c.rays.intersect<false>(ray, hit, counts)) return background_;
+  const SurfacePoint s = c.rays.surface_point(ray, hit);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
+  const bool entering = glm::dot(s.normal, d) < 0;
+  const glm::dvec3 nf = entering ? s.normal : -s.normal;  // the side the ray arrives from
   const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
   const double kr = m.kr, kt = m.kt, kd = 1.0 - kr - kt;
   // At the depth limit the mirror and refracted shares fall back to the Lambert colour, so
   // max_depth 0 gives the flat shading with shadows.
-  if (depth >= c.max_depth || kd == 1) return local(c, m.base, p, nf);
+  if (depth >= c.max_depth || kd == 1) return local(c, m.base, s, nf);
   glm::dvec3 color(0.0);
-  if (kd > 0) color += kd * local(c, m.base, p, nf);
-  const double offset = 1e-5 * scale_;
+  if (kd > 0) color += kd * local(c, m.base, s, nf);
+  // Culling applies to the camera's rays only: a mirror or a lens sees every face.
+  const auto spawn = [&](const glm::dvec3& w) {
+    return make_ray(offset_origin(s, w), glm::vec3(w), kLeaving, Cull::kNone);
+  };
   double reflect_weight = kr;
   if (kt > 0) {
     const double n1 = entering ? 1.0 : m.ior, n2 = entering ? m.ior : 1.0;
     const double fresnel = schlick_fresnel(-glm::dot(nf, d), n1, n2);
     const std::optional<glm::dvec3> t = refract(d, nf, n1, n2);
     if (t && fresnel < 1) {
-      color += kt * (1 - fresnel) * radiance(c, p - nf * offset, *t, 0.0f, kFar, depth + 1);
+      color += kt * (1 - fresnel) * radiance(c, spawn(*t), kFar, depth + 1);
       reflect_weight += kt * fresnel;
     } else {
       reflect_weight += kt;  // total internal reflection
@@ -217,7 +217,7 @@ glm::dvec3 Tracer::radiance(const Context& c, const glm::dvec3& org, const glm::
   }
   if (reflect_weight > 0) {
     const glm::dvec3 r = d - 2.0 * glm::dot(d, nf) * nf;
-    color += reflect_weight * radiance(c, p + nf * offset, r, 0.0f, kFar, depth + 1);
+    color += reflect_weight * radiance(c, spawn(r), kFar, depth + 1);
   }
   return color;
 }
@@ -235,14 +235,16 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
-      const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth), cull};
+      const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
       for (int x = 0; x < w; ++x) {
         glm::dvec3 sum(0.0);
         for (int j = 0; j < n; ++j) {
           for (int i = 0; i < n; ++i) {
             // PixelRays puts pixel centres at integer coordinates.
             const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
-            sum += radiance(c, pixel.origin(sx, sy), pixel.direction(sx, sy), tnear, tmax, 0);
+            const Ray ray = make_ray(glm::vec3(pixel.origin(sx, sy)),
+                                     glm::vec3(pixel.direction(sx, sy)), tnear, cull);
+            sum += radiance(c, ray, tmax, 0);
           }
         }
         sum /= double(n * n);

@@ -8,8 +8,8 @@
 
 #include <glm/glm.hpp>
 
-#include "core/huge_pages.hpp"
 #include "algorithms/raycast/ray_scene.hpp"
+#include "core/huge_pages.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/scene.hpp"
@@ -40,9 +40,11 @@ class Tracer {
 
  private:
   struct Context;
-  glm::dvec3 radiance(const Context& c, const glm::dvec3& org, const glm::dvec3& dir, float tnear,
-                      float tmax, int depth) const;
-  glm::dvec3 local(const Context& c, const glm::dvec3& base, const glm::dvec3& p,
+  // The colour seen along `ray` (prepared with its culling and tnear) up to tmax.
+  glm::dvec3 radiance(const Context& c, const Ray& ray, float tmax, int depth) const;
+  // The Lambert colour at surface point s, lit from the side `n` (s's normal or its negation)
+  // faces.
+  glm::dvec3 local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
                    const glm::dvec3& n) const;
 
   // A material as the tracer uses it, weights clamped to a valid split.
@@ -65,7 +67,6 @@ class Tracer {
   std::vector<PointLight> point_lights_;
   glm::dvec3 background_{0.0};
   bool any_transmissive_ = false;  // else shadow rays need only an any-hit test
-  double scale_ = 1;               // the scene's size, for the offset of secondary ray origins
 };
 
 }  // namespace vsd::raycast

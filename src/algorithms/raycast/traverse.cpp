@@ -352,6 +352,7 @@ void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
 
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit) {
+  if (!ray.valid || tree.wide == nullptr) return false;
   return HWY_DYNAMIC_DISPATCH(Traverse)(tree, ray, hit, counts, start, any_hit);
 }
 

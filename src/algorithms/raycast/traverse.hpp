@@ -41,7 +41,7 @@ struct Packet {
 
 // One ray from `start` (a reference into the wide tree: the root 0, or a bvh::Entry's): the
 // nearest hit with ray.tnear <= t < hit.t, updating hit (any_hit: any such hit, then stop).
-// True if it found one.
+// True if it found one; false for an invalid ray or an empty tree.
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit);
 

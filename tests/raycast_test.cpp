@@ -148,7 +148,7 @@ void expect_watertight(const Scene& s, size_t stride) {
     for (size_t k = i; k < std::min(rays.size(), i + raycast::kPacket); ++k) {
       packet.ray[packet.size++] = rays[k];
     }
-    rs.intersect(packet, raycast::Entry{});
+    rs.intersect(packet, bvh::Entry{});
     for (int l = 0; l < packet.size; ++l) {
       packet_missed +=
           packet.hit[l].prim == raycast::kTriangle || packet.hit[l].t > far * (1 + 1e-5f);
@@ -213,6 +213,43 @@ TEST(RayCast, PacketsFindWhatSingleRaysFind) {
   hwy::SetSupportedTargetsForTest(0);  // back to what the CPU has
 }
 
+// A packet lane whose ray does not enter a leaf's box takes no hit in that leaf, since its ray
+// alone would not reach it. The leaf's box here is deliberately smaller than its triangle (no build
+// makes such a tree, but box and triangle tests round independently, so a lane can miss a box by a
+// rounding and still hit what is inside it): the lanes aimed inside the box hit, those aimed
+// beside it on the triangle miss, in packets as alone.
+TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
+  bvh::Bvh tree;
+  tree.nodes.resize(1);
+  tree.nodes[0] = bvh::Node{{0, 0, -1, 1, 1, 1}, 0, 1, 0};  // a leaf holding primitive 0
+  tree.order.assign(1, 0u);
+  const bvh::WideBvh wide = bvh::collapse(tree);
+  const Prim tri{{0, 0, 0}, 0, {4, 0, 0}, raycast::kTriangle, {0, 4, 0}};
+  const raycast::PrimTree t{tree.nodes.data(), wide.nodes.data(), &tri, nullptr};
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    raycast::Packet packet;
+    for (int l = 0; l < raycast::kPacket; ++l) {
+      const float x = l % 2 == 0 ? 0.25f + 0.1f * float(l) : 1.5f + 0.1f * float(l);
+      packet.ray[l] = make_ray({x, 0.5f, 5}, {0, 0, -1}, 0.0f, Cull::kNone);
+      packet.size = l + 1;
+    }
+    raycast::traverse_packet(t, packet, 0);
+    int hits = 0;
+    for (int l = 0; l < packet.size; ++l) {
+      Hit alone;
+      raycast::RayCounts counts;
+      raycast::traverse(t, packet.ray[l], alone, counts, 0, false);
+      EXPECT_EQ(packet.hit[l].prim, alone.prim) << "lane " << l;
+      EXPECT_EQ(packet.hit[l].t, alone.t) << "lane " << l;
+      hits += alone.prim != raycast::kTriangle;
+    }
+    EXPECT_EQ(hits, raycast::kPacket / 2);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 // The frame is the same bit for bit whichever instruction set the traversal runs on.
 TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
   Scene s = one_mesh(icosphere(4));
@@ -241,16 +278,16 @@ TEST(RayCast, FrameIsIdenticalOnEverySimdTarget) {
 TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
   raycast::RayScene rs;
   rs.build(one_mesh(icosphere(4)));
-  const raycast::WideBvh& w = rs.wide_bvh();
+  const bvh::WideBvh& w = rs.wide_bvh();
   std::vector<int> seen(rs.bvh().order.size(), 0);
   size_t bad_boxes = 0;
-  std::vector<std::pair<uint32_t, raycast::Box>> todo = {{0, w.root_box}};
+  std::vector<std::pair<uint32_t, bvh::Box>> todo = {{0, w.root_box}};
   while (!todo.empty()) {
     const auto [ref, box] = todo.back();
     todo.pop_back();
-    if (raycast::is_leaf(ref)) {
-      for (uint32_t i = raycast::leaf_first(ref);
-           i < raycast::leaf_first(ref) + raycast::leaf_count(ref); ++i) {
+    if (bvh::is_leaf(ref)) {
+      for (uint32_t i = bvh::leaf_first(ref); i < bvh::leaf_first(ref) + bvh::leaf_count(ref);
+           ++i) {
         ++seen[i];
         const Prim& p = rs.prims()[i];
         for (const glm::vec3& c : {p.a, p.b, p.c}) {
@@ -259,11 +296,11 @@ TEST(RayCast, WideTreeHoldsEveryPrimitiveOnceInsideItsBoxes) {
       }
       continue;
     }
-    const raycast::WideNode& n = w.nodes[ref];
-    for (int i = 0; i < raycast::kWidth; ++i) {
-      if (n.child[i] == raycast::kEmptyRef) continue;
-      todo.push_back({n.child[i], raycast::Box{{n.box[0][i], n.box[1][i], n.box[2][i]},
-                                               {n.box[3][i], n.box[4][i], n.box[5][i]}}});
+    const bvh::WideNode& n = w.nodes[ref];
+    for (int i = 0; i < bvh::kWidth; ++i) {
+      if (n.child[i] == bvh::kEmptyRef) continue;
+      todo.push_back({n.child[i], bvh::Box{{n.box[0][i], n.box[1][i], n.box[2][i]},
+                                           {n.box[3][i], n.box[4][i], n.box[5][i]}}});
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), ptrdiff_t(seen.size()));
@@ -297,7 +334,7 @@ void expect_packets_match_single_rays() {
       packet.hit[l].t = 20.0f;
     }
     const raycast::Packet alone = packet;
-    rs.intersect(packet, raycast::Entry{});
+    rs.intersect(packet, bvh::Entry{});
     bool same_permutation = true;
     for (int l = 0; l < packet.size; ++l) {
       same_permutation = same_permutation && packet.ray[l].kx == packet.ray[0].kx &&
@@ -318,6 +355,104 @@ void expect_packets_match_single_rays() {
   EXPECT_GT(together, 1500u);  // the packet path itself was exercised
   EXPECT_GT(hits, lanes / 4);
   EXPECT_LT(hits, lanes);
+}
+
+// Rays leaving a surface from offset_origin() never meet the same primitive again, to either side
+// and at any angle (grazing too), wherever the surface is: bunny00 at the origin, at x = 1000 and
+// scaled by 1e-4, as a CSG leaf at x = 1000, a big triangle with a corner at the origin, and far
+// from the origin a sphere, a box of quads (polygons) and a tilted infinite plane.
+TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing: run `make deps`";
+  std::vector<Scene> scenes;
+  const glm::mat4 at_1000 = glm::translate(glm::mat4(1.0f), {1000, 0, 0});
+  for (const glm::mat4& m :
+       {glm::mat4(1.0f), at_1000, glm::scale(glm::mat4(1.0f), glm::vec3(1e-4f))}) {
+    scenes.push_back(load_scene(path));
+    scenes.back().objects[0].transform = m;
+  }
+  scenes.push_back(load_scene(path));
+  Object leaf;
+  leaf.kind = Object::Kind::kCsg;
+  CsgNode diff, mesh, ball;
+  diff.op = CsgNode::Op::kDifference;
+  diff.left = 1, diff.right = 2;
+  mesh.op = CsgNode::Op::kMesh;
+  ball.op = CsgNode::Op::kSphere;
+  ball.sphere = {{0.3f, 0.2f, 0.2f}, 0.25f};
+  leaf.csg.nodes = {diff, mesh, ball};
+  leaf.transform = at_1000;
+  scenes.back().objects[0] = leaf;
+  Scene big;
+  test::MeshBuilder b;
+  b.face({b.vertex(0, 0), b.vertex(0, 100), b.vertex(100, 0)});
+  test::add_mesh_object(big, b.mesh, glm::rotate(glm::mat4(1.0f), 0.3f, {1, 2, 3}));
+  scenes.push_back(big);
+  for (int k = 0; k < 3; ++k) {
+    Scene far;
+    if (k == 0) {
+      Object sphere;
+      sphere.kind = Object::Kind::kSphere;
+      sphere.sphere = {{3e4f, -2e4f, 1e4f}, 3};
+      far.objects.push_back(sphere);
+    } else if (k == 1) {
+      test::add_mesh_object(far, test::box_mesh(),
+                            glm::translate(glm::mat4(1.0f), {-2e5f, 1e5f, 7}));
+    } else {
+      Object plane;
+      plane.kind = Object::Kind::kPlane;
+      plane.plane = {{-2e5f, 1e5f, 7}, glm::normalize(glm::vec3(1, 2, 3))};
+      far.objects.push_back(plane);
+      test::add_mesh_object(far, test::box_mesh(),
+                            glm::translate(glm::mat4(1.0f), {-2e5f, 1e5f, 7}));
+    }
+    scenes.push_back(far);
+  }
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    SCOPED_TRACE(k);
+    raycast::RayScene rs;
+    rs.build(scenes[k]);
+    const Bounds bounds = scenes[k].bounds();  // planes are not in it: the box beside the plane
+    size_t hits = 0, again = 0;
+    for (int i = 0; i < 10000; ++i) {
+      // A ray from outside towards a random point of the bounds, then rays off its hit point.
+      const glm::dvec3 aim =
+          bounds.center() + 0.3 * bounds.radius() * glm::dvec3(g(rng), g(rng), g(rng));
+      const glm::dvec3 from =
+          aim + 3 * bounds.radius() * glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      const raycast::Ray ray = make_ray(glm::vec3(from), glm::vec3(aim - from), 0.0f, Cull::kNone);
+      Hit hit;
+      raycast::RayCounts counts;
+      if (!rs.intersect<false>(ray, hit, counts)) continue;
+      ++hits;
+      const raycast::SurfacePoint sp = rs.surface_point(ray, hit);
+      for (int j = 0; j < 4; ++j) {
+        glm::dvec3 w = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+        if (j == 0) w = glm::normalize(w - sp.normal * glm::dot(w, sp.normal) * 0.999);  // grazing
+        const raycast::Ray leave = make_ray(raycast::offset_origin(sp, w), glm::vec3(w),
+                                            std::numeric_limits<float>::denorm_min(), Cull::kNone);
+        // A sphere left inwards, and a CSG solid's curved surfaces, are met again on their far
+        // side: count planar surfaces, and spheres left outwards.
+        const Prim& prim = rs.prim(hit.prim);
+        const bool csg = prim.shape != raycast::kTriangle &&
+                         raycast::shape_kind(prim.shape) == raycast::Shape::kCsg;
+        const bool sphere = prim.shape != raycast::kTriangle &&
+                            raycast::shape_kind(prim.shape) == raycast::Shape::kSphere;
+        if (csg && rs.csg().triangle(raycast::shape_index(prim.shape), hit.sub) == nullptr)
+          continue;
+        if (sphere && glm::dot(w, sp.normal) < 0) continue;
+        Hit next;
+        if (rs.intersect<false>(leave, next, counts) && next.prim == hit.prim &&
+            next.sub == hit.sub) {
+          ++again;
+        }
+      }
+    }
+    EXPECT_GT(hits, 1000u);
+    EXPECT_EQ(again, 0u) << "of " << 4 * hits << " rays";
+  }
 }
 
 // Through a shared vertex exactly (the fan of the cube's corner seen along the diagonal): one
@@ -539,9 +674,9 @@ TEST(RayCast, StatisticsAndExplainPictures) {
   std::filesystem::remove_all(o.explain_dir);
   const Frame f = render(s, v, o);
   EXPECT_EQ(f.stats.get("triangles"), 1280.0);
-  EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / raycast::kMaxLeafSize);
+  EXPECT_GT(f.stats.get("bvh_nodes"), 1280.0 / bvh::kMaxLeafSize);
   EXPECT_EQ(f.stats.get("bvh_nodes"), 2 * f.stats.get("bvh_leaves") - 1);
-  EXPECT_LE(f.stats.get("bvh_max_leaf"), double(raycast::kMaxLeafSize));
+  EXPECT_LE(f.stats.get("bvh_max_leaf"), double(bvh::kMaxLeafSize));
   // A wide node stands for one to seven binary inner nodes.
   const double inner = f.stats.get("bvh_nodes") - f.stats.get("bvh_leaves");
   EXPECT_GE(f.stats.get("bvh_wide_nodes"), inner / 7);

@@ -18,38 +18,7 @@ bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-// The box is wholly outside one of the planes, by more than the rays' float rounding (a few ulps
-// of the coordinates involved) could carry a ray.
-bool outside(const Frustum& f, const glm::vec3& lo, const glm::vec3& hi) {
-  for (int k = 0; k < 4; ++k) {
-    const glm::dvec3& n = f.normal[k];
-    // The corner farthest along the normal.
-    const glm::dvec3 p(n.x > 0 ? hi.x : lo.x, n.y > 0 ? hi.y : lo.y, n.z > 0 ? hi.z : lo.z);
-    const double slack = 4 * std::numeric_limits<float>::epsilon() * glm::length(n) *
-                         (2 * glm::length(f.point[k]) + glm::length(p));
-    if (glm::dot(n, p - f.point[k]) < -slack) return true;
-  }
-  return false;
-}
-
 }  // namespace
-
-Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction)[4]) {
-  Frustum f;
-  glm::dvec3 centre(0.0);
-  for (int k = 0; k < 4; ++k) centre += (origin[k] + direction[k]) * 0.25;
-  for (int k = 0; k < 4; ++k) {
-    const int j = (k + 1) % 4;
-    // Holds ray k and the point at t = 1 on ray j: for a common origin (perspective) that is the
-    // plane of the two directions, for a common direction (orthographic) the plane of the two
-    // parallel rays.
-    glm::dvec3 n = glm::cross(direction[k], origin[j] + direction[j] - origin[k]);
-    if (glm::dot(n, centre - origin[k]) < 0) n = -n;
-    f.point[k] = origin[k];
-    f.normal[k] = n;
-  }
-  return f;
-}
 
 std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners) {
   const size_t n = corners.size();
@@ -91,14 +60,14 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   } else {
     switch (shape_kind(p.shape)) {
       case Shape::kCsg:
-        n = csg_.normal(shape_index(p.shape), hit.sub, point);
+        n = shapes_.csg.normal(shape_index(p.shape), hit.sub, point);
         break;
       case Shape::kPolygon:
-        return polygons_[shape_index(p.shape)].normal;
+        return shapes_.polygons[shape_index(p.shape)].normal;
       case Shape::kPlane:
         return planes_[shape_index(p.shape)].normal;
       case Shape::kSphere: {
-        const SpherePrim& s = spheres_[shape_index(p.shape)];
+        const SpherePrim& s = shapes_.spheres[shape_index(p.shape)];
         const glm::dvec4 q(point, 1.0);
         const glm::dvec3 local =
             glm::dvec3(glm::dot(s.row[0], q), glm::dot(s.row[1], q), glm::dot(s.row[2], q)) -
@@ -113,57 +82,124 @@ glm::dvec3 RayScene::normal(const Hit& hit, const glm::dvec3& point) const {
   return len > 0 ? n / len : glm::dvec3(0.0);
 }
 
-Entry RayScene::entry_node(const Frustum& frustum) const {
-  const auto meets = [&](const float* lo, const float* hi) {
-    return !outside(frustum, glm::vec3(lo[0], lo[1], lo[2]), glm::vec3(hi[0], hi[1], hi[2]));
-  };
-  if (wide_.nodes.empty() || !meets(&wide_.root_box.lo.x, &wide_.root_box.hi.x)) {
-    return {kNoNode, kNoNode};
-  }
-  Entry e;
-  while (!is_leaf(e.wide)) {
-    const WideNode& n = wide_.nodes[e.wide];
-    uint32_t only = kNoNode;
-    int reached = 0;
-    for (int i = 0; i < kWidth && n.child[i] != kEmptyRef; ++i) {
-      const float lo[3] = {n.box[0][i], n.box[1][i], n.box[2][i]};
-      const float hi[3] = {n.box[3][i], n.box[4][i], n.box[5][i]};
-      if (meets(lo, hi)) only = n.child[i], ++reached;
-    }
-    if (reached == 0) return {kNoNode, kNoNode};
-    if (reached > 1) break;
-    e.wide = only;
-  }
-  const Node* nodes = bvh_.nodes.data();
-  while (nodes[e.binary].count == 0) {
-    const uint32_t left = e.binary + 1, right = nodes[e.binary].offset;
-    const bool l = meets(nodes[left].box, nodes[left].box + 3);
-    const bool r = meets(nodes[right].box, nodes[right].box + 3);
-    if (l == r) break;  // both; or neither, and the packet's box tests find that out
-    e.binary = l ? left : right;
-  }
-  return e;
+namespace {
+
+// pbrt's gamma(n) for float: n u / (1 - n u), u = 2^-24.
+constexpr double gamma_float(int n) {
+  const double u = 0x1p-24;
+  return n * u / (1 - n * u);
 }
 
-void RayScene::intersect(Packet& packet, const Entry& start) const {
+double max_abs(const glm::dvec3& v) {
+  return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+}
+
+// How far from `point` on the triangle the float watertight test may see the triangle's plane, in
+// any direction: its sheared corners are rounded relative to a ray origin at the point, so the
+// error grows with the corners' distances from it (for any ray direction: the same in every
+// coordinate).
+double triangle_rounding(const Prim& t, const glm::dvec3& point) {
+  return gamma_float(16) * (max_abs(glm::dvec3(t.a) - point) + max_abs(glm::dvec3(t.b) - point) +
+                            max_abs(glm::dvec3(t.c) - point));
+}
+
+}  // namespace
+
+glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w) {
+  const double d = glm::dot(glm::abs(s.normal), s.error);
+  const glm::dvec3 offset = s.normal * (glm::dot(w, s.normal) < 0 ? -d : d);
+  const glm::dvec3 p = s.point + offset;
+  glm::vec3 o;
+  for (int k = 0; k < 3; ++k) {
+    float f = static_cast<float>(p[k]);
+    if (offset[k] > 0 && double(f) < p[k])
+      f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    if (offset[k] < 0 && double(f) > p[k])
+      f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    o[k] = f;
+  }
+  return o;
+}
+
+SurfacePoint RayScene::surface_point(const Ray& ray, const Hit& hit) const {
+  const Prim& p = prims_[hit.prim];
+  const glm::dvec3 o(ray.org), d(ray.dir);
+  glm::dvec3 point = o + double(hit.t) * d;
+  if (p.shape == kTriangle) {
+    const double b1 = hit.u, b2 = hit.v, b0 = 1 - b1 - b2;
+    point = b0 * glm::dvec3(p.a) + b1 * glm::dvec3(p.b) + b2 * glm::dvec3(p.c);
+    return {point, glm::dvec3(triangle_rounding(p, point)), normal(hit, point)};
+  }
+  const auto onto_plane = [&](const glm::dvec3& n, const glm::dvec3& at) {
+    point -= n * glm::dot(n, point - at);
+  };
+  // The other tests work in double: their rounding is far below the point's own (pbrt's bound for
+  // a computed point, gamma(7) |p|).
+  glm::dvec3 error(0.0);
+  switch (shape_kind(p.shape)) {
+    case Shape::kPolygon: {
+      const PolygonPrim& poly = shapes_.polygons[shape_index(p.shape)];
+      onto_plane(poly.normal, poly.center);
+      break;
+    }
+    case Shape::kPlane: {
+      const PlanePrim& plane = planes_[shape_index(p.shape)];
+      onto_plane(plane.normal, plane.point);
+      break;
+    }
+    case Shape::kSphere: {
+      // The double root whose float is hit.t (the test rounded it): exact to double precision.
+      double t0, t1;
+      if (sphere_roots(ray, shapes_.spheres[shape_index(p.shape)], t0, t1)) {
+        point = o + (static_cast<float>(t0) == hit.t ? t0 : t1) * d;
+      }
+      break;
+    }
+    case Shape::kCsg: {
+      // Not moved onto the leaf's surface: the bound takes the rounding of t to float, and on a
+      // mesh leaf the triangle test's.
+      error = glm::dvec3(0x1p-24 * max_abs(double(hit.t) * d));
+      if (const Prim* t = shapes_.csg.triangle(shape_index(p.shape), hit.sub)) {
+        error += triangle_rounding(*t, point);
+      }
+      break;
+    }
+  }
+  error += gamma_float(7) * glm::abs(point);
+  return {point, error, normal(hit, point)};
+}
+
+void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   if (!planes_.empty()) {
     for (int l = 0; l < packet.size; ++l) {
       if (packet.ray[l].valid)
         intersect_planes<false>(packet.ray[l], packet.hit[l], packet.counts[l]);
     }
   }
-  if (start.wide == kNoNode || wide_.nodes.empty()) return;
+  if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
   bool together = true;
   const Ray& r0 = packet.ray[0];
   for (int l = 0; l < packet.size; ++l) {
     const Ray& r = packet.ray[l];
     together = together && r.valid && r.kx == r0.kx && r.ky == r0.ky && r.keep_sign == r0.keep_sign;
   }
-  if (together) return traverse_packet(packet, start.binary);
+  if (together) return traverse_packet(tree(), packet, start.binary);
   for (int l = 0; l < packet.size; ++l) {
     if (packet.ray[l].valid)
-      traverse(packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
+      traverse(tree(), packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
   }
+}
+
+void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,
+                             RayCounts& counts) const {
+  if (!ray.valid) return;
+  counts.tests += uint32_t(planes_.size());
+  for (uint32_t k = 0; k < planes_.size(); ++k) {
+    Hit h;
+    h.t = tmax;
+    if (intersect_plane(ray, planes_[k], planes_begin_ + k, h)) out.push_back(h);
+  }
+  traverse_all(tree(), ray, tmax, out, counts);
 }
 
 namespace {
@@ -269,12 +305,13 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
 }  // namespace
 
 void RayScene::build(const Scene& scene) {
-  const std::vector<int32_t> first_face = scene.first_face_ids();
+  first_face_ = scene.first_face_ids();
+  const std::vector<int32_t>& first_face = first_face_;
   HugeVector<glm::vec3> world;
   HugeVector<Tri> tris;  // scene order
   std::vector<int32_t> polygon_faces;
-  polygons_.clear();
-  corners_.clear();
+  shapes_.polygons.clear();
+  shapes_.corners.clear();
   // Sized once: growing them object by object would copy them and touch fresh pages each time.
   size_t positions = 0, triangles = 0;
   for (const Object& obj : scene.objects) {
@@ -285,13 +322,13 @@ void RayScene::build(const Scene& scene) {
   }
   world.reserve(positions);
   tris.reserve(triangles);
-  spheres_.clear();
+  shapes_.spheres.clear();
   planes_.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind == Object::Kind::kMesh) {
-      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, polygons_,
-               polygon_faces, corners_);
+      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, shapes_.polygons,
+               polygon_faces, shapes_.corners);
     }
   }
   // Only when some position is not finite do the triangles need a (sequential) filtering pass.
@@ -314,7 +351,7 @@ void RayScene::build(const Scene& scene) {
   skipped_ = all - tris.size();
   triangles_ = tris.size();
 
-  std::vector<Box> sphere_boxes;
+  std::vector<bvh::Box> sphere_boxes;
   std::vector<int32_t> sphere_faces, plane_faces;
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
@@ -338,7 +375,7 @@ void RayScene::build(const Scene& scene) {
     const glm::dmat4 inv = glm::inverse(m);
     const glm::dvec3 c(obj.sphere.center);
     const double r = obj.sphere.radius;
-    Box b;
+    bvh::Box b;
     bool ok = std::isfinite(r) && r > 0;
     // The world box of the object-space cube around the sphere (the ellipsoid lies inside it).
     for (int k = 0; k < 8; ++k) {
@@ -360,46 +397,46 @@ void RayScene::build(const Scene& scene) {
     }
     sphere_boxes.push_back(b);
     sphere_faces.push_back(first_face[o]);
-    spheres_.push_back(s);
+    shapes_.spheres.push_back(s);
   }
 
-  std::vector<Box> csg_boxes;
+  std::vector<bvh::Box> csg_boxes;
   std::vector<int32_t> csg_faces;
-  csg_.clear();
+  shapes_.csg.clear();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind != Object::Kind::kCsg) continue;
-    Box b;
+    bvh::Box b;
     bool skipped = false;
-    if (csg_.add(scene, obj, first_face[o], b, skipped)) {
+    if (shapes_.csg.add(scene, obj, first_face[o], b, skipped)) {
       csg_boxes.push_back(b);
       csg_faces.push_back(first_face[o]);
     }
     skipped_ += skipped;
   }
 
-  if (std::max({polygons_.size(), spheres_.size(), planes_.size(), csg_boxes.size()}) >
-      shape_index(kTriangle)) {
+  if (std::max({shapes_.polygons.size(), shapes_.spheres.size(), planes_.size(),
+                csg_boxes.size()}) > shape_index(kTriangle)) {
     throw Error(
         "raycast: more polygons, spheres, planes or CSG solids than a shape reference can index "
         "(2^28)");
   }
   // Primitive i < triangles_ is tris[i], then come the polygons, the spheres and the CSG solids.
-  const size_t tri_polys = tris.size() + polygons_.size();
-  const size_t csg_first = tri_polys + spheres_.size();
-  bvh_ = build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
+  const size_t tri_polys = tris.size() + shapes_.polygons.size();
+  const size_t csg_first = tri_polys + shapes_.spheres.size();
+  bvh_ = bvh::build_bvh(csg_first + csg_boxes.size(), [&](size_t i) {
     if (i >= csg_first) return csg_boxes[i - csg_first];
-    Box b;
+    bvh::Box b;
     if (i >= tri_polys) return sphere_boxes[i - tri_polys];
     if (i >= tris.size()) {
-      const PolygonPrim& p = polygons_[i - tris.size()];
-      for (uint32_t k = p.first; k < p.first + p.count; ++k) b.grow(corners_[k]);
+      const PolygonPrim& p = shapes_.polygons[i - tris.size()];
+      for (uint32_t k = p.first; k < p.first + p.count; ++k) b.grow(shapes_.corners[k]);
       return b;
     }
     for (uint32_t v : tris[i].v) b.grow(world[v]);
     return b;
   });
-  wide_ = collapse(bvh_);
+  wide_ = bvh::collapse(bvh_);
   // The planes follow the BVH's primitives in prims_, so a hit on one is described like any other.
   planes_begin_ = uint32_t(bvh_.order.size());
   prims_.resize(bvh_.order.size() + planes_.size());

@@ -1,55 +1,25 @@
 // The scene as the ray caster sees it: every triangle, planar polygon and sphere in one BVH, the
-// primitives stored in leaf order next to each other (the traversal is in traverse.cpp); infinite
+// primitives stored in leaf order next to each other (the traversal is in traverse.hpp); infinite
 // planes, which no finite box holds, in a short list every ray tests besides the BVH.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
 
-#include "algorithms/raycast/bvh.hpp"
 #include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
-#include "algorithms/raycast/wide_bvh.hpp"
+#include "algorithms/raycast/traverse.hpp"
+#include "bvh/bvh.hpp"
+#include "bvh/frustum.hpp"
+#include "bvh/wide_bvh.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::raycast {
-
-// Traversal work of one ray.
-struct RayCounts {
-  uint32_t nodes = 0, tests = 0;
-};
-
-// The volume swept by a bundle of rays (a tile's pixel-centre rays): four planes, inside where
-// dot(normal, p - point) >= 0.
-struct Frustum {
-  glm::dvec3 point[4], normal[4];
-};
-
-// The frustum around the rays origin(a) + t direction(a) for a in the corners, given in order
-// around the bundle (each plane holds two neighbouring corner rays).
-Frustum make_frustum(const glm::dvec3 (&origin)[4], const glm::dvec3 (&direction)[4]);
-
-constexpr uint32_t kNoNode = kEmptyRef;
-
-// Where the traversal of rays begins: a reference into the wide tree (single rays) and a node of
-// the binary tree (packets). The root by default.
-struct Entry {
-  uint32_t wide = 0, binary = 0;
-};
-
-constexpr int kPacket = 8;
-
-// Rays traced together (the first `size` lanes), with their hits and counts.
-struct Packet {
-  Ray ray[kPacket];
-  Hit hit[kPacket];
-  RayCounts counts[kPacket];
-  int size = 0;
-};
 
 // Pixel-centre rays of a view (core/ray_generator), which are affine in the pixel coordinates: set
 // up once, then stepped per pixel, in double, rounded to float for the tests.
@@ -85,6 +55,80 @@ constexpr double kDegenerate = 1e-12;
 // degenerate by the rule above; nullopt otherwise (non-finite corners too).
 std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners);
 
+// The primitives other than triangles, each kind in a list of its own that Prim::shape indexes.
+struct Shapes {
+  std::vector<PolygonPrim> polygons;
+  HugeVector<glm::vec3> corners;  // the polygons' corners
+  std::vector<SpherePrim> spheres;
+  CsgSolids csg;
+
+  // The test of primitive p (leaf-order index i), which is not a triangle.
+  template <int KX, int KY, int KZ>
+  bool intersect(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
+    switch (shape_kind(p.shape)) {
+      case Shape::kSphere:
+        return intersect_sphere(ray, spheres[shape_index(p.shape)], i, hit);
+      case Shape::kPolygon:
+        return intersect_polygon<KX, KY, KZ>(ray, polygons[shape_index(p.shape)], corners.data(), i,
+                                             hit);
+      case Shape::kCsg:
+        return csg.intersect(ray, shape_index(p.shape), i, hit);
+      case Shape::kPlane:  // never in a leaf: RayScene tests the planes beside the BVH
+        break;
+    }
+    return false;
+  }
+
+  // Every hit of primitive p (not a triangle) with ray.tnear <= t < tmax, appended to `out`.
+  template <int KX, int KY, int KZ>
+  void intersect_all(const Ray& ray, const Prim& p, uint32_t i, float tmax,
+                     std::vector<Hit>& out) const {
+    switch (shape_kind(p.shape)) {
+      case Shape::kSphere:
+        return intersect_sphere_all(ray, spheres[shape_index(p.shape)], i, tmax, out);
+      case Shape::kPolygon: {
+        Hit h;
+        h.t = tmax;
+        if (intersect_polygon<KX, KY, KZ>(ray, polygons[shape_index(p.shape)], corners.data(), i,
+                                          h)) {
+          out.push_back(h);
+        }
+        return;
+      }
+      case Shape::kCsg:
+        return csg.intersect_all(ray, shape_index(p.shape), i, tmax, out);
+      case Shape::kPlane:
+        break;
+    }
+  }
+};
+
+// The test of leaf primitive i of the tree, whatever its kind.
+template <int KX, int KY, int KZ>
+inline bool intersect_prim(const PrimTree& tree, const Ray& ray, uint32_t i, Hit& hit) {
+  const Prim& p = tree.prims[i];
+  if (p.shape == kTriangle) return intersect_triangle<KX, KY, KZ>(ray, p, i, hit);
+  return tree.shapes->intersect<KX, KY, KZ>(ray, p, i, hit);
+}
+
+// Where a ray hit, for rays that leave the surface there: the point on the surface in double, a
+// bound per coordinate on how far from it the tests may find that surface (the point's own error
+// and the rounding of the test itself, which pbrt's tests take care of by rejecting t below
+// their error bound, and ours do not), and the unit geometric normal (RayScene::normal).
+struct SurfacePoint {
+  glm::dvec3 point, error, normal;
+};
+
+// The origin of a ray leaving `s` in direction w (M. Pharr, W. Jakob, G. Humphreys, "Physically
+// Based Rendering", 4th ed., 2023, section 6.8.6; C. Waechter, N. Binder, "A Fast and Robust
+// Method for Avoiding Self-Intersection", Ray Tracing Gems, 2019): the point moved along the
+// normal, to w's side, by its error bound projected on the normal, then rounded to float away
+// from the surface coordinate by coordinate, so the float origin is never back inside the bound.
+// Where the bound is 0 (a surface in an axis plane through 0, computed exactly) the origin stays
+// on the surface, which its tests then meet at t = 0 exactly: rays leaving a surface count hits
+// from t > 0.
+glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w);
+
 class RayScene {
  public:
   // Takes the scene's triangles as they are, each planar polygon of more than three corners as one
@@ -97,34 +141,37 @@ class RayScene {
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root (0), or an entry_node() for a bundle the ray is in
-  // (kNoNode: none; the planes are tested all the same). The traversal is compiled for several
-  // instruction sets and picked at run time (traverse.cpp).
+  // `start` is the node to begin at: the root (0), or a bvh::entry_node() for a bundle the ray is
+  // in (bvh::kNoNode: none; the planes are tested all the same).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {
     if (!ray.valid) return false;
     const bool on_plane = !planes_.empty() && intersect_planes<kAnyHit>(ray, hit, counts);
-    if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == kEmptyRef) return on_plane;
-    return traverse(ray, hit, counts, start, kAnyHit) || on_plane;
+    if ((kAnyHit && on_plane) || wide_.nodes.empty() || start == bvh::kNoNode) return on_plane;
+    return traverse(tree(), ray, hit, counts, start, kAnyHit) || on_plane;
   }
 
   // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
   // find it: the nearest hit in [tnear, hit.t). Rays that share a direction permutation and a
   // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
   // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
-  void intersect(Packet& packet, const Entry& start) const;
+  void intersect(Packet& packet, const bvh::Entry& start) const;
 
-  // Where a bundle of rays inside the frustum begins: in each tree the deepest node (or leaf)
-  // whose subtree holds every primitive the frustum can reach (descending while only one child's
-  // box meets it); kNoNode in both when it reaches none.
-  Entry entry_node(const Frustum& frustum) const;
+  // Every hit with ray.tnear <= t < tmax (traverse_all's, and the planes'), appended to `out` in
+  // no particular order.
+  void intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out, RayCounts& counts) const;
 
   int32_t face_of(const Hit& hit) const {
     const Prim& p = prims_[hit.prim];
     if (p.shape != kTriangle && shape_kind(p.shape) == Shape::kCsg) {
-      return csg_.face_of(shape_index(p.shape), hit.sub);
+      return shapes_.csg.face_of(shape_index(p.shape), hit.sub);
     }
     return p.face;
+  }
+  // The index in Scene::objects of the object face id `face` belongs to.
+  int32_t object_of(int32_t face) const {
+    const auto it = std::upper_bound(first_face_.begin(), first_face_.end(), face);
+    return int32_t(it - first_face_.begin()) - 1;
   }
   // The unit geometric normal at `point` on the primitive `hit` found: a triangle's
   // (b - a) x (c - a), a polygon's Newell normal, a sphere's outward normal (its object-space
@@ -132,38 +179,32 @@ class RayScene {
   // outward normal there (a subtracted solid's surface turned inside out). Zero for a degenerate
   // triangle.
   glm::dvec3 normal(const Hit& hit, const glm::dvec3& point) const;
+  // The surface point of `hit`, found by `ray`. On a triangle the corners weighted by the
+  // barycentrics, in double, and a bound of gamma(16) x the sum of the corners' distances from it
+  // in every coordinate (the watertight test's rounding grows with the corners' coordinates
+  // relative to the ray's origin, in the ray's sheared frame). Elsewhere the tests are in double
+  // and the bound is pbrt's for a computed point, gamma(7) |p|: on a polygon or a plane the point
+  // at t projected onto the plane, on a sphere the point at the double root, on a CSG solid the
+  // point at t (its bound adding the rounding of t to float, and on a mesh leaf the triangle's).
+  // Every bound scales with the coordinates, so offsets do not depend on the scene's scale.
+  SurfacePoint surface_point(const Ray& ray, const Hit& hit) const;
   const Prim& prim(uint32_t leaf_index) const { return prims_[leaf_index]; }
-  const Bvh& bvh() const { return bvh_; }
-  const WideBvh& wide_bvh() const { return wide_; }
+  const bvh::Bvh& bvh() const { return bvh_; }
+  const bvh::WideBvh& wide_bvh() const { return wide_; }
   const Prim* prims() const { return prims_.data(); }
+  // The trees and primitives, as the traversals read them.
+  PrimTree tree() const {
+    return {bvh_.nodes.data(), wide_.nodes.empty() ? nullptr : wide_.nodes.data(), prims_.data(),
+            &shapes_};
+  }
   size_t triangles() const { return triangles_; }
-  size_t polygons() const { return polygons_.size(); }
-  size_t spheres() const { return spheres_.size(); }
+  size_t polygons() const { return shapes_.polygons.size(); }
+  size_t spheres() const { return shapes_.spheres.size(); }
   size_t planes() const { return planes_.size(); }
-  const CsgSolids& csg() const { return csg_; }
+  const CsgSolids& csg() const { return shapes_.csg; }
   size_t skipped() const { return skipped_; }
 
-  // The test of one leaf primitive (leaf-order index i), whatever its kind.
-  template <int KX, int KY, int KZ>
-  bool intersect_prim(const Ray& ray, const Prim& p, uint32_t i, Hit& hit) const {
-    if (p.shape == kTriangle) return intersect_triangle<KX, KY, KZ>(ray, p, i, hit);
-    switch (shape_kind(p.shape)) {
-      case Shape::kSphere:
-        return intersect_sphere(ray, spheres_[shape_index(p.shape)], i, hit);
-      case Shape::kPolygon:
-        return intersect_polygon<KX, KY, KZ>(ray, polygons_[shape_index(p.shape)], corners_.data(),
-                                             i, hit);
-      case Shape::kPlane:  // never in a leaf: intersect() tests the planes beside the BVH
-        break;
-      case Shape::kCsg:
-        return csg_.intersect(ray, shape_index(p.shape), i, hit);
-    }
-    return false;
-  }
-
  private:
-  bool traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start, bool any_hit) const;
-  void traverse_packet(Packet& packet, uint32_t start) const;
   // The planes, for one ray: before the traversal, since a hit there shortens it (a ground plane
   // hides all below it).
   template <bool kAnyHit>
@@ -180,14 +221,12 @@ class RayScene {
   }
 
   HugeVector<Prim> prims_;  // leaf order, then the planes (from index planes_begin_)
-  std::vector<PolygonPrim> polygons_;
-  HugeVector<glm::vec3> corners_;  // the polygons' corners
-  std::vector<SpherePrim> spheres_;
+  Shapes shapes_;
   std::vector<PlanePrim> planes_;
   uint32_t planes_begin_ = 0;
-  CsgSolids csg_;
-  Bvh bvh_;
-  WideBvh wide_;
+  bvh::Bvh bvh_;
+  bvh::WideBvh wide_;
+  std::vector<int32_t> first_face_;  // per object, Scene::first_face_ids()
   size_t triangles_ = 0, skipped_ = 0;
 };
 

@@ -2,7 +2,7 @@
 // This work is based on: A. Appel, "Some Techniques for Shading Machine Renderings of Solids",
 // AFIPS 1968 (visibility by casting a ray per pixel), with the watertight ray/triangle test of
 // Woop, Benthin and Wald (JCGT 2013) and its extension to planar polygons (see intersect.hpp) and a
-// binned SAH BVH (Wald 2007, see bvh.hpp).
+// binned SAH BVH (Wald 2007, see bvh/bvh.hpp).
 //
 // The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
 // view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
@@ -16,6 +16,8 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+
+#include <tbb/task_arena.h>
 
 #include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/trace.hpp"
@@ -74,29 +76,32 @@ class RayCast final : public Algorithm {
     visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
     const Cull cull = to_cull(options.cull);
-    raycast::cast_primary(scene_, view, cull, options.threads,
-                          [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
-                            TileCounts& tc = tile_counts_[size_t(tile)];
-                            const size_t p = frame.pixel(x, y);
-                            if (hit.prim != raycast::kTriangle) {
-                              frame.face[p] = scene_.face_of(hit);
-                              frame.depth[p] = hit.t;
-                              ++tc.hits;
-                            } else {
-                              frame.face[p] = -1;
-                              frame.depth[p] = std::numeric_limits<float>::infinity();
-                            }
-                            visited_[p] = counts.nodes;
-                            tc.nodes += counts.nodes;
-                            tc.tests += counts.tests;
-                          });
+    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      raycast::cast_primary(scene_, view, cull,
+                            [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
+                              TileCounts& tc = tile_counts_[size_t(tile)];
+                              const size_t p = frame.pixel(x, y);
+                              if (hit.prim != raycast::kTriangle) {
+                                frame.face[p] = scene_.face_of(hit);
+                                frame.depth[p] = hit.t;
+                                ++tc.hits;
+                              } else {
+                                frame.face[p] = -1;
+                                frame.depth[p] = std::numeric_limits<float>::infinity();
+                              }
+                              visited_[p] = counts.nodes;
+                              tc.nodes += counts.nodes;
+                              tc.tests += counts.tests;
+                            });
+    });
 
     TileCounts total;
     for (const TileCounts& c : tile_counts_) {
       total.hits += c.hits, total.nodes += c.nodes, total.tests += c.tests;
     }
     const double rays_cast = double(w) * h;
-    const raycast::BvhStats& b = scene_.bvh().stats;
+    const bvh::BvhStats& b = scene_.bvh().stats;
     Stats& s = frame.stats;
     s.set("triangles", double(scene_.triangles()));
     s.set("polygons", double(scene_.polygons()));
@@ -164,7 +169,7 @@ class RayCast final : public Algorithm {
       pic.color[i] = {uint8_t(50 + (hsh >> 24) % 70), uint8_t(50 + (hsh >> 16) % 70),
                       uint8_t(50 + (hsh >> 8) % 70), 255};
     }
-    const HugeVector<raycast::Node>& nodes = scene_.bvh().nodes;
+    const HugeVector<bvh::Node>& nodes = scene_.bvh().nodes;
     if (nodes.empty()) return pic;
     // Deepest levels first, so the coarse boxes stay on top.
     std::vector<std::pair<uint32_t, int>> todo{{0u, 0}}, boxes;

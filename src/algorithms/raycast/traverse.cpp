@@ -1,14 +1,14 @@
-// The ray caster's traversal of the 8-wide BVH (wide_bvh.hpp): one ray against all children of a
-// node at once, in SIMD with Highway, compiled for every x86 (or other) target Highway knows and
+// The ray caster's traversal of the 8-wide BVH (bvh/wide_bvh.hpp): one ray against all children of
+// a node at once, in SIMD with Highway, compiled for every x86 (or other) target Highway knows and
 // dispatched at run time to the best one the CPU has — 8 lanes with AVX2 or AVX-512, two passes
 // of 4 with SSE4 or NEON.
 //
 // Ordered traversal (Wald, Benthin, Boulos 2008): the children whose boxes the ray enters before
 // the nearest hit so far are sorted by entry distance; the nearest is visited next and the others
 // are pushed farthest first with their distances, so a popped entry farther than the hit found
-// meanwhile is dropped untouched. The slab test is Ize's robust one (intersect.hpp, hit_box), lane
-// by lane the same arithmetic: (bound - origin) * inverse, the far distance widened by
-// 1 + 2 gamma(3).
+// meanwhile is dropped untouched. The same walk, unordered, collects every hit (the all-hits mode:
+// CSG mesh leaves, queries). The slab test is Ize's robust one (intersect.hpp, hit_box), lane by
+// lane the same arithmetic: (bound - origin) * inverse, the far distance widened towards +inf.
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "algorithms/raycast/traverse.cpp"
@@ -21,22 +21,41 @@
 #include <utility>
 
 #include "algorithms/raycast/ray_scene.hpp"
+#include "algorithms/raycast/traverse.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vsd::raycast::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <bool kAnyHit, int KX, int KY, int KZ>
-bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& counts,
-                   uint32_t start) {
-  const hn::CappedTag<float, kWidth> d;
+enum class Mode { kNearest, kAny, kAll };
+
+// Every hit of leaf primitive i with ray.tnear <= t < tmax, appended to `out`.
+template <int KX, int KY, int KZ>
+void intersect_prim_all(const PrimTree& tree, const Ray& ray, uint32_t i, float tmax,
+                        std::vector<Hit>& out) {
+  const Prim& p = tree.prims[i];
+  if (p.shape == kTriangle) {
+    Hit h;
+    h.t = tmax;
+    if (intersect_triangle<KX, KY, KZ>(ray, p, i, h)) out.push_back(h);
+    return;
+  }
+  tree.shapes->intersect_all<KX, KY, KZ>(ray, p, i, tmax, out);
+}
+
+// One ray down the wide tree. kNearest: the nearest hit before hit.t, into hit; kAny: any, then
+// stop; kAll: every hit before hit.t, appended to *all (the children's order does not matter then,
+// so they are not sorted).
+template <Mode kMode, int KX, int KY, int KZ>
+bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<Hit>* all,
+                   RayCounts& counts, uint32_t start) {
+  const hn::CappedTag<float, bvh::kWidth> d;
   const size_t lanes = hn::Lanes(d);
-  const auto widen = hn::Set(d, kSlabWiden);
+  const auto widen = hn::Set(d, kSlabWiden), widen_negative = hn::Set(d, kSlabWidenNegative);
   const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
   const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
   const auto tnear = hn::Set(d, ray.tnear);
-  const WideNode* nodes = scene.wide_bvh().nodes.data();
-  const Prim* prims = scene.prims();
+  const bvh::WideNode* nodes = tree.wide;
   // Kept in locals: the compiler cannot tell that the stores to `hit` and `counts` leave the ray
   // alone, and would reload these on every node.
   const int n0 = ray.near[0], n1 = ray.near[1], n2 = ray.near[2];
@@ -48,18 +67,18 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
     uint32_t ref;
     float t;
   };
-  Entry stack[(kWidth - 1) * kMaxDepth + 1];
+  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
   int sp = 0;
   bool found = false;
   uint32_t ref = start;
   for (;;) {
-    while (!is_leaf(ref)) {
-      const WideNode& n = nodes[ref];
+    while (!bvh::is_leaf(ref)) {
+      const bvh::WideNode& n = nodes[ref];
       ++visited;
-      alignas(64) float enter[kWidth];
+      alignas(64) float enter[bvh::kWidth];
       uint32_t bits = 0;
       const auto tmax = hn::Set(d, t_hit);
-      for (size_t i = 0; i < kWidth; i += lanes) {
+      for (size_t i = 0; i < bvh::kWidth; i += lanes) {
         const auto nx = hn::Mul(hn::Sub(hn::Load(d, n.box[n0] + i), ox), ix);
         const auto ny = hn::Mul(hn::Sub(hn::Load(d, n.box[n1] + i), oy), iy);
         const auto nz = hn::Mul(hn::Sub(hn::Load(d, n.box[n2] + i), oz), iz);
@@ -67,7 +86,8 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
         const auto fy = hn::Mul(hn::Sub(hn::Load(d, n.box[f1] + i), oy), iy);
         const auto fz = hn::Mul(hn::Sub(hn::Load(d, n.box[f2] + i), oz), iz);
         const auto in = hn::Max(hn::Max(nx, ny), hn::Max(nz, tnear));
-        const auto out = hn::Mul(hn::Min(hn::Min(fx, fy), fz), widen);
+        const auto leave = hn::Min(hn::Min(fx, fy), fz);
+        const auto out = hn::Max(hn::Mul(leave, widen), hn::Mul(leave, widen_negative));
         hn::Store(in, d, enter + i);
         uint8_t mask[8] = {};
         hn::StoreMaskBits(d, hn::Le(in, hn::Min(out, tmax)), mask);
@@ -80,9 +100,17 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
         ref = n.child[k];
         continue;
       }
+      if constexpr (kMode == Mode::kAll) {
+        ref = n.child[k];
+        for (; bits != 0; bits &= bits - 1) {
+          const int j = std::countr_zero(bits);
+          stack[sp++] = {n.child[j], enter[j]};
+        }
+        continue;
+      }
       // Two or more: insertion sort by entry distance, farthest first, then push all but the
       // nearest, which is visited next.
-      Entry hits[kWidth];
+      Entry hits[bvh::kWidth];
       int m = 0;
       for (;;) {
         const Entry e{n.child[k], enter[k]};
@@ -97,16 +125,23 @@ bool traverse_wide(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& c
       ref = hits[m - 1].ref;
     }
     {
-      const uint32_t first = leaf_first(ref), end = first + leaf_count(ref);
+      const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
       tested += end - first;
-      for (uint32_t i = first; i < end; ++i) {
-        if (scene.intersect_prim<KX, KY, KZ>(ray, prims[i], i, hit)) {
-          found = true;
-          if constexpr (kAnyHit) break;
+      if constexpr (kMode == Mode::kAll) {
+        const size_t before = all->size();
+        for (uint32_t i = first; i < end; ++i)
+          intersect_prim_all<KX, KY, KZ>(tree, ray, i, t_hit, *all);
+        found = found || all->size() > before;
+      } else {
+        for (uint32_t i = first; i < end; ++i) {
+          if (intersect_prim<KX, KY, KZ>(tree, ray, i, hit)) {
+            found = true;
+            if constexpr (kMode == Mode::kAny) break;
+          }
         }
+        t_hit = hit.t;
+        if (kMode == Mode::kAny && found) break;
       }
-      t_hit = hit.t;
-      if (kAnyHit && found) break;
     }
   pop:
     do {
@@ -129,9 +164,10 @@ struct alignas(64) PacketSoA {
   uint32_t prim[kPacket], sub[kPacket];  // sub: as Hit::sub (only a CSG hit reads it)
 };
 
-// Woop's test of one triangle against every lane, the same float operations in the same order as
-// intersect_triangle, so each lane's answer is bit for bit the single ray's. Lanes with an edge
-// function exactly 0 take the scalar test (its exact fallback and tie rule).
+// Woop's test of one triangle against the lanes in `lanes_in` (those whose rays entered the leaf's
+// box), the same float operations in the same order as intersect_triangle, so each lane's answer is
+// bit for bit the single ray's. Lanes with an edge function exactly 0 take the scalar test (its
+// exact fallback and tie rule).
 template <int KX, int KY, int KZ>
 void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32_t index,
                      uint32_t lanes_in) {
@@ -169,6 +205,9 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
     const auto t = hn::Mul(T, rcp);
     const auto t_hit = hn::Load(d, p.t + g);
     ok = hn::And(ok, hn::And(hn::Ge(t, hn::Load(d, p.tnear + g)), hn::Lt(t, t_hit)));
+    // Only lanes whose ray entered the leaf's box: a ray alone would not test the triangle.
+    const auto in_bits = uint8_t((lanes_in >> g) & ((1u << lanes) - 1));
+    ok = hn::And(ok, hn::LoadMaskBits(d, &in_bits));
     uint8_t bits[8] = {};
     hn::StoreMaskBits(d, is_zero, bits);
     exact |= uint32_t(bits[0]) << g;
@@ -196,7 +235,7 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
 // the first ray's direction on the split axis) goes first. The slab test takes the min and max
 // of both slabs per lane, which for each lane equals the near/far choice of hit_box bit for bit.
 template <int KX, int KY, int KZ>
-void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
+void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
   const hn::CappedTag<float, kPacket> d;
   const size_t lanes = hn::Lanes(d);
   constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -214,15 +253,15 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
     p.v[l] = in ? packet.hit[l].v : 0;
     p.sub[l] = in ? packet.hit[l].sub : 0;
   }
-  const Node* nodes = scene.bvh().nodes.data();
-  const Prim* prims = scene.prims();
+  const bvh::Node* nodes = tree.binary;
+  const Prim* prims = tree.prims;
   const bool neg[3] = {packet.ray[0].dir.x < 0, packet.ray[0].dir.y < 0, packet.ray[0].dir.z < 0};
   uint32_t visited[kPacket] = {}, tested[kPacket] = {};
-  uint32_t stack[kMaxDepth];
+  uint32_t stack[bvh::kMaxDepth];
   int sp = 0;
   uint32_t index = start;
   for (;;) {
-    const Node& n = nodes[index];
+    const bvh::Node& n = nodes[index];
     uint32_t bits = 0;
     for (size_t g = 0; g < kPacket; g += lanes) {
       auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, kInf);
@@ -257,7 +296,7 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
         for (uint32_t b = bits; b != 0; b &= b - 1) {
           const int l = std::countr_zero(b);
           Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
-          if (scene.intersect_prim<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
+          if (tree.shapes->intersect<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
             p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
           }
         }
@@ -273,17 +312,27 @@ void traverse_packet(const RayScene& scene, Packet& packet, uint32_t start) {
   }
 }
 
-void TraversePacket(const RayScene& scene, Packet& packet, uint32_t start) {
+void TraversePacket(const PrimTree& tree, Packet& packet, uint32_t start) {
   with_permutation(packet.ray[0], [&]<int KX, int KY, int KZ>() {
-    traverse_packet<KX, KY, KZ>(scene, packet, start);
+    traverse_packet<KX, KY, KZ>(tree, packet, start);
   });
 }
 
-bool Traverse(const RayScene& scene, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
+bool Traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit) {
   return with_permutation(ray, [&]<int KX, int KY, int KZ>() {
-    return any_hit ? traverse_wide<true, KX, KY, KZ>(scene, ray, hit, counts, start)
-                   : traverse_wide<false, KX, KY, KZ>(scene, ray, hit, counts, start);
+    return any_hit
+               ? traverse_wide<Mode::kAny, KX, KY, KZ>(tree, ray, hit, nullptr, counts, start)
+               : traverse_wide<Mode::kNearest, KX, KY, KZ>(tree, ray, hit, nullptr, counts, start);
+  });
+}
+
+void TraverseAll(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
+                 RayCounts& counts) {
+  with_permutation(ray, [&]<int KX, int KY, int KZ>() {
+    Hit bound;
+    bound.t = tmax;
+    traverse_wide<Mode::kAll, KX, KY, KZ>(tree, ray, bound, &out, counts, 0);
   });
 }
 
@@ -294,15 +343,23 @@ HWY_AFTER_NAMESPACE();
 namespace vsd::raycast {
 
 HWY_EXPORT(Traverse);
+HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 
-void RayScene::traverse_packet(Packet& packet, uint32_t start) const {
-  HWY_DYNAMIC_DISPATCH(TraversePacket)(*this, packet, start);
+void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
+  HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
 }
 
-bool RayScene::traverse(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
-                        bool any_hit) const {
-  return HWY_DYNAMIC_DISPATCH(Traverse)(*this, ray, hit, counts, start, any_hit);
+bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
+              bool any_hit) {
+  if (!ray.valid || tree.wide == nullptr) return false;
+  return HWY_DYNAMIC_DISPATCH(Traverse)(tree, ray, hit, counts, start, any_hit);
+}
+
+void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
+                  RayCounts& counts) {
+  if (!ray.valid || tree.wide == nullptr) return;
+  HWY_DYNAMIC_DISPATCH(TraverseAll)(tree, ray, tmax, out, counts);
 }
 
 }  // namespace vsd::raycast

@@ -383,6 +383,9 @@ TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
   leaf.csg.nodes = {diff, mesh, ball};
   leaf.transform = at_1000;
   scenes.back().objects[0] = leaf;
+  // The same at the origin, where the bound of a mesh leaf's point cannot hide in |p|.
+  scenes.push_back(scenes.back());
+  scenes.back().objects[0].transform = glm::mat4(1.0f);
   Scene big;
   test::MeshBuilder b;
   b.face({b.vertex(0, 0), b.vertex(0, 100), b.vertex(100, 0)});

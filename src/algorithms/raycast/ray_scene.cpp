@@ -156,11 +156,16 @@ SurfacePoint RayScene::surface_point(const Ray& ray, const Hit& hit) const {
       break;
     }
     case Shape::kCsg: {
-      // Not moved onto the leaf's surface: the bound takes the rounding of t to float, and on a
-      // mesh leaf the triangle test's.
-      error = glm::dvec3(0x1p-24 * max_abs(double(hit.t) * d));
       if (const Prim* t = shapes_.csg.triangle(shape_index(p.shape), hit.sub)) {
-        error += triangle_rounding(*t, point);
+        // A mesh leaf's crossing comes from the float triangle test, whose t may be several ulps
+        // off (relative to the ray's origin, which can be far): moved onto the triangle's plane,
+        // the point is as good as a triangle hit's.
+        const glm::dvec3 a(t->a), n = glm::cross(glm::dvec3(t->b) - a, glm::dvec3(t->c) - a);
+        if (glm::length(n) > 0) onto_plane(glm::normalize(n), a);
+        error = glm::dvec3(triangle_rounding(*t, point));
+      } else {
+        // A sphere's or a box's t is exact in double; the bound takes its rounding to float.
+        error = glm::dvec3(0x1p-24 * max_abs(double(hit.t) * d));
       }
       break;
     }

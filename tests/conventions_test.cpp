@@ -224,6 +224,34 @@ TEST_P(Conventions, OptionsTheAlgorithmDoesNotHonourAreRefused) {
   }
 }
 
+// Far from the origin and at large scales (offsets and extents up to 1e6) the picture stays the
+// one at the origin, up to the float rounding of the corners, and every algorithm agrees with the
+// ray caster on it.
+TEST_P(Conventions, LargeCoordinatesGiveTheSamePicture) {
+  const Scene base = default_scene();
+  const View base_view = test::framed(base, 320, 240);
+  const size_t base_covered = covered(test::render_with(GetParam(), base, base_view));
+  const std::pair<double, double> cases[] = {{1e6, 1}, {0, 1e5}, {1e6, 1e5}, {-1e6, 1e5}};
+  for (const auto& [offset, scale] : cases) {
+    Scene s = base;
+    const glm::dmat4 move =
+        glm::scale(glm::translate(glm::dmat4(1.0), glm::dvec3(offset)), glm::dvec3(scale));
+    for (Object& o : s.objects) o.transform = glm::mat4(move * glm::dmat4(o.transform));
+    const View v = test::framed(s, 320, 240);
+    const Frame ours = test::render_with(GetParam(), s, v);
+    const Frame rays = test::render_with("raycast", s, v);
+    size_t either = 0, same = 0;
+    for (size_t p = 0; p < ours.face.size(); ++p) {
+      if (ours.face[p] < 0 && rays.face[p] < 0) continue;
+      ++either;
+      same += ours.face[p] == rays.face[p];
+    }
+    SCOPED_TRACE("offset " + std::to_string(offset) + ", scale " + std::to_string(scale));
+    EXPECT_GE(double(same), 0.995 * double(either));
+    EXPECT_NEAR(double(covered(ours)), double(base_covered), 0.02 * double(base_covered));
+  }
+}
+
 std::vector<std::string> algorithm_names() {
   std::vector<std::string> names;
   for (const AlgorithmInfo& a : algorithms()) names.push_back(a.name);

@@ -386,6 +386,13 @@ TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
   // The same at the origin, where the bound of a mesh leaf's point cannot hide in |p|.
   scenes.push_back(scenes.back());
   scenes.back().objects[0].transform = glm::mat4(1.0f);
+  // The bunny at x = 1000 with a speck at the origin: the ray space cannot move to the bunny (see
+  // RayScene::shift), so its coordinates stay large there.
+  const size_t speck_scene = scenes.size();
+  scenes.push_back(scenes[1]);
+  test::MeshBuilder speck;
+  speck.face({speck.vertex(0, 0), speck.vertex(0, 1e-3), speck.vertex(1e-3, 0)});
+  test::add_mesh_object(scenes.back(), speck.mesh);
   Scene big;
   test::MeshBuilder b;
   b.face({b.vertex(0, 0), b.vertex(0, 100), b.vertex(100, 0)});
@@ -417,7 +424,9 @@ TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
     SCOPED_TRACE(k);
     raycast::RayScene rs;
     rs.build(scenes[k]);
-    const Bounds bounds = scenes[k].bounds();  // planes are not in it: the box beside the plane
+    // Planes are not in the bounds (hence the box beside the plane); the speck is, but the rays
+    // aim at the bunny.
+    const Bounds bounds = (k == speck_scene ? scenes[1] : scenes[k]).bounds();
     size_t hits = 0, again = 0;
     for (int i = 0; i < 10000; ++i) {
       // A ray from outside towards a random point of the bounds, then rays off its hit point.
@@ -425,7 +434,8 @@ TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
           bounds.center() + 0.3 * bounds.radius() * glm::dvec3(g(rng), g(rng), g(rng));
       const glm::dvec3 from =
           aim + 3 * bounds.radius() * glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
-      const raycast::Ray ray = make_ray(glm::vec3(from), glm::vec3(aim - from), 0.0f, Cull::kNone);
+      const raycast::Ray ray =
+          make_ray(glm::vec3(from - rs.shift()), glm::vec3(aim - from), 0.0f, Cull::kNone);
       Hit hit;
       raycast::RayCounts counts;
       if (!rs.intersect<false>(ray, hit, counts)) continue;

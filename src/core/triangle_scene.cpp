@@ -1,6 +1,7 @@
 #include "core/triangle_scene.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -9,9 +10,11 @@
 
 namespace vsd {
 
-TriangleScene triangulate(const Scene& scene) {
+TriangleScene triangulate(const Scene& scene) { return triangulate(flatten(scene)); }
+
+TriangleScene triangulate(FlatScene flat_scene) {
   TriangleScene ts;
-  ts.flat = flatten(scene);
+  ts.flat = std::move(flat_scene);
   const FlatScene& flat = ts.flat;
   const size_t polygons = flat.polygons();
   // n - 2 triangles per polygon of n corners: polygon p's first is offsets[p] - 2p.

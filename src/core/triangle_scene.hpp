@@ -21,7 +21,9 @@ struct TriangleScene {
   HugeVector<int32_t> tri_face;  // the face id of each triangle
 };
 
-// flatten(scene), triangulated in parallel.
+// The flat scene's polygons, triangulated in parallel (the result keeps `flat`).
+TriangleScene triangulate(FlatScene flat);
+// triangulate(flatten(scene)).
 TriangleScene triangulate(const Scene& scene);
 
 }  // namespace vsd

@@ -6,8 +6,11 @@
 #include <limits>
 #include <utility>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "algorithms/raycast/traverse.hpp"
-#include "core/polygon.hpp"
+#include "core/flat_scene.hpp"
+#include "core/triangle_scene.hpp"
 
 namespace vsd::raycast {
 
@@ -165,8 +168,8 @@ void CsgSolids::clear() {
   solids_.clear();
 }
 
-bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face, bvh::Box& box,
-                    bool& skipped) {
+bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face,
+                    const glm::dvec3& shift, bvh::Box& box, bool& skipped) {
   skipped = false;
   const CsgTree& tree = object.csg;
   if (tree.nodes.empty()) {
@@ -183,12 +186,13 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     return false;
   };
   const glm::dmat4 world(object.transform);
+  const glm::dmat4 to_ray = glm::translate(glm::dmat4(1.0), -shift);
   std::vector<bvh::Box> leaf_box;
   std::vector<uint32_t> leaf_index(tree.nodes.size(), 0);
   uint32_t surface = 0;
   for (const CsgLeaf& l : leaves) {
     const CsgNode& n = tree.nodes[l.node];
-    const glm::dmat4 m = world * l.to_object;
+    const glm::dmat4 m = to_ray * world * l.to_object;
     const glm::dmat4 inv = glm::inverse(m);
     if (!finite(m) || !finite(inv)) return give_up(true);
     Leaf leaf{};
@@ -213,30 +217,22 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     } else {
       if (n.mesh >= scene.meshes.size()) return give_up(true);
       const Mesh& mesh = scene.meshes[n.mesh];
-      std::vector<glm::vec3> at(mesh.positions.size());
-      for (size_t v = 0; v < at.size(); ++v) {
-        at[v] = glm::vec3(m * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0));
-        if (!finite(at[v])) return give_up(true);
+      // World corners as a mesh object's (core/flat_scene), moved to ray space as RayScene moves
+      // them, and triangulated as core/triangle_scene does it: its triangles are the mesh
+      // object's.
+      FlatScene flat;
+      append_mesh(flat, mesh, world * l.to_object, leaf.face);
+      const glm::vec3 s(shift);
+      for (glm::vec3& p : flat.positions) {
+        p -= s;
+        if (!finite(p)) return give_up(true);
       }
-      // Triangulated as core/triangle_scene does it, so its triangles are the mesh object's.
-      std::vector<Prim> tris;
-      std::vector<glm::dvec3> corners;
-      std::vector<glm::uvec3> local;
-      for (size_t f = 0; f < mesh.face_count(); ++f) {
-        const uint32_t* idx = mesh.indices.data() + mesh.face_offsets[f];
-        const uint32_t count = uint32_t(mesh.face_size(f));
-        const int32_t face = leaf.face + int32_t(f);
-        corners.clear();
-        for (uint32_t k = 0; k < count; ++k) corners.emplace_back(at[idx[k]]);
-        local.clear();
-        if (count == 3) {
-          local.emplace_back(0, 1, 2);
-        } else {
-          triangulate_polygon(corners, local);
-        }
-        for (const glm::uvec3& t : local) {
-          tris.push_back({at[idx[t.x]], face, at[idx[t.y]], kTriangle, at[idx[t.z]]});
-        }
+      const TriangleScene ts = triangulate(std::move(flat));
+      std::vector<Prim> tris(ts.triangles.size());
+      for (size_t t = 0; t < tris.size(); ++t) {
+        const glm::uvec3& v = ts.triangles[t];
+        const HugeVector<glm::vec3>& at = ts.flat.positions;
+        tris[t] = {at[v.x], ts.tri_face[t], at[v.y], kTriangle, at[v.z]};
       }
       const bvh::Bvh binary = bvh::build_bvh(tris.size(), [&](size_t i) {
         bvh::Box tb;

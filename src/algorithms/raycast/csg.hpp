@@ -47,13 +47,14 @@ struct CsgBound {
 // Every CSG object of a scene, as the ray caster tests them.
 class CsgSolids {
  public:
-  // Adds the object (its leaves in world space, a mesh leaf's triangles with a BVH of their own);
-  // `box` gets a conservative world box of the result (union: the union of the operands' boxes,
-  // intersection: their intersection, difference: the left one). Returns false and adds nothing
-  // when the box is empty (the result is too) or a leaf's world transform is not finite
+  // Adds the object (its leaves in ray space, the world moved by -shift as RayScene moves it, a
+  // mesh leaf's triangles with a BVH of their own); `box` gets a conservative box of the result
+  // (union: the union of the operands' boxes, intersection: their intersection, difference: the
+  // left one). Returns false and adds nothing when the box is empty (the result is too) or a leaf's
+  // world transform is not finite
   // (`skipped` is then set).
-  bool add(const Scene& scene, const Object& object, int32_t first_face, bvh::Box& box,
-           bool& skipped);
+  bool add(const Scene& scene, const Object& object, int32_t first_face, const glm::dvec3& shift,
+           bvh::Box& box, bool& skipped);
   void clear();
   size_t size() const { return solids_.size(); }
 

@@ -26,7 +26,7 @@ template <class F>
 void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pixel) {
   const int w = view.width, h = view.height;
   const int tiles_x = (w + kTile - 1) / kTile;
-  const PixelRays rays(view);
+  const PixelRays rays(view, scene.shift());
   const auto tnear = float(view.camera.near);
   // t < tmax keeps the far plane itself.
   const float tmax = std::nextafter(float(view.camera.far), std::numeric_limits<float>::infinity());

@@ -33,13 +33,15 @@ struct Prepared {
   float tmax;
 };
 
-Prepared prepare(const Ray& r) {
+// `shift`: the ray space's (RayScene::shift), which the origin moves into before rounding.
+Prepared prepare(const Ray& r, const glm::dvec3& shift) {
   float tnear = static_cast<float>(r.tnear);
   if (double(tnear) > r.tnear) tnear = std::nextafter(tnear, -kInf);
   float tmax = static_cast<float>(r.tmax);
   if (double(tmax) < r.tmax) tmax = std::nextafter(tmax, kInf);
-  Prepared p{raycast::make_ray(glm::vec3(r.origin), glm::vec3(r.direction), tnear, Cull::kNone),
-             std::nextafter(tmax, kInf)};
+  Prepared p{
+      raycast::make_ray(glm::vec3(r.origin - shift), glm::vec3(r.direction), tnear, Cull::kNone),
+      std::nextafter(tmax, kInf)};
   if (!(r.tnear <= r.tmax)) p.ray.valid = false;
   return p;
 }
@@ -64,7 +66,7 @@ struct SceneQuery::Impl {
     r.object = scene.object_of(r.face);
     r.t = h.t;
     const raycast::SurfacePoint s = scene.surface_point(ray, h);
-    r.point = s.point;
+    r.point = s.point + scene.shift();
     r.normal = s.normal;
     r.barycentric = barycentric(h);
     return r;
@@ -104,7 +106,7 @@ SceneQuery::SceneQuery(SceneQuery&&) noexcept = default;
 SceneQuery& SceneQuery::operator=(SceneQuery&&) noexcept = default;
 
 RayHit SceneQuery::first_hit(const Ray& ray) const {
-  const Prepared p = prepare(ray);
+  const Prepared p = prepare(ray, impl_->scene.shift());
   Hit h;
   h.t = p.tmax;
   RayCounts counts;
@@ -113,7 +115,7 @@ RayHit SceneQuery::first_hit(const Ray& ray) const {
 }
 
 bool SceneQuery::occluded(const Ray& ray) const {
-  const Prepared p = prepare(ray);
+  const Prepared p = prepare(ray, impl_->scene.shift());
   Hit h;
   h.t = p.tmax;
   RayCounts counts;
@@ -122,7 +124,7 @@ bool SceneQuery::occluded(const Ray& ray) const {
 
 void SceneQuery::all_hits(const Ray& ray, std::vector<RayHit>& out) const {
   out.clear();
-  const Prepared p = prepare(ray);
+  const Prepared p = prepare(ray, impl_->scene.shift());
   thread_local std::vector<Hit> hits;
   hits.clear();
   RayCounts counts;
@@ -139,7 +141,7 @@ bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
   const glm::dvec3 d = q - p;
   const double length = glm::length(d);
   const auto rounding = [&](const glm::dvec3& end) {
-    const glm::dvec3 a = glm::abs(end), e = glm::abs(d);
+    const glm::dvec3 a = glm::abs(end - impl_->scene.shift()), e = glm::abs(d);
     return 0x1p-21 * (std::max({a.x, a.y, a.z}) + std::max({e.x, e.y, e.z})) / length;
   };
   const double tnear = rounding(p), tmax = 1 - rounding(q);
@@ -190,7 +192,7 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
   check_size(out.barycentric, rays.size(), "barycentric");
   const raycast::RayScene& scene = impl_->scene;
   impl_->parallel(rays.size(), threads, [&](size_t i) {
-    const Prepared p = prepare(rays[i]);
+    const Prepared p = prepare(rays[i], scene.shift());
     Hit h;
     h.t = p.tmax;
     RayCounts counts;
@@ -210,7 +212,7 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
     if (!out.t.empty()) out.t[i] = h.t;
     if (!out.point.empty() || !out.normal.empty()) {
       const raycast::SurfacePoint s = scene.surface_point(p.ray, h);
-      if (!out.point.empty()) out.point[i] = s.point;
+      if (!out.point.empty()) out.point[i] = s.point + scene.shift();
       if (!out.normal.empty()) out.normal[i] = s.normal;
     }
     if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);

@@ -6,7 +6,9 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <glm/gtc/matrix_transform.hpp>
 
+#include "core/flat_scene.hpp"
 #include "core/polygon.hpp"
 #include "vsd/error.hpp"
 
@@ -209,49 +211,39 @@ void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,
 
 namespace {
 
-// A triangle before the BVH: corners as indices into the world positions. Small, because the
-// build's memory is mostly first-touch page faults.
+// A triangle before the BVH: corners as indices into the positions. Small, because the build's
+// memory is mostly first-touch page faults.
 struct Tri {
   uint32_t v[3];
   int32_t face;
 };
 
-// The primitives a run of faces becomes, or (prefix sums) where a run's primitives start.
+// The primitives a run of polygons becomes, or (prefix sums) where a run's primitives start.
 struct Counts {
   size_t tris = 0, polygons = 0, corners = 0;
 };
 
 constexpr size_t kFaceBlock = 1024;
 
-// A mesh object's faces, appended in parallel: a triangle stays itself, a polygon that
-// polygon_plane() accepts becomes one polygon (its corners copied to `corners`), any other goes
-// through triangulate_polygon as core/triangle_scene's flatten() does it (the same world
-// positions, the same triangles). Two passes over blocks of faces: count, then fill from each
-// block's offsets, so the result does not depend on the thread count.
-void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
-              HugeVector<glm::vec3>& world, HugeVector<Tri>& tris,
-              std::vector<PolygonPrim>& polygons, std::vector<int32_t>& polygon_faces,
-              HugeVector<glm::vec3>& corners) {
-  const glm::dmat4 m(transform);
-  const auto base = uint32_t(world.size());
-  world.resize(base + mesh.positions.size());
-  tbb::parallel_for(size_t(0), mesh.positions.size(), [&](size_t i) {
-    world[base + i] = glm::vec3(m * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
-  });
-  const size_t faces = mesh.face_count();
+// The flat scene's polygons, in parallel: a triangle stays itself, a polygon that polygon_plane()
+// accepts becomes one polygon (its corners copied to `corners`), any other goes through
+// triangulate_polygon as core/triangle_scene does it (the same positions, the same triangles).
+// Two passes over blocks of polygons: count, then fill from each block's offsets, so the result
+// does not depend on the thread count.
+void add_polygons(const FlatScene& flat, HugeVector<Tri>& tris, std::vector<PolygonPrim>& polygons,
+                  std::vector<int32_t>& polygon_faces, HugeVector<glm::vec3>& corners) {
+  const size_t faces = flat.polygons();
   const size_t blocks = (faces + kFaceBlock - 1) / kFaceBlock;
   const auto gather = [&](size_t f, std::vector<glm::vec3>& out) {
     out.clear();
-    for (uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k) {
-      out.push_back(world[base + mesh.indices[k]]);
-    }
+    for (uint32_t v : flat.polygon(f)) out.push_back(flat.positions[v]);
   };
   std::vector<Counts> at(blocks + 1);
   tbb::parallel_for(size_t(0), blocks, [&](size_t block) {
     std::vector<glm::vec3> face;
     Counts& c = at[block + 1];
     for (size_t f = block * kFaceBlock, end = std::min(faces, f + kFaceBlock); f < end; ++f) {
-      const size_t n = mesh.face_size(f);
+      const size_t n = flat.polygon(f).size();
       if (n == 3) {
         ++c.tris;
         continue;
@@ -265,7 +257,6 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
       }
     }
   });
-  at[0] = {tris.size(), polygons.size(), corners.size()};
   for (size_t b = 0; b < blocks; ++b) {
     at[b + 1] = {at[b].tris + at[b + 1].tris, at[b].polygons + at[b + 1].polygons,
                  at[b].corners + at[b + 1].corners};
@@ -280,11 +271,11 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
     std::vector<glm::uvec3> local;
     Counts c = at[block];
     for (size_t f = block * kFaceBlock, end = std::min(faces, f + kFaceBlock); f < end; ++f) {
-      const uint32_t begin = mesh.face_offsets[f], n = uint32_t(mesh.face_size(f));
-      const int32_t id = first_face + int32_t(f);
-      const uint32_t* idx = mesh.indices.data() + begin;
+      const std::span<const uint32_t> idx = flat.polygon(f);
+      const auto n = uint32_t(idx.size());
+      const int32_t id = flat.face[f];
       if (n == 3) {
-        tris[c.tris++] = Tri{{base + idx[0], base + idx[1], base + idx[2]}, id};
+        tris[c.tris++] = Tri{{idx[0], idx[1], idx[2]}, id};
         continue;
       }
       gather(f, face);
@@ -300,11 +291,24 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
       exact.assign(face.begin(), face.end());
       local.clear();
       triangulate_polygon(exact, local);
-      for (const glm::uvec3& l : local) {
-        tris[c.tris++] = Tri{{base + idx[l.x], base + idx[l.y], base + idx[l.z]}, id};
-      }
+      for (const glm::uvec3& l : local) tris[c.tris++] = Tri{{idx[l.x], idx[l.y], idx[l.z]}, id};
     }
   });
+}
+
+// See RayScene: per axis, the scene's centre rounded to float where the scene lies more than 4
+// half-extents from 0 (each corner is then within a factor 2 of it, so subtracting it is exact),
+// else 0.
+glm::dvec3 ray_space_shift(const Bounds& b) {
+  glm::dvec3 shift(0.0);
+  if (b.empty()) return shift;
+  for (int k = 0; k < 3; ++k) {
+    const double centre = 0.5 * (b.min[k] + b.max[k]), half = 0.5 * (b.max[k] - b.min[k]);
+    if (std::isfinite(centre) && std::isfinite(half) && std::fabs(centre) > 4 * half) {
+      shift[k] = double(static_cast<float>(centre));
+    }
+  }
+  return shift;
 }
 
 }  // namespace
@@ -312,30 +316,25 @@ void add_mesh(const Mesh& mesh, const glm::mat4& transform, int32_t first_face,
 void RayScene::build(const Scene& scene) {
   first_face_ = scene.first_face_ids();
   const std::vector<int32_t>& first_face = first_face_;
-  HugeVector<glm::vec3> world;
+  shift_ = ray_space_shift(scene.bounds());
+  const glm::dmat4 to_ray = glm::translate(glm::dmat4(1.0), -shift_);
+  FlatScene flat = flatten(scene);
+  HugeVector<glm::vec3>& world = flat.positions;  // in ray space from here on
+  if (shift_ != glm::dvec3(0.0)) {
+    const glm::vec3 s(shift_);
+    tbb::parallel_for(size_t(0), world.size(), size_t(16384), [&](size_t begin) {
+      for (size_t i = begin, end = std::min(world.size(), begin + 16384); i < end; ++i) {
+        world[i] -= s;
+      }
+    });
+  }
   HugeVector<Tri> tris;  // scene order
   std::vector<int32_t> polygon_faces;
   shapes_.polygons.clear();
   shapes_.corners.clear();
-  // Sized once: growing them object by object would copy them and touch fresh pages each time.
-  size_t positions = 0, triangles = 0;
-  for (const Object& obj : scene.objects) {
-    if (obj.kind != Object::Kind::kMesh) continue;
-    const Mesh& mesh = scene.meshes[obj.mesh];
-    positions += mesh.positions.size();
-    triangles += mesh.indices.size() - 2 * mesh.face_count();
-  }
-  world.reserve(positions);
-  tris.reserve(triangles);
   shapes_.spheres.clear();
   planes_.clear();
-  for (size_t o = 0; o < scene.objects.size(); ++o) {
-    const Object& obj = scene.objects[o];
-    if (obj.kind == Object::Kind::kMesh) {
-      add_mesh(scene.meshes[obj.mesh], obj.transform, first_face[o], world, tris, shapes_.polygons,
-               polygon_faces, shapes_.corners);
-    }
-  }
+  add_polygons(flat, tris, shapes_.polygons, polygon_faces, shapes_.corners);
   // Only when some position is not finite do the triangles need a (sequential) filtering pass.
   const bool all_finite = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, world.size(), 16384), true,
@@ -362,7 +361,7 @@ void RayScene::build(const Scene& scene) {
     const Object& obj = scene.objects[o];
     if (obj.kind == Object::Kind::kPlane) {
       // The normal goes through the inverse transpose, so it stays normal to the moved plane.
-      const glm::dmat4 m(obj.transform);
+      const glm::dmat4 m = to_ray * glm::dmat4(obj.transform);
       const glm::dvec3 point(m * glm::dvec4(glm::dvec3(obj.plane.point), 1.0));
       const glm::dvec3 normal =
           glm::transpose(glm::inverse(glm::dmat3(m))) * glm::dvec3(obj.plane.normal);
@@ -376,7 +375,7 @@ void RayScene::build(const Scene& scene) {
       continue;
     }
     if (obj.kind != Object::Kind::kSphere) continue;
-    const glm::dmat4 m(obj.transform);
+    const glm::dmat4 m = to_ray * glm::dmat4(obj.transform);
     const glm::dmat4 inv = glm::inverse(m);
     const glm::dvec3 c(obj.sphere.center);
     const double r = obj.sphere.radius;
@@ -413,7 +412,7 @@ void RayScene::build(const Scene& scene) {
     if (obj.kind != Object::Kind::kCsg) continue;
     bvh::Box b;
     bool skipped = false;
-    if (shapes_.csg.add(scene, obj, first_face[o], b, skipped)) {
+    if (shapes_.csg.add(scene, obj, first_face[o], shift_, b, skipped)) {
       csg_boxes.push_back(b);
       csg_faces.push_back(first_face[o]);
     }

@@ -189,8 +189,8 @@ class RayCast final : public Algorithm {
     const double half_h =
         persp ? std::tan(glm::radians(view.camera.fovy) * 0.5) : view.camera.ortho;
     const double half_w = half_h * view.width / view.height;
-    auto to_view = [&](const glm::dvec3& p) {
-      const glm::dvec3 d = p - view.camera.eye;
+    auto to_view = [&](const glm::dvec3& p) {  // p in the ray space (RayScene::shift)
+      const glm::dvec3 d = p + scene_.shift() - view.camera.eye;
       return glm::dvec3(glm::dot(d, basis.right), glm::dot(d, basis.up),
                         glm::dot(d, basis.forward));
     };

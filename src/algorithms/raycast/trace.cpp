@@ -169,7 +169,8 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const Surface
     if (cos > 0) light += glm::dvec3(light_.color) * (1 - ambient) * cos * visible(to_light, kFar);
   }
   for (const PointLight& l : point_lights_) {
-    const glm::dvec3 d = glm::dvec3(l.position) - glm::dvec3(origin);
+    // Light positions are in the world; the tracer works in the ray space (RayScene::shift).
+    const glm::dvec3 d = glm::dvec3(l.position) - c.rays.shift() - glm::dvec3(origin);
     const double dist = glm::length(d);
     if (!(dist > 0)) continue;
     const double cos = glm::dot(n, d / dist);
@@ -226,7 +227,7 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
                         Cull cull, Frame& frame) const {
   const int w = view.width, h = view.height;
   const int n = std::max(1, options.samples);
-  const PixelRays pixel(view);
+  const PixelRays pixel(view, rays.shift());
   const auto tnear = float(view.camera.near);
   const float tmax = std::nextafter(float(view.camera.far), kFar);
   frame.color.resize(size_t(w) * h);

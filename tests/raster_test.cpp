@@ -49,7 +49,7 @@ TEST(TriangleSetup, DepthPlaneIsAnchoredAtTheTriangle) {
       const long double b1 = ((px - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (py - sy[0])) / d;
       const long double b2 = ((sx[1] - sx[0]) * (py - sy[0]) - (px - sx[0]) * (sy[1] - sy[0])) / d;
       const long double exact = sz[0] + b1 * (sz[1] - sz[0]) + b2 * (sz[2] - sz[0]);
-      worst = std::max(worst, double(std::fabs((long double)t.z.at(x, y) - exact)));
+      worst = std::max(worst, double(std::fabs((long double)t.z_at(x, y) - exact)));
       ++pixels;
     }
   }

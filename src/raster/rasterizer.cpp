@@ -25,18 +25,20 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   tiles_x_ = (width_ + tile_w_ - 1) / tile_w_, tiles_y_ = (height_ + tile_h_ - 1) / tile_h_;
   const int tiles = tiles_x_ * tiles_y_;
   const Viewport vp(view);
-  const glm::dmat4 view_m = view_matrix(view.camera);
-  const glm::dmat4 mvp = projection_matrix(view.camera, double(width_) / height_) * view_m;
-  const double near = view.camera.near, far = view.camera.far;
+  const glm::dmat4 mvp =
+      projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
+  const Camera& cam = view.camera;
+  const bool perspective = cam.projection == Projection::kPerspective;
+  // View-axis depth of a clip-space vertex: w under perspective; from z (linear) orthographically.
+  const auto depth_of = [&](const glm::dvec4& c) {
+    return perspective ? c.w : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near));
+  };
 
-  // Every vertex once: clip space, and view-axis depth (-z in eye space).
+  // Every vertex once, to clip space.
   clip_.resize(input.positions.size());
-  depth_.resize(input.positions.size());
   tbb::parallel_for(size_t{0}, clip_.size(), kVertexBlock, [&](size_t begin) {
     for (size_t i = begin, end = std::min(clip_.size(), begin + kVertexBlock); i < end; ++i) {
-      const glm::dvec4 p(glm::dvec3(input.positions[i]), 1.0);
-      clip_[i] = mvp * p;
-      depth_[i] = -glm::dot(glm::dvec4(view_m[0][2], view_m[1][2], view_m[2][2], view_m[3][2]), p);
+      clip_[i] = mvp * glm::dvec4(glm::dvec3(input.positions[i]), 1.0);
     }
   });
 
@@ -57,17 +59,17 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
       const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
       const uint32_t* corner = input.corners.data();
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (uint32_t k = first; k < last; ++k) {
-        lo = std::min(lo, depth_[corner[k]]), hi = std::max(hi, depth_[corner[k]]);
-      }
-      // Rounded outwards, so the float range holds every depth of the primitive.
-      range_[prim] = {std::nextafter(float(std::max(lo, near)), -INFINITY),
-                      std::nextafter(float(std::min(hi, far)), INFINITY)};
+      double lo = depth_of(clip_[corner[first]]), hi = lo;
       for (uint32_t k = first + 1; k + 1 < last; ++k) {
         const glm::dvec4 fan[3] = {clip_[corner[first]], clip_[corner[k]], clip_[corner[k + 1]]};
         setup_triangle(vp, fan, prim, chunk.triangles, counts);
+        for (int i = 1; i < 3; ++i)
+          lo = std::min(lo, depth_of(fan[i])), hi = std::max(hi, depth_of(fan[i]));
       }
+      // Within near and far (so positive), widened by a few float ulps so that the float range
+      // holds every depth the primitive has.
+      range_[prim] = {float(std::max(lo, cam.near) * (1 - 0x1p-22)),
+                      float(std::min(hi, cam.far) * (1 + 0x1p-22))};
     }
     // Counting sort by tile keeps the drawing order within each tile.
     const auto tiles_of = [&](const RasterTriangle& r, auto&& fn) {
@@ -100,23 +102,37 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
                            std::span<const WorldPlane> planes, const TileRect& r,
                            Frame& frame) const {
   const RayGenerator rays(view);
+  const PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
+  const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
+  const glm::dvec3 oy = r01.origin - r00.origin, dy = r01.direction - r00.direction;
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
-    for (int x = r.x0; x < r.x1; ++x) {
-      const size_t p = frame.pixel(x, y);
+    const glm::dvec3 o_row = r00.origin + oy * double(y), d_row = r00.direction + dy * double(y);
+    for (int x = r.x0; x < r.x1;) {
+      size_t p = frame.pixel(x, y);
       const int32_t prim = frame.face[p];
       if (prim < 0) {
         frame.depth[p] = std::numeric_limits<float>::infinity();
+        ++x;
         continue;
       }
-      ++covered;
-      frame.face[p] = input.face[size_t(prim)];
-      // The ray's view-axis component is 1, so its parameter is view-axis depth.
-      const PixelRay ray = rays.at(x + 0.5, y + 0.5);
+      // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
+      // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
+      // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
       const WorldPlane& pl = planes[size_t(prim)];
-      const double depth = (pl.d - glm::dot(pl.n, ray.origin)) / glm::dot(pl.n, ray.direction);
+      const double num0 = pl.d - glm::dot(pl.n, o_row), num_x = -glm::dot(pl.n, ox);
+      const double den0 = glm::dot(pl.n, d_row), den_x = glm::dot(pl.n, dx);
+      // Kept in the primitive's own depth range: a primitive seen nearly edge-on covers pixel
+      // centres only through snapping, and there the ray grazes its plane.
       const glm::vec2 range = range_[size_t(prim)];
-      frame.depth[p] = std::clamp(std::isfinite(depth) ? float(depth) : range.y, range.x, range.y);
+      const int32_t face = input.face[size_t(prim)];
+      for (; x < r.x1 && frame.face[p] == prim; ++x, ++p) {
+        const double depth = (num0 + num_x * x) / (den0 + den_x * x);
+        frame.depth[p] =
+            std::clamp(std::isfinite(depth) ? float(depth) : range.y, range.x, range.y);
+        frame.face[p] = face;
+        ++covered;
+      }
     }
   }
   return covered;

@@ -109,8 +109,7 @@ class Rasterizer {
   };
   std::vector<Chunk> chunks_;
   std::vector<glm::dvec4> clip_;  // clip-space positions of the input's vertices
-  std::vector<double> depth_;     // their view-axis depth
-  std::vector<glm::vec2> range_;  // per primitive set up this frame: its depth range
+  std::vector<glm::vec2> range_;  // per primitive set up: its view-axis depth range
   SetupCounts counts_;
   int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;
 };

@@ -66,7 +66,7 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
   // wherever the triangle lies, and stepping from there adds only the distance within the triangle.
   const int64_t anchor_x = t.xmin * kSubpixel + half, anchor_y = t.ymin * kSubpixel + half;
   const double inv_area = 1.0 / double(area < 0 ? -area : area);
-  t.z = {0, 0, 0, t.xmin, t.ymin};
+  t.z = {};
   for (int i = 0; i < 3; ++i) {
     const ScreenVertex& a = s[i];
     const ScreenVertex& b = s[(i + 1) % 3];

@@ -24,12 +24,10 @@ inline constexpr int64_t kSubpixel = int64_t{1} << kSubpixelBits;
 // coordinates below 2^26 and edge-function products well inside 64 bits.
 inline constexpr double kGuardBandPixels = 131072.0;
 
-// A plane over integer pixel indices, v(x, y) at the centre of pixel (x, y): c at the anchor pixel
-// (x0, y0) and the steps a, b per pixel in x and y.
+// A plane over integer pixel indices: c at the centre of its triangle's anchor pixel (xmin, ymin)
+// and the steps a, b per pixel in x and y (RasterTriangle::z_at evaluates it).
 struct PixelPlane {
   double a = 0, b = 0, c = 0;
-  int32_t x0 = 0, y0 = 0;
-  double at(int x, int y) const { return c + a * (x - x0) + b * (y - y0); }
 };
 
 struct RasterTriangle {
@@ -39,6 +37,9 @@ struct RasterTriangle {
   int32_t xmin, xmax, ymin, ymax;  // covered-pixel bounds, clamped to the image
   PixelPlane z;                    // window z in [0, 1] (0 = near plane)
   uint32_t prim;                   // the primitive it belongs to (raster/rasterizer's input)
+
+  // Window z at the centre of pixel (x, y).
+  double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }
 };
 
 // Per-view constants of the viewport transform.

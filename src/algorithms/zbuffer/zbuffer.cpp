@@ -117,7 +117,7 @@ class ZBuffer final : public Algorithm {
             Stored* depth = zbuf.data() + row;
             int32_t* win = winner + row;
             uint32_t* count = tested.data() + row;
-            double z = t.z.at(x0, y);
+            double z = t.z_at(x0, y);
             for (int x = x0; x <= x1; ++x, z += t.z.a) {
               const Stored v = Traits::encode(z);
               ++count[x];

@@ -213,6 +213,24 @@ TEST(RayCast, PacketsFindWhatSingleRaysFind) {
   hwy::SetSupportedTargetsForTest(0);  // back to what the CPU has
 }
 
+// The option packets=off casts every primary ray alone: the same frame, bit for bit.
+TEST(RayCast, PacketsOffGiveTheSameFrame) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/armadillo.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
+  for (const Scene& s : {default_scene(), load_scene(path)}) {
+    const View v = test::framed(s, 320, 240);
+    auto rc = make_algorithm("raycast");
+    rc->build(s);
+    RenderOptions o;
+    const Frame packets = rc->render(v, o);
+    o.params["packets"] = "off";
+    const Frame single = rc->render(v, o);
+    EXPECT_EQ(packets.face, single.face);
+    EXPECT_EQ(0, std::memcmp(packets.depth.data(), single.depth.data(),
+                             packets.depth.size() * sizeof(float)));
+  }
+}
+
 // A packet lane whose ray does not enter a leaf's box takes no hit in that leaf, since its ray
 // alone would not reach it. The leaf's box here is deliberately smaller than its triangle (no build
 // makes such a tree, but box and triangle tests round independently, so a lane can miss a box by a

@@ -21,9 +21,11 @@ inline int tile_count(const View& view) {
 
 // Calls on_pixel(tile, x, y, hit, counts) once for every pixel, from one task per tile (tile in
 // [0, tile_count(view))); hit.prim == kTriangle for the background. Hits are kept for
-// near <= t <= far, t being view-axis depth.
+// near <= t <= far, t being view-axis depth. With `packets` false each ray goes down the wide tree
+// alone (the same hits: a packet lane finds what its ray finds alone).
 template <class F>
-void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pixel) {
+void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pixel,
+                  bool packets = true) {
   const int w = view.width, h = view.height;
   const int tiles_x = (w + kTile - 1) / kTile;
   const PixelRays rays(view, scene.shift());
@@ -64,7 +66,13 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
             px[l] = x, py[l] = y;
           }
         }
-        scene.intersect(packet, start);
+        if (packets) {
+          scene.intersect(packet, start);
+        } else {
+          for (int l = 0; l < packet.size; ++l) {
+            scene.intersect<false>(packet.ray[l], packet.hit[l], packet.counts[l], start.wide);
+          }
+        }
         for (int l = 0; l < packet.size; ++l) {
           on_pixel(tile, px[l], py[l], packet.hit[l], packet.counts[l]);
         }

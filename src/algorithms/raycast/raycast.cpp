@@ -78,22 +78,24 @@ class RayCast final : public Algorithm {
     const Cull cull = to_cull(options.cull);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-      raycast::cast_primary(scene_, view, cull,
-                            [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
-                              TileCounts& tc = tile_counts_[size_t(tile)];
-                              const size_t p = frame.pixel(x, y);
-                              if (hit.prim != raycast::kTriangle) {
-                                frame.face[p] = scene_.face_of(hit);
-                                frame.depth[p] = hit.t;
-                                ++tc.hits;
-                              } else {
-                                frame.face[p] = -1;
-                                frame.depth[p] = std::numeric_limits<float>::infinity();
-                              }
-                              visited_[p] = counts.nodes;
-                              tc.nodes += counts.nodes;
-                              tc.tests += counts.tests;
-                            });
+      raycast::cast_primary(
+          scene_, view, cull,
+          [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
+            TileCounts& tc = tile_counts_[size_t(tile)];
+            const size_t p = frame.pixel(x, y);
+            if (hit.prim != raycast::kTriangle) {
+              frame.face[p] = scene_.face_of(hit);
+              frame.depth[p] = hit.t;
+              ++tc.hits;
+            } else {
+              frame.face[p] = -1;
+              frame.depth[p] = std::numeric_limits<float>::infinity();
+            }
+            visited_[p] = counts.nodes;
+            tc.nodes += counts.nodes;
+            tc.tests += counts.tests;
+          },
+          option(options, "packets") == "on");
     });
 
     TileCounts total;
@@ -268,6 +270,11 @@ const AlgorithmInfo& raycast_info() {
     Capabilities& c = i.capabilities;
     c.spheres = c.planes = c.csg = true;
     c.supersampling = c.ray_tracing = true;
+    c.options = {{"packets",
+                  "primary rays in 4 x 2 SIMD packets down the binary tree, or one at a time down "
+                  "the 8-wide tree (the frame is the same; the statistics differ)",
+                  {"on", "off"},
+                  "on"}};
     return i;
   }();
   return info;

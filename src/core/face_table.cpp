@@ -37,12 +37,13 @@ void add_csg_faces(const Scene& scene, const Object& o, size_t first, FaceTable&
         t.point[f0 + size_t(f)] = glm::vec3(m * glm::dvec4(corner, 1.0));
       }
     } else if (n.op == CsgNode::Op::kMesh) {
+      // The leaf's world corners as the ray caster sees them (core/flat_scene).
       const Mesh& mesh = scene.meshes[n.mesh];
+      FlatScene leaf_flat;
+      append_mesh(leaf_flat, mesh, m, int32_t(f0));
       for (size_t f = 0; f < mesh.face_count(); ++f) {
         corners.clear();
-        for (uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k) {
-          corners.emplace_back(m * glm::dvec4(glm::dvec3(mesh.positions[mesh.indices[k]]), 1.0));
-        }
+        for (uint32_t c : leaf_flat.polygon(f)) corners.emplace_back(leaf_flat.positions[c]);
         t.normal[f0 + f] = unit_or_zero(newell_normal(corners));
         t.point[f0 + f] = glm::vec3(corners[0]);
         t.material[f0 + f] = n.material.value_or(o.material.value_or(mesh.face_material[f]));

@@ -178,4 +178,13 @@ void triangulate_polygon(std::span<const glm::dvec2> polygon, std::vector<glm::u
   out.emplace_back(ring[0], ring[1], ring[2]);
 }
 
+Rect bounds_of(std::span<const glm::dvec2> p) {
+  Rect r{p[0], p[0]};
+  for (const glm::dvec2& q : p) {
+    r.min = glm::min(r.min, q);
+    r.max = glm::max(r.max, q);
+  }
+  return r;
+}
+
 }  // namespace vsd

@@ -35,6 +35,9 @@ struct Rect {
   glm::dvec2 min{0.0}, max{0.0};
 };
 
+// The smallest Rect holding the polygon's corners (at least one).
+Rect bounds_of(std::span<const glm::dvec2> polygon);
+
 // The shoelace area: positive when the corners turn from +x towards +y (orient2d's +1), negative
 // for the other winding. Rounded like any sum of products (not exact).
 double signed_area(std::span<const glm::dvec2> polygon);

@@ -12,15 +12,6 @@
 namespace vsd {
 namespace {
 
-Rect bounds_of(std::span<const glm::dvec2> p) {
-  Rect r{p[0], p[0]};
-  for (const glm::dvec2& q : p) {
-    r.min = glm::min(r.min, q);
-    r.max = glm::max(r.max, q);
-  }
-  return r;
-}
-
 // Boxes whose interiors are apart: polygons inside them cannot overlap.
 bool apart(const Rect& a, const Rect& b) {
   return a.max.x <= b.min.x || b.max.x <= a.min.x || a.max.y <= b.min.y || b.max.y <= a.min.y;

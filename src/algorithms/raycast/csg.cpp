@@ -410,34 +410,11 @@ void CsgSolids::intervals(const Ray& ray, uint32_t solid, std::vector<CsgBound>&
   out = sc.lists[0];
 }
 
-bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hit) const {
+template <class F>
+void CsgSolids::for_each_boundary(const Ray& ray, uint32_t solid, float tmax, F&& f) const {
   const Solid& s = solids_[solid];
   float enter;
-  // The whole line is needed only when the segment [tnear, hit.t) can reach the solid.
-  if (!hit_box(s.box, ray, hit.t, enter)) return false;
-  Scratch& sc = scratch();
-  evaluate(ray, s, sc);
-  const std::vector<CsgBound>& result = sc.lists[0];
-  for (size_t k = 0; k < result.size(); ++k) {
-    const auto t = static_cast<float>(result[k].t);
-    if (t < ray.tnear) continue;
-    if (!(t < hit.t)) return false;
-    // Even bounds enter the result: front faces.
-    const int8_t sign = k % 2 == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);
-    if (ray.keep_sign != 0 && sign != ray.keep_sign) continue;
-    hit.t = t;
-    hit.prim = prim;
-    hit.u = hit.v = 0;
-    hit.sub = result[k].sub;
-    return true;
-  }
-  return false;
-}
-
-void CsgSolids::intersect_all(const Ray& ray, uint32_t solid, uint32_t prim, float tmax,
-                              std::vector<Hit>& out) const {
-  const Solid& s = solids_[solid];
-  float enter;
+  // The whole line is needed only when the segment [tnear, tmax) can reach the solid.
   if (!hit_box(s.box, ray, tmax, enter)) return;
   Scratch& sc = scratch();
   evaluate(ray, s, sc);
@@ -446,10 +423,29 @@ void CsgSolids::intersect_all(const Ray& ray, uint32_t solid, uint32_t prim, flo
     const auto t = static_cast<float>(result[k].t);
     if (t < ray.tnear) continue;
     if (!(t < tmax)) return;
+    // Even bounds enter the result: front faces.
     const int8_t sign = k % 2 == 0 ? kFrontSign : static_cast<int8_t>(-kFrontSign);
     if (ray.keep_sign != 0 && sign != ray.keep_sign) continue;
-    out.push_back({t, prim, 0, 0, result[k].sub});
+    if (!f(t, result[k].sub)) return;
   }
+}
+
+bool CsgSolids::intersect(const Ray& ray, uint32_t solid, uint32_t prim, Hit& hit) const {
+  bool found = false;
+  for_each_boundary(ray, solid, hit.t, [&](float t, uint32_t sub) {
+    hit = {t, prim, 0, 0, sub};
+    found = true;
+    return false;  // the first is the nearest
+  });
+  return found;
+}
+
+void CsgSolids::intersect_all(const Ray& ray, uint32_t solid, uint32_t prim, float tmax,
+                              std::vector<Hit>& out) const {
+  for_each_boundary(ray, solid, tmax, [&](float t, uint32_t sub) {
+    out.push_back({t, prim, 0, 0, sub});
+    return true;
+  });
 }
 
 const CsgSolids::Leaf& CsgSolids::leaf_of(const Solid& s, uint32_t surface) const {

@@ -102,6 +102,10 @@ class CsgSolids {
   static Scratch& scratch();
 
   const Leaf& leaf_of(const Solid& s, uint32_t surface) const;
+  // Calls f(t, sub) for the solid's boundaries with ray.tnear <= t < tmax that culling keeps,
+  // nearest first, while f returns true.
+  template <class F>
+  void for_each_boundary(const Ray& ray, uint32_t solid, float tmax, F&& f) const;
   // Leaves the solid's intervals in scratch.lists[0].
   void evaluate(const Ray& ray, const Solid& s, Scratch& scratch) const;
   // The leaf's inside intervals along `line` (tnear = -inf, unculled).

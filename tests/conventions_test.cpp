@@ -203,8 +203,7 @@ TEST_P(Conventions, OptionsTheAlgorithmDoesNotHonourAreRefused) {
   o = {};
   o.vector_output = true;
   EXPECT_EQ(refused(o, "--svg"), !caps.vector_output);
-  for (DepthFormat fmt : {DepthFormat::kFloat32, DepthFormat::kUnorm24, DepthFormat::kUnorm16,
-                          DepthFormat::kReversedFloat32}) {
+  for (DepthFormat fmt : kDepthFormats) {
     o = {};
     o.depth_format = fmt;
     const std::vector<DepthFormat> ok = formats_of(GetParam());

@@ -17,6 +17,10 @@ enum class CullMode { kNone, kBack, kFront };
 // spreads float precision evenly over view depth. The Frame's depth output is view-axis depth in
 // every case.
 enum class DepthFormat { kFloat32, kUnorm24, kUnorm16, kReversedFloat32 };
+// Every depth format, in the order the CLI lists them.
+inline constexpr DepthFormat kDepthFormats[] = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
+                                                DepthFormat::kUnorm16,
+                                                DepthFormat::kReversedFloat32};
 
 struct RenderOptions {
   CullMode cull = CullMode::kNone;

@@ -13,10 +13,6 @@
 
 namespace vsd::cli {
 
-inline constexpr DepthFormat kDepthFormats[] = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
-                                                DepthFormat::kUnorm16,
-                                                DepthFormat::kReversedFloat32};
-
 struct ViewFlags {
   int width = 960, height = 720;
   std::string eye, target, up;  // "X,Y,Z"

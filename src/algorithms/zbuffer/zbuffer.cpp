@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 #include <type_traits>
 
@@ -91,9 +92,12 @@ class ZBuffer final : public Algorithm {
     std::vector<uint32_t>& tested = tested_;
     int32_t* winner = frame.face.data();
     size_t culled = 0;
-    const std::vector<uint8_t> drawn = cull_faces(faces_, view.camera, options.cull, culled);
+    std::vector<uint8_t> drawn;
     RasterInput input = input_;
-    if (options.cull != CullMode::kNone) input.drawn = drawn;
+    if (options.cull != CullMode::kNone) {
+      drawn = cull_faces(faces_, view.camera, options.cull, culled);
+      input.drawn = drawn;
+    }
     const bool bands = option(options, "bins") == "bands";
 
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
@@ -210,8 +214,7 @@ const AlgorithmInfo& zbuffer_info() {
         "zbuffer",
         "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
         {}};
-    i.capabilities.depth_formats = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
-                                    DepthFormat::kUnorm16, DepthFormat::kReversedFloat32};
+    i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
     i.capabilities.options = {{"bins",
                                "how the picture is cut for the threads: bands of 16 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",

@@ -59,12 +59,14 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
       const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
       const uint32_t* corner = input.corners.data();
-      double lo = depth_of(clip_[corner[first]]), hi = lo;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (uint32_t k = first; k < last; ++k) {
+        const double d = depth_of(clip_[corner[k]]);
+        lo = std::min(lo, d), hi = std::max(hi, d);
+      }
       for (uint32_t k = first + 1; k + 1 < last; ++k) {
         const glm::dvec4 fan[3] = {clip_[corner[first]], clip_[corner[k]], clip_[corner[k + 1]]};
         setup_triangle(vp, fan, prim, chunk.triangles, counts);
-        for (int i = 1; i < 3; ++i)
-          lo = std::min(lo, depth_of(fan[i])), hi = std::max(hi, depth_of(fan[i]));
       }
       // Within near and far (so positive), widened by a few float ulps so that the float range
       // holds every depth the primitive has.

@@ -96,7 +96,8 @@ class Rasterizer {
   // that primitive's face id, and frame.depth the view-axis depth at which the pixel-centre ray
   // meets planes[primitive], clamped to the primitive's depth range (a primitive seen nearly
   // edge-on covers pixel centres only through snapping, and there the ray grazes its plane);
-  // elsewhere face -1 and depth +inf. Returns the pixels covered.
+  // elsewhere face -1 and depth +inf. Returns the pixels covered. `view` and `input` are those
+  // of the last setup().
   size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
                  const TileRect& r, Frame& frame) const;
 

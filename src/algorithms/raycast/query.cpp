@@ -56,6 +56,17 @@ struct SceneQuery::Impl {
   mutable std::mutex arenas_mutex;
   mutable std::map<int, tbb::task_arena> arenas;
 
+  // A query ray prepared for the ray caster's space (RayScene::shift), and its nearest (kAnyHit:
+  // any) hit within its bounds.
+  Prepared prepared(const Ray& ray) const { return prepare(ray, scene.shift()); }
+  template <bool kAnyHit>
+  bool intersect(const Prepared& p, Hit& h) const {
+    h = Hit{};
+    h.t = p.tmax;
+    RayCounts counts;
+    return scene.intersect<kAnyHit>(p.ray, h, counts);
+  }
+
   glm::dvec2 barycentric(const Hit& h) const {
     return scene.prim(h.prim).shape == raycast::kTriangle ? glm::dvec2(h.u, h.v) : glm::dvec2(0.0);
   }
@@ -106,25 +117,20 @@ SceneQuery::SceneQuery(SceneQuery&&) noexcept = default;
 SceneQuery& SceneQuery::operator=(SceneQuery&&) noexcept = default;
 
 RayHit SceneQuery::first_hit(const Ray& ray) const {
-  const Prepared p = prepare(ray, impl_->scene.shift());
+  const Prepared p = impl_->prepared(ray);
   Hit h;
-  h.t = p.tmax;
-  RayCounts counts;
-  if (!impl_->scene.intersect<false>(p.ray, h, counts)) return {};
+  if (!impl_->intersect<false>(p, h)) return {};
   return impl_->describe(p.ray, h);
 }
 
 bool SceneQuery::occluded(const Ray& ray) const {
-  const Prepared p = prepare(ray, impl_->scene.shift());
   Hit h;
-  h.t = p.tmax;
-  RayCounts counts;
-  return impl_->scene.intersect<true>(p.ray, h, counts);
+  return impl_->intersect<true>(impl_->prepared(ray), h);
 }
 
 void SceneQuery::all_hits(const Ray& ray, std::vector<RayHit>& out) const {
   out.clear();
-  const Prepared p = prepare(ray, impl_->scene.shift());
+  const Prepared p = impl_->prepared(ray);
   thread_local std::vector<Hit> hits;
   hits.clear();
   RayCounts counts;
@@ -192,11 +198,9 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
   check_size(out.barycentric, rays.size(), "barycentric");
   const raycast::RayScene& scene = impl_->scene;
   impl_->parallel(rays.size(), threads, [&](size_t i) {
-    const Prepared p = prepare(rays[i], scene.shift());
+    const Prepared p = impl_->prepared(rays[i]);
     Hit h;
-    h.t = p.tmax;
-    RayCounts counts;
-    if (!scene.intersect<false>(p.ray, h, counts)) {
+    if (!impl_->intersect<false>(p, h)) {
       if (!out.face.empty()) out.face[i] = -1;
       if (!out.object.empty()) out.object[i] = -1;
       if (!out.t.empty()) out.t[i] = std::numeric_limits<double>::infinity();

@@ -19,6 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using vsd::test::error_of;
+using vsd::test::expect_contains;
+
 // A bad file: its text, then what the message must say after "<path>" (line and reason).
 struct BadInput {
   std::string text, expected;
@@ -29,23 +32,6 @@ class LoaderTest : public vsd::test::ScratchDirTest {
   // Each case, written to a file with extension `ext`, fails to load with the expected message.
   void expect_rejected(const std::string& ext, const std::vector<BadInput>& cases);
 };
-
-// The message of the vsd::Error that `f` throws ("" and a failure if it throws none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vsd::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a vsd::Error";
-  return "";
-}
-
-void expect_contains(const std::string& message, const std::string& part) {
-  EXPECT_NE(message.find(part), std::string::npos)
-      << "message: " << message << "\nexpected to contain: " << part;
-}
 
 std::vector<uint32_t> face(const vsd::Mesh& m, size_t f) {
   return {m.indices.begin() + m.face_offsets[f], m.indices.begin() + m.face_offsets[f + 1]};

@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::test {
@@ -54,6 +55,23 @@ inline void add_mesh_object(Scene& s, Mesh m, const glm::mat4& transform = glm::
   s.objects.push_back(o);
 }
 
+// The message of the vsd::Error that `f` throws ("" and a failure if it throws none).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const vsd::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a vsd::Error";
+  return "";
+}
+
+inline void expect_contains(const std::string& message, const std::string& part) {
+  EXPECT_NE(message.find(part), std::string::npos)
+      << "message: " << message << "\nexpected to contain: " << part;
+}
+
 // A fresh folder per test, removed afterwards, and a way to write files into it.
 class ScratchDirTest : public ::testing::Test {
  protected:
@@ -67,8 +85,10 @@ class ScratchDirTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
+  // Writes `text` to `name` (which may name subfolders) in the folder.
   std::string write(const std::string& name, const std::string& text) {
     const std::filesystem::path p = dir_ / name;
+    std::filesystem::create_directories(p.parent_path());
     std::ofstream(p, std::ios::binary) << text;
     return p.string();
   }

@@ -1,7 +1,9 @@
 // Loading scenes; writing frames (PNG, NPY, statistics JSON).
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "vsd/export.hpp"
 #include "vsd/frame.hpp"
@@ -10,13 +12,25 @@
 
 namespace vsd {
 
+// What a load may read (docs/limits.md). Only regular files are read: a FIFO, a device or a
+// directory is refused. Files a scene refers to (an OBJ's mtllib, a glTF's buffers, a scene
+// JSON's meshes) must lie, symbolic links resolved, inside the folder of the file named to
+// load_scene or inside one of `allowed_folders` ("/" allows every path). The defaults suit a
+// service that loads files sent by others.
+struct LoadOptions {
+  std::vector<std::string> allowed_folders;
+  // Largest file read (the one named or one it refers to), in bytes.
+  uint64_t max_file_bytes = uint64_t{4} << 30;
+};
+
 // Loads a mesh file (.obj, .off, .ply, .stl, .gltf, .glb) as a one-object scene, or a scene JSON
 // (.json, see docs/scene-format.md). Face order and polygons stay as the file has them. Throws
 // vsd::Error naming the file, the element (line, face, vertex) and the reason.
-VSD_API Scene load_scene(const std::string& path);
+VSD_API Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
 // Loads one mesh file (no scene JSON). Materials the file declares are appended to `materials`.
-VSD_API Mesh load_mesh(const std::string& path, std::vector<Material>& materials);
+VSD_API Mesh load_mesh(const std::string& path, std::vector<Material>& materials,
+                       const LoadOptions& options = {});
 
 // Checks a scene after construction: finite coordinates, indices in range, faces with >= 3 corners,
 // material indices in range. Throws vsd::Error naming the element.

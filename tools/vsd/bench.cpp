@@ -40,7 +40,7 @@ void run_bench(const BenchFlags& f) {
     check_options(algos.back()->info(), options);
   }
   progress.update("loading " + f.scene);
-  const Scene scene = load_scene_or_default(f.scene);
+  const Scene scene = f.view.load_scene_or_default(f.scene);
   for (const auto& a : algos) check_scene(a->info(), scene);
   const View view = f.view.view(scene);
 

@@ -50,7 +50,7 @@ void run_render(const RenderFlags& f) {
   options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
   check_options(algo->info(), options);  // before the (possibly long) load
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
-  const Scene scene = load_scene_or_default(f.scene);
+  const Scene scene = f.view.load_scene_or_default(f.scene);
   report_degenerate_faces(scene, progress);
   report_transparency(scene, algo->info(), progress);
   const View view = f.view.view(scene);

@@ -42,6 +42,9 @@ void ViewFlags::add_to(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--option", params,
                  "an algorithm's own option NAME=VALUE, repeatable (see vsd algos --details)");
+  app.add_option("--allow-path", allow_paths,
+                 "a folder the scene's files may refer into besides the scene's own, repeatable "
+                 "(/ allows every path)");
 }
 
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text) {
@@ -144,8 +147,10 @@ RenderOptions ViewFlags::options() const {
   return o;
 }
 
-Scene load_scene_or_default(const std::string& path) {
-  return path.empty() ? default_scene() : load_scene(path);
+Scene ViewFlags::load_scene_or_default(const std::string& path) const {
+  LoadOptions options;
+  options.allowed_folders = allow_paths;
+  return path.empty() ? default_scene() : load_scene(path, options);
 }
 
 }  // namespace vsd::cli

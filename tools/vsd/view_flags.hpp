@@ -22,6 +22,7 @@ struct ViewFlags {
   int threads = 0;
   int samples = 1, max_depth = 0;
   std::vector<std::string> params;  // NAME=VALUE
+  std::vector<std::string> allow_paths;
 
   void add_to(CLI::App& app);
   // The view for `scene`: its own camera if it has one, else one that frames its bounds; then every
@@ -29,12 +30,12 @@ struct ViewFlags {
   View view(const Scene& scene) const;
   // The render options the flags give. Throws vsd::Error for a malformed --option.
   RenderOptions options() const;
+  // Loads SCENE (a mesh file or scene JSON) with the folders --allow-path allows, or the built-in
+  // default scene when `path` is empty.
+  Scene load_scene_or_default(const std::string& path) const;
 };
 
 // Parses "X,Y,Z" into a vector; throws vsd::Error("--flag: ...") if malformed or not finite.
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text);
-
-// Loads SCENE (a mesh file or scene JSON), or the built-in default scene when `path` is empty.
-Scene load_scene_or_default(const std::string& path);
 
 }  // namespace vsd::cli

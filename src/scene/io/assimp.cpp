@@ -69,9 +69,10 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
-Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials) {
+Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials,
+                      const FileAccess& files) {
   // assimp reports a missing file in its own words; keep the message every loader gives.
-  check_readable(path);
+  files.read(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene || !scene->mRootNode) throw Error(path + ": " + one_line(importer.GetErrorString()));

@@ -1,11 +1,8 @@
-// load_scene / load_mesh: pick the reader by file extension, then count degenerate faces.
+// load_scene / load_mesh: pick the reader by file extension, read through the load's FileAccess,
+// then count degenerate faces.
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <memory>
 
 #include "core/polygon.hpp"
 #include "scene/io/loaders.hpp"
@@ -15,42 +12,6 @@
 namespace vsd {
 
 namespace io {
-
-namespace {
-
-using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
-
-File open_for_reading(const std::string& path) {
-  std::error_code ec;
-  // fopen opens a directory without complaint; reading it fails later with a vaguer message.
-  if (std::filesystem::is_directory(path, ec)) {
-    throw Error(path + ": cannot open: " + std::strerror(EISDIR));
-  }
-  File f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
-  return f;
-}
-
-}  // namespace
-
-void check_readable(const std::string& path) { open_for_reading(path); }
-
-std::string read_file(const std::string& path) {
-  const File f = open_for_reading(path);
-  // One read into a buffer of the file's size, then on to the end in case the size was unknown
-  // (a pipe) or the file grew.
-  std::error_code ec;
-  const uintmax_t size = std::filesystem::file_size(path, ec);
-  std::string text(ec ? 0 : static_cast<size_t>(size), '\0');
-  text.resize(std::fread(text.data(), 1, text.size(), f.get()));
-  char chunk[1 << 16];
-  size_t n = 0;
-  while (!std::ferror(f.get()) && (n = std::fread(chunk, 1, sizeof chunk, f.get())) > 0) {
-    text.append(chunk, n);
-  }
-  if (std::ferror(f.get())) throw Error(path + ": cannot read: " + std::strerror(errno));
-  return text;
-}
 
 void count_degenerate_faces(Mesh& mesh) {
   std::vector<glm::dvec3> corners;
@@ -96,35 +57,45 @@ Format format_of(const std::string& path) {
 
 }  // namespace
 
-Mesh load_mesh(const std::string& path, std::vector<Material>& materials) {
+namespace io {
+
+Mesh load_mesh(const std::string& path, std::vector<Material>& materials, const FileAccess& files) {
   Mesh mesh;
   switch (format_of(path)) {
     case Format::kOff:
-      mesh = io::read_off(path, io::read_file(path));
+      mesh = read_off(path, files.read(path));
       break;
     case Format::kObj:
-      mesh = io::read_obj(path, io::read_file(path), materials);
+      mesh = read_obj(path, files.read(path), materials, files);
       break;
     case Format::kPly:
-      mesh = io::read_ply(path, io::read_file(path));
+      mesh = read_ply(path, files.read(path));
       break;
     case Format::kAssimp:
-      mesh = io::read_with_assimp(path, materials);
+      mesh = read_with_assimp(path, materials, files);
       break;
     case Format::kJson:
       throw Error(path + ": is a scene JSON, not a mesh file");
   }
   if (mesh.face_count() == 0) throw Error(path + ": has no faces");
-  io::count_degenerate_faces(mesh);
+  count_degenerate_faces(mesh);
   return mesh;
 }
 
-Scene load_scene(const std::string& path) {
+}  // namespace io
+
+Mesh load_mesh(const std::string& path, std::vector<Material>& materials,
+               const LoadOptions& options) {
+  return io::load_mesh(path, materials, io::FileAccess(path, options));
+}
+
+Scene load_scene(const std::string& path, const LoadOptions& options) {
+  const io::FileAccess files(path, options);
   Scene scene;
   if (format_of(path) == Format::kJson) {
-    scene = io::read_scene_json(path, io::read_file(path));
+    scene = io::read_scene_json(path, files.read(path), files);
   } else {
-    scene.meshes.push_back(load_mesh(path, scene.materials));
+    scene.meshes.push_back(io::load_mesh(path, scene.materials, files));
     scene.objects.emplace_back();
   }
   validate(scene);

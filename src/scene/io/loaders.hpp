@@ -5,24 +5,27 @@
 #include <string_view>
 #include <vector>
 
+#include "scene/io/files.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::io {
 
-// The whole file; throws "<path>: cannot open: <reason>".
-std::string read_file(const std::string& path);
-// Throws like read_file if the file cannot be opened for reading.
-void check_readable(const std::string& path);
+// load_mesh, reading through `files` (a scene JSON's meshes are read under the scene's rules).
+Mesh load_mesh(const std::string& path, std::vector<Material>& materials, const FileAccess& files);
 
 // Strict readers of our own: assimp hides out-of-range indices, bad numbers and truncation in these
 // formats (and hangs on some broken PLY headers).
 Mesh read_off(const std::string& path, std::string_view text);
-Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials);
+// The OBJ's mtllib files are read through `files`.
+Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials,
+              const FileAccess& files);
 Mesh read_ply(const std::string& path, std::string_view text);
 // STL, glTF and GLB through assimp: the file's meshes in node order, node transforms baked in.
-Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials);
+Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials,
+                      const FileAccess& files);
 
-Scene read_scene_json(const std::string& path, std::string_view text);
+// The scene's mesh files are read through `files`.
+Scene read_scene_json(const std::string& path, std::string_view text, const FileAccess& files);
 
 // Counts faces of (near) zero area or with a repeated corner into mesh.degenerate_faces.
 void count_degenerate_faces(Mesh& mesh);

@@ -34,8 +34,9 @@ bool is_free_form_statement(std::string_view s) {
 
 // Reads an .mtl file into `out` (by material name). Kd r [g b] is the base colour; d [-halo] is
 // the opacity, else 1 - Tr.
-void read_mtl(const std::string& path, std::unordered_map<std::string, Material>& out) {
-  const std::string text = read_file(path);
+void read_mtl(const std::string& path, std::unordered_map<std::string, Material>& out,
+              const FileAccess& files) {
+  const std::string text = files.read(path);
   LineReader lines(text);
   std::string_view line, token;
   Material* current = nullptr;
@@ -94,7 +95,8 @@ constexpr const char* kIndexKind[3] = {"", "texture ", "normal "};
 
 }  // namespace
 
-Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials) {
+Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials,
+              const FileAccess& files) {
   LineReader lines(text);
   std::string_view raw, token;
   std::string joined;  // a statement continued over lines with '\'
@@ -214,17 +216,20 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
       if (inserted) used_names.push_back(name);
       slot = it->second;
     } else if (keyword == "mtllib") {
-      // Usually one file; a name with blanks is tried whole before splitting it.
-      const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-      std::vector<std::filesystem::path> files{folder / std::string(tokens.rest())};
+      // Usually one file; a name with blanks is tried whole before splitting it. Each must lie
+      // where the load may read.
+      const std::string where = path + ":" + std::to_string(lines.number()) + ": mtllib";
+      const std::string whole(tokens.rest());
+      std::vector<std::string> names{whole};
       std::error_code ec;
-      if (!std::filesystem::exists(files[0], ec)) {
-        files.clear();
-        while (tokens.next(token)) files.push_back(folder / std::string(token));
+      if (!std::filesystem::exists(std::filesystem::path(path).parent_path() / whole, ec)) {
+        names.clear();
+        while (tokens.next(token)) names.emplace_back(token);
       }
       // A missing library is not an error: its materials fall back to the default colours.
-      for (const auto& file : files) {
-        if (std::filesystem::exists(file, ec)) read_mtl(file.string(), library);
+      for (const std::string& name : names) {
+        const std::string file = files.resolve(path, name, where);
+        if (std::filesystem::exists(file, ec)) read_mtl(file, library, files);
       }
     } else if (keyword == "l" || keyword == "p") {
       fail(std::string(keyword == "l" ? "lines ('l')" : "points ('p')") +

@@ -24,8 +24,7 @@ using Json = nlohmann::ordered_json;
 
 class SceneReader {
  public:
-  explicit SceneReader(const std::string& path)
-      : path_(path), folder_(std::filesystem::path(path).parent_path()) {
+  SceneReader(const std::string& path, const FileAccess& files) : path_(path), files_(files) {
     material_index_[scene_.materials[0].name] = 0;
   }
 
@@ -182,10 +181,9 @@ class SceneReader {
       const std::string w = child(where, name);
       Mesh mesh;
       if (m.is_string()) {
-        std::filesystem::path file(m.get<std::string>());
-        if (file.is_relative()) file = folder_ / file;
+        const std::string file = files_.resolve(path_, m.get<std::string>(), path_ + ": " + w);
         try {
-          mesh = load_mesh(file.string(), scene_.materials);
+          mesh = load_mesh(file, scene_.materials, files_);
         } catch (const Error& e) {
           fail(w, e.what());
         }
@@ -547,14 +545,14 @@ class SceneReader {
   }
 
   std::string path_;
-  std::filesystem::path folder_;
+  const FileAccess& files_;
   Scene scene_;
   std::map<std::string, uint32_t> mesh_index_, material_index_;
 };
 
 }  // namespace
 
-Scene read_scene_json(const std::string& path, std::string_view text) {
+Scene read_scene_json(const std::string& path, std::string_view text, const FileAccess& files) {
   Json root;
   try {
     root = Json::parse(text, nullptr, true, /*ignore_comments=*/true);
@@ -572,7 +570,7 @@ Scene read_scene_json(const std::string& path, std::string_view text) {
     throw Error(path +
                 ": malformed JSON: " + (end != std::string::npos ? what.substr(end + 2) : what));
   }
-  return SceneReader(path).read(root);
+  return SceneReader(path, files).read(root);
 }
 
 }  // namespace vsd::io

@@ -163,6 +163,59 @@ TEST_F(SceneJsonTest, MeshFilesAreRelativeToTheJsonFolder) {
   EXPECT_EQ(s.meshes[0].face_size(0), 4u);
 }
 
+TEST_F(SceneJsonTest, KeysGivenTwiceAreErrors) {
+  // nlohmann::json would keep the last one silently.
+  expect_error(R"({"objects": [], "objects": []})", "objects: given twice");
+  expect_error(scene_with_object(R"({"mesh": "tri", "material": "a", "material": "b"})"),
+               "objects[0].material: given twice (a key may appear once per object)", false);
+  expect_error(std::string(R"({"meshes": {)") + kTriangle + ", " + kTriangle +
+                   R"(}, "objects": [{"mesh": "tri"}]})",
+               "meshes.tri: given twice", true);
+  // The same key in two objects is fine.
+  const std::string path =
+      write("ok.json", scene_with_object(R"({"mesh": "tri"}, {"mesh": "tri"})"));
+  EXPECT_EQ(vsd::load_scene(path).objects.size(), 2u);
+}
+
+TEST_F(SceneJsonTest, DeepNestingIsRefusedQuickly) {
+  // CSG nested thousands of levels deep: every level's element path is a string of the path so
+  // far, so reading it took time and memory quadratic in the depth (8000 levels: 13 s, 800 MB).
+  auto nested = [](int levels) {
+    std::string open, close;
+    for (int i = 0; i < levels; ++i) {
+      open += R"({"union": [)";
+      close += R"(, {"sphere": {"center": [1, 0, 0], "radius": 1}}]})";
+    }
+    return R"({"objects": [{"csg": )" + open + R"({"sphere": {"center": [0, 0, 0], "radius": 1}})" +
+           close + "}]}";
+  };
+  const std::string message = error_of(nested(20000));
+  vsd::test::expect_contains(message, "nested deeper than 256 levels");
+  EXPECT_LT(message.size(), 300u) << message;
+  // Plain arrays too.
+  expect_error(R"({"objects": )" + std::string(300, '[') + std::string(300, ']') + "}",
+               "objects[0][0][0]...[0][0][0][0]: nested deeper than 256 levels", false);
+  // 100 levels of CSG are fine.
+  const std::string path = write("deep.json", nested(100));
+  EXPECT_EQ(vsd::load_scene(path).objects.size(), 1u);
+}
+
+TEST_F(SceneJsonTest, NumbersBeyondTheirTypeSayWhat) {
+  // 2^64 - 1 was reported as "index -1"; 1e39 as "inf" and without the file's name.
+  expect_error(std::string(R"({"meshes": {"t": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],)") +
+                   R"( "faces": [[0, 1, 18446744073709551615]]}}, "objects": [{"mesh": "t"}]})",
+               "meshes.t.faces[0][2]: index 18446744073709551615 out of range (0..2)", false);
+  expect_error(std::string(R"({"meshes": {"t": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],)") +
+                   R"( "faces": [[0, 1, -3]]}}, "objects": [{"mesh": "t"}]})",
+               "meshes.t.faces[0][2]: index -3 out of range (0..2)", false);
+  expect_error(
+      std::string(R"({"meshes": {"t": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 1e39]],)") +
+          R"( "faces": [[0, 1, 2]]}}, "objects": [{"mesh": "t"}]})",
+      "meshes.t.positions[2][2]: 1e+39 is beyond the float range", true);
+  expect_error(R"({"objects": [{"sphere": {"center": [0, 0, 0], "radius": 1e300}}]})",
+               "objects[0].sphere.radius: 1e+300 is beyond the float range", true);
+}
+
 TEST_F(SceneJsonTest, MalformedJson) {
   expect_error("{\"objects\": [\n  {\"mesh\": }\n]}", "malformed JSON at line 2, column ");
   expect_error("", "malformed JSON at line 1, column ");

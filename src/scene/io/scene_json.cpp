@@ -3,16 +3,21 @@
 // that name the file and the element's path, e.g. "scene.json: objects[2].mesh: unknown mesh
 // 'teapot'".
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_access.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/io/loaders.hpp"
+#include "scene/io/text.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
@@ -103,6 +108,23 @@ class SceneReader {
     }
     return {number(j[0], item(where, 0)), number(j[1], item(where, 1)),
             number(j[2], item(where, 2))};
+  }
+
+  // A point or vector stored as float: each number must fit (a double such as 1e39 does not).
+  glm::vec3 float3(const Json& j, const std::string& where) {
+    const glm::dvec3 v = vec3(j, where);
+    for (int k = 0; k < 3; ++k) fits_float(v[k], item(where, size_t(k)));
+    return glm::vec3(v);
+  }
+
+  float fits_float(double v, const std::string& where) {
+    constexpr double kMax = std::numeric_limits<float>::max();
+    if (std::abs(v) > kMax) {
+      char s[64];
+      std::snprintf(s, sizeof s, "%g is beyond the float range (|x| <= %.7g)", v, kMax);
+      fail(where, s);
+    }
+    return static_cast<float>(v);
   }
 
   glm::vec3 color(const Json& j, const std::string& where) {
@@ -205,7 +227,7 @@ class SceneReader {
     const std::string wp = where + ".positions", wf = where + ".faces";
     const Json& positions = array(required(m, where, "positions"), wp, "[x, y, z] positions");
     for (size_t i = 0; i < positions.size(); ++i) {
-      mesh.positions.emplace_back(vec3(positions[i], item(wp, i)));
+      mesh.positions.push_back(float3(positions[i], item(wp, i)));
     }
     const Json& faces = array(required(m, where, "faces"), wf, "faces");
     if (faces.empty()) fail(wf, "must not be empty");
@@ -221,8 +243,9 @@ class SceneReader {
         if (!i.is_number_integer()) {
           fail(item(w, k), "expected an integer vertex index, got " + i.dump());
         }
-        if (i.get<int64_t>() < 0 || i.get<int64_t>() >= static_cast<int64_t>(positions.size())) {
-          fail(item(w, k), "index " + std::to_string(i.get<int64_t>()) + " out of range " +
+        // The parser keeps integers >= 0 unsigned (up to 2^64 - 1) and negative ones signed.
+        if (!i.is_number_unsigned() || i.get<uint64_t>() >= positions.size()) {
+          fail(item(w, k), "index " + i.dump() + " out of range " +
                                (positions.empty() ? "(there are no positions)" : range));
         }
         mesh.indices.push_back(i.get<uint32_t>());
@@ -273,7 +296,7 @@ class SceneReader {
   InfinitePlane plane(const Json& j, const std::string& where) {
     object(j, where, {"point", "normal"});
     InfinitePlane p;
-    if (j.contains("point")) p.point = glm::vec3(vec3(j["point"], where + ".point"));
+    if (j.contains("point")) p.point = float3(j["point"], where + ".point");
     if (j.contains("normal")) {
       // Checked as the float the scene keeps: 1e-50 is zero there, 1e50 infinite.
       p.normal = glm::vec3(vec3(j["normal"], where + ".normal"));
@@ -287,8 +310,9 @@ class SceneReader {
 
   Sphere sphere(const Json& j, const std::string& where) {
     object(j, where, {"center", "radius"});
-    return {glm::vec3(vec3(required(j, where, "center"), where + ".center")),
-            static_cast<float>(positive(required(j, where, "radius"), where + ".radius"))};
+    return {
+        float3(required(j, where, "center"), where + ".center"),
+        fits_float(positive(required(j, where, "radius"), where + ".radius"), where + ".radius")};
   }
 
   // A CSG node: exactly one of "union", "intersection", "difference" (an array of two or more
@@ -339,8 +363,8 @@ class SceneReader {
         break;
       case CsgNode::Op::kBox: {
         object(v, w, {"min", "max"});
-        node.min = glm::vec3(vec3(required(v, w, "min"), w + ".min"));
-        node.max = glm::vec3(vec3(required(v, w, "max"), w + ".max"));
+        node.min = float3(required(v, w, "min"), w + ".min");
+        node.max = float3(required(v, w, "max"), w + ".max");
         for (int k = 0; k < 3; ++k) {
           if (!(node.max[k] > node.min[k])) {
             fail(item(w + ".max", size_t(k)), "must be greater than min[" + std::to_string(k) +
@@ -529,7 +553,7 @@ class SceneReader {
       const std::string w = item(where, i);
       object(j[i], w, {"position", "color", "intensity"});
       PointLight l;
-      l.position = glm::vec3(vec3(required(j[i], w, "position"), w + ".position"));
+      l.position = float3(required(j[i], w, "position"), w + ".position");
       if (j[i].contains("color")) {
         const glm::dvec3 c = vec3(j[i]["color"], w + ".color");
         if (c.x < 0 || c.y < 0 || c.z < 0) fail(w + ".color", "must not be negative");
@@ -550,12 +574,96 @@ class SceneReader {
   std::map<std::string, uint32_t> mesh_index_, material_index_;
 };
 
+// Watches the parse for what nlohmann::json accepts but a scene must not have: a key given twice
+// in one object (the parser would keep the last silently) and nesting deeper than kMaxJsonDepth
+// (our reader walks CSG trees recursively, and every level's element path is a string).
+class ParseGuard {
+ public:
+  static constexpr int kMaxJsonDepth = 256;
+
+  explicit ParseGuard(const std::string& path) : path_(path) {}
+
+  bool operator()(int depth, nlohmann::detail::parse_event_t event, Json& parsed) {
+    using Event = nlohmann::detail::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (depth >= kMaxJsonDepth) {
+          throw Error(path_ + ": " + where() + (where().empty() ? "" : ": ") +
+                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        }
+        levels_.push_back({event == Event::object_start, {}, {}, 0});
+        break;
+      case Event::key: {
+        Level& l = levels_.back();
+        l.key = parsed.get<std::string>();
+        if (!l.keys.insert(l.key).second) {
+          throw Error(path_ + ": " + where() + ": given twice (a key may appear once per object)");
+        }
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        levels_.pop_back();
+        next_item();
+        break;
+      case Event::value:
+        next_item();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Level {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    size_t index;
+  };
+
+  void next_item() {
+    if (!levels_.empty() && !levels_.back().object) ++levels_.back().index;
+  }
+
+  // The element being parsed, as the reader names elements: objects[2].csg.union[0]; levels in
+  // the middle of a deep path are left out.
+  std::string where() const {
+    std::vector<std::string> parts;
+    for (const Level& l : levels_) {
+      if (!l.object) {
+        parts.push_back("[" + std::to_string(l.index) + "]");
+      } else if (!l.key.empty()) {
+        parts.push_back((parts.empty() ? "" : ".") + quote_key(l.key));
+      }
+    }
+    constexpr size_t kShown = 4;
+    std::string w;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      if (i == kShown && parts.size() > 2 * kShown + 1) {
+        w += "...";
+        i = parts.size() - kShown;
+      }
+      w += parts[i];
+    }
+    return w;
+  }
+
+  static std::string quote_key(const std::string& key) {
+    const std::string q = quote(key);
+    return q.substr(1, q.size() - 2);
+  }
+
+  const std::string& path_;
+  std::vector<Level> levels_;
+};
+
 }  // namespace
 
 Scene read_scene_json(const std::string& path, std::string_view text, const FileAccess& files) {
   Json root;
   try {
-    root = Json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    root = Json::parse(text, ParseGuard(path), true, /*ignore_comments=*/true);
   } catch (const Json::parse_error& e) {
     // nlohmann says "[json.exception.parse_error.101] parse error at line L, column C: reason".
     const std::string what = e.what();

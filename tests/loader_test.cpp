@@ -131,7 +131,9 @@ TEST_F(LoaderTest, OffRejectsBadInput) {
                       {"OFF\n4 2 0\n0 0 0\n1 0 0\n1 -inf 0\n0 1 0\n4 0 1 2 3\n3 0 2 1\n",
                        ":5: vertex 2 has a non-finite coordinate ('-inf')"},
                       {"OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1e999 0\n4 0 1 2 3\n3 0 2 1\n",
-                       ":6: vertex 3 has a non-finite coordinate ('1e999')"},
+                       ":6: vertex 3 has a coordinate beyond the float range ('1e999')"},
+                      {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 -1e39 0\n3 0 1 2\n",
+                       ":5: vertex 2 has a coordinate beyond the float range ('-1e39')"},
                       {"OFF\n4 2 0\n0 0 0\n1 O 0\n1 1 0\n0 1 0\n4 0 1 2 3\n3 0 2 1\n",
                        ":4: vertex 1: 'O' is not a number"},
                       {"OFF\n4 2 0\n0 0 0\n1 0\n1 1 0\n0 1 0\n4 0 1 2 3\n3 0 2 1\n",
@@ -291,6 +293,8 @@ TEST_F(LoaderTest, ObjRejectsBadInput) {
           {v + "f 1 2\n", ":6: face 1 has 2 corners (a face needs at least 3)"},
           {"v 0 0 0\nv nan 0 0\n", ":2: vertex 2 has a non-finite coordinate ('nan')"},
           {"v 0 0 0\nv 1 inf 0\n", ":2: vertex 2 has a non-finite coordinate ('inf')"},
+          {"v 0 0 0\nv 1 0 1e39\n",
+           ":2: vertex 2 has a coordinate beyond the float range ('1e39')"},
           {"v 0 0 0\nv 1 x 0\n", ":2: vertex 2: 'x' is not a number"},
           {"v 0 0 0\nv 1 0\n", ":2: vertex 2 has 2 coordinates (needs 3)"},
           {v + "l 1 2\n", ":6: lines ('l') are not supported"},
@@ -309,6 +313,30 @@ TEST_F(LoaderTest, ObjRejectsBadMtl) {
   const std::string obj2 =
       write("uses2.obj", "mtllib bad2.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   expect_contains(error_of([&] { load(obj2); }), mtl2 + ":2: opacity must be in [0, 1]");
+  // Both used to pass silently.
+  const std::vector<BadInput> cases = {
+      {"newmtl a\nKd 2 0.5 0\n", ":2: Kd must be in [0, 1]"},
+      {"newmtl a\nKd 0.5 -0.1 0\n", ":2: Kd must be in [0, 1]"},
+      {"newmtl a\nKd 0.5\nwhatever 1\n", ":3: unknown statement 'whatever'"},
+      {std::string("\x7f"
+                   "ELF\x02\x01\x01",
+                   7) +
+           "\n",
+       ":1: unknown statement '?ELF?\?\?'"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string m = write("case" + std::to_string(i) + ".mtl", cases[i].text);
+    const std::string o =
+        write("case" + std::to_string(i) + ".obj",
+              "mtllib case" + std::to_string(i) + ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    expect_contains(error_of([&] { load(o); }), m + cases[i].expected);
+  }
+  // What real MTL files carry besides Kd, d and Tr is read past.
+  write("full.mtl",
+        "newmtl a\nNs 96\nKa 1 1 1\nKd 0.6 0.6 0.6\nKs 0.5 0.5 0.5\nKe 0 0 0\nNi 1.45\n"
+        "d 1\nillum 2\nmap_Kd tex.png\nmap_Bump -bm 1 n.png\nPr 0.5\n");
+  const std::string ok = write("full.obj", "mtllib full.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_NO_THROW(load(ok));
 }
 
 // --- PLY ---------------------------------------------------------------------------------------
@@ -385,6 +413,14 @@ TEST_F(LoaderTest, PlyRejectsBadInput) {
           {ply(kPlyVertices, "4 0 1 2 3\n3 0 -2 1\n"), ":15: face 1 index -2 out of range (0..3)"},
           {ply("0 0 0\n1 0 0\n1 nan 0\n0 1 0\n", faces),
            ":12: vertex 2 has a non-finite coordinate (y = nan)"},
+          {ply("0 0 0\n1 0 0\n1 1 0\n0 1 1e39\n", faces),
+           ":13: vertex 3 has a coordinate beyond the float range (z = 1e+39)"},
+          // Which x the data means would be a guess (it used to take the last silently).
+          {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float x\n"
+           "property float y\nproperty float z\nend_header\n",
+           ":5: element 'vertex' has a second property named 'x'"},
+          {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement vertex 3\n",
+           ":5: a second element named 'vertex'"},
           {ply("0 0 0\n1 0 0\n1 1 0\n0 inf 0\n", faces),
            ":13: vertex 3 has a non-finite coordinate (y = inf)"},
           {ply(kPlyVertices, "4 0 1 2 3\n2 0 1\n"),

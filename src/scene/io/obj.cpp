@@ -32,6 +32,17 @@ bool is_free_form_statement(std::string_view s) {
   return false;
 }
 
+// MTL statements we read past: colours, maps and options we do not use (Wavefront's MTL and the
+// common PBR extension). Anything else is an error, so a file that is not MTL is not taken as one.
+bool is_ignored_mtl_statement(std::string_view s) {
+  for (std::string_view k :
+       {"Ka",    "Ks",   "Ke",   "Ns", "Ni", "Tf", "illum", "sharpness", "bump",  "disp",
+        "decal", "refl", "norm", "Pr", "Pm", "Ps", "Pc",    "Pcr",       "aniso", "anisor"}) {
+    if (s == k) return true;
+  }
+  return s.starts_with("map_");
+}
+
 // Reads an .mtl file into `out` (by material name). Kd r [g b] is the base colour; d [-halo] is
 // the opacity, else 1 - Tr.
 void read_mtl(const std::string& path, std::unordered_map<std::string, Material>& out,
@@ -62,7 +73,8 @@ void read_mtl(const std::string& path, std::unordered_map<std::string, Material>
       has_d = false;
       continue;
     }
-    if (token != "Kd" && token != "d" && token != "Tr") continue;
+    if (is_ignored_mtl_statement(token)) continue;
+    if (token != "Kd" && token != "d" && token != "Tr") fail("unknown statement " + quote(token));
     if (!current) fail(std::string(token) + " before the first newmtl");
     if (token == "Kd") {
       const float r = number(tokens, "Kd");
@@ -81,6 +93,10 @@ void read_mtl(const std::string& path, std::unordered_map<std::string, Material>
     }
     if (!tokens.rest().empty()) fail("unexpected " + quote(tokens.rest()));
     if (current->opacity < 0.0f || current->opacity > 1.0f) fail("opacity must be in [0, 1]");
+    const glm::vec3& c = current->base_color;
+    if (!(c.r >= 0 && c.r <= 1 && c.g >= 0 && c.g <= 1 && c.b >= 0 && c.b <= 1)) {
+      fail("Kd must be in [0, 1], as in a scene JSON's base_color");
+    }
   }
 }
 
@@ -161,7 +177,7 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
         }
         if (!parse_float(token, p[k])) fail(vertex() + ": " + quote(token) + " is not a number");
         if (!std::isfinite(p[k])) {
-          fail(vertex() + " has a non-finite coordinate (" + quote(token) + ")");
+          fail(vertex() + " " + non_finite_coordinate(token));
         }
       }
       // Optional w, or a vertex colour r g b (a common extension), or both.

@@ -88,7 +88,7 @@ Mesh read_off(const std::string& path, std::string_view text) {
         fail("vertex " + std::to_string(v) + ": " + quote(token) + " is not a number");
       }
       if (!std::isfinite(p[k])) {
-        fail("vertex " + std::to_string(v) + " has a non-finite coordinate (" + quote(token) + ")");
+        fail("vertex " + std::to_string(v) + " " + non_finite_coordinate(token));
       }
     }
     if (!extras && !tokens.rest().empty()) {

@@ -158,6 +158,12 @@ class Source {
       // Coordinates end up as floats; parsing straight to float rounds once.
       float f = 0;
       if (!parse_float(t, f)) fail(record() + " " + name + ": " + quote(t) + " is not a number");
+      if (std::isinf(f)) {
+        // Beyond float range: return the double, so a coordinate says how big it was.
+        double d = f;
+        std::from_chars(t.data(), t.data() + t.size(), d);
+        return d;
+      }
       return f;
     }
     int64_t i = 0;
@@ -221,6 +227,10 @@ Mesh read_ply(const std::string& path, std::string_view text) {
       }
       e.name = name;
       e.count = static_cast<uint64_t>(n);
+      // Which one the data means would be a guess.
+      for (const Element& other : elements) {
+        if (other.name == e.name) fail("a second element named " + quote(name));
+      }
       elements.push_back(std::move(e));
     } else if (token == "property") {
       if (elements.empty()) fail("a property before the first element");
@@ -244,6 +254,12 @@ Mesh read_ply(const std::string& path, std::string_view text) {
              quote(trim(line)));
       }
       p.name = name;
+      for (const Property& other : elements.back().properties) {
+        if (other.name == p.name) {
+          fail("element " + quote(elements.back().name) + " has a second property named " +
+               quote(name));
+        }
+      }
       elements.back().properties.push_back(std::move(p));
     } else if (token == "end_header") {
       ended = true;
@@ -317,8 +333,12 @@ Mesh read_ply(const std::string& path, std::string_view text) {
           for (int k = 0; k < 3; ++k) {
             if (xyz[k] != static_cast<int>(i)) continue;
             if (!std::isfinite(v) || std::fabs(v) > std::numeric_limits<float>::max()) {
-              source.fail(source.record() + " has a non-finite coordinate (" + prop.name + " = " +
-                          std::to_string(v) + ")");
+              char value[32];
+              std::snprintf(value, sizeof value, "%g", v);
+              source.fail(source.record() + " has a " +
+                          (std::isfinite(v) ? "coordinate beyond the float range"
+                                            : "non-finite coordinate") +
+                          " (" + prop.name + " = " + value + ")");
             }
             p[k] = static_cast<float>(v);
           }

@@ -136,4 +136,15 @@ inline std::string quote(std::string_view token) {
   return s + "'";
 }
 
+// How a vertex fails whose coordinate `token` parse_float read as non-finite: a finite number
+// beyond float range ("1e39") is named as such, not as the infinity it became.
+inline std::string non_finite_coordinate(std::string_view token) {
+  double d = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), d);
+  if (ec == std::errc::result_out_of_range || (ec == std::errc() && std::isfinite(d))) {
+    return "has a coordinate beyond the float range (" + quote(token) + ")";
+  }
+  return "has a non-finite coordinate (" + quote(token) + ")";
+}
+
 }  // namespace vsd::io

@@ -139,3 +139,49 @@ TEST_F(FileAccessTest, MissingFileNamesTheReason) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(FileAccessTest, FacesOverTheLimitAreRefused) {
+  // A small scene JSON placing one mesh many times: the faces counted are every object's.
+  write("t.off", kTriangleOff);
+  std::string objects;
+  for (int i = 0; i < 1000; ++i) objects += std::string(i ? ", " : "") + R"({"mesh": "t"})";
+  const std::string json =
+      write("s.json", R"({"meshes": {"t": "t.off"}, "objects": [)" + objects + "]}");
+  vsd::LoadOptions options;
+  options.max_faces = 999;
+  expect_contains(error_of([&] { load(json, options); }),
+                  json +
+                      ": the scene has 1000 faces (every object's, shared meshes counted per "
+                      "object), over the limit of 999 (LoadOptions::max_faces)");
+  options.max_faces = 1000;
+  EXPECT_EQ(load(json, options).face_count(), 1000u);
+}
+
+TEST(SceneLimits, FaceIdsMustFitInt32) {
+  // 2^20 faces placed 2^11 + 1 times: 2^31 + 2^20 faces, more than int32 face ids can number.
+  vsd::Scene scene;
+  vsd::Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  for (int f = 0; f < (1 << 20); ++f) mesh.add_face({0, 1, 2});
+  scene.meshes.push_back(std::move(mesh));
+  scene.objects.resize((1 << 11) + 1);
+  expect_contains(error_of([&] { vsd::validate(scene); }),
+                  "the scene has 2148532224 faces (every object's, shared meshes counted per "
+                  "object); face ids allow at most 2147483647");
+  scene.objects.resize((1 << 11) - 1);
+  EXPECT_NO_THROW(vsd::validate(scene));
+}
+
+TEST_F(FileAccessTest, ValidationErrorsNameTheFile) {
+  // validate() speaks of "mesh 0"; from load_scene the message must also name the file.
+  const std::string json =
+      write("s.json", R"({"meshes": {"t": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], )"
+                      R"("faces": [[0, 1, 2]]}}, "objects": [{"mesh": "t"}], "light": )"
+                      R"({"direction": [0, 0, 0]}})");
+  const std::string message = error_of([&] { load(json); });
+  EXPECT_EQ(message.rfind(json + ": ", 0), 0u) << message;
+}
+
+}  // namespace

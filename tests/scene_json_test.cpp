@@ -216,6 +216,18 @@ TEST_F(SceneJsonTest, NumbersBeyondTheirTypeSayWhat) {
                "objects[0].sphere.radius: 1e+300 is beyond the float range", true);
 }
 
+TEST_F(SceneJsonTest, MessagesQuoteTheFileShort) {
+  // A 300 KB key or name was quoted whole: one error line of 300 KB.
+  const std::string name(300000, 'k');
+  for (const std::string& json : {R"({")" + name + R"(": 1, "objects": []})",
+                                  std::string(R"({"objects": [{"mesh": ")") + name + R"("}]})",
+                                  R"({"meshes": {")" + name + R"(": 3}, "objects": []})"}) {
+    const std::string message = error_of(json);
+    EXPECT_LT(message.size(), 300u) << message.substr(0, 300);
+    vsd::test::expect_contains(message, "kkkkkkkk...");
+  }
+}
+
 TEST_F(SceneJsonTest, MalformedJson) {
   expect_error("{\"objects\": [\n  {\"mesh\": }\n]}", "malformed JSON at line 2, column ");
   expect_error("", "malformed JSON at line 1, column ");

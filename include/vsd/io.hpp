@@ -21,6 +21,9 @@ struct LoadOptions {
   std::vector<std::string> allowed_folders;
   // Largest file read (the one named or one it refers to), in bytes.
   uint64_t max_file_bytes = uint64_t{4} << 30;
+  // Most faces a scene may have, every object's counted (a small scene JSON can place a large
+  // mesh many times); about 10 GB to render at the default.
+  uint64_t max_faces = 100'000'000;
 };
 
 // Loads a mesh file (.obj, .off, .ply, .stl, .gltf, .glb) as a one-object scene, or a scene JSON

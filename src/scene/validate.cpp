@@ -1,5 +1,6 @@
 // Structural checks of a scene, run after every load: everything an algorithm may index or trust.
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -252,6 +253,13 @@ void validate(const Scene& scene) {
       throw Error(name + "material " + std::to_string(*o.material) + " out of range " +
                   range(scene.materials.size()));
     }
+  }
+  // Face ids are int32 (-1 is the background); objects that share a mesh count once each.
+  if (scene.face_count() > size_t{std::numeric_limits<int32_t>::max()}) {
+    throw Error(
+        "the scene has " + std::to_string(scene.face_count()) +
+        " faces (every object's, shared meshes counted per object); face ids allow at most " +
+        std::to_string(std::numeric_limits<int32_t>::max()));
   }
   const DirectionalLight& l = scene.light;
   if (!finite(l.direction) || glm::length(l.direction) == 0) {

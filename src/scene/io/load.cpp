@@ -98,7 +98,16 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     scene.meshes.push_back(io::load_mesh(path, scene.materials, files));
     scene.objects.emplace_back();
   }
-  validate(scene);
+  if (scene.face_count() > options.max_faces) {
+    throw Error(path + ": the scene has " + std::to_string(scene.face_count()) +
+                " faces (every object's, shared meshes counted per object), over the limit of " +
+                std::to_string(options.max_faces) + " (LoadOptions::max_faces)");
+  }
+  try {
+    validate(scene);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
   return scene;
 }
 

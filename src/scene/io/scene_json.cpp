@@ -27,6 +27,12 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+// A key or name from the file, short and printable for a message (io::quote without the quotes).
+std::string unquoted(const std::string& s) {
+  const std::string q = quote(s);
+  return q.substr(1, q.size() - 2);
+}
+
 class SceneReader {
  public:
   SceneReader(const std::string& path, const FileAccess& files) : path_(path), files_(files) {
@@ -51,9 +57,12 @@ class SceneReader {
     throw Error(path_ + ": " + (where.empty() ? "" : where + ": ") + reason);
   }
 
+  // Keys and names are the file's data: quoted short in messages (io::quote, without its quotes).
   static std::string child(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
+    const std::string k = unquoted(key);
+    return where.empty() ? k : where + "." + k;
   }
+
   static std::string item(const std::string& where, size_t i) {
     return where + "[" + std::to_string(i) + "]";
   }
@@ -153,8 +162,15 @@ class SceneReader {
     const auto it = names.find(name);
     if (it == names.end()) {
       std::string known;
-      for (const auto& [n, index] : names) known += (known.empty() ? "" : ", ") + n;
-      fail(where, std::string("unknown ") + what + " '" + name + "'" +
+      size_t listed = 0;
+      for (const auto& [n, index] : names) {
+        if (++listed > 10) {
+          known += ", ...";
+          break;
+        }
+        known += (known.empty() ? "" : ", ") + unquoted(n);
+      }
+      fail(where, std::string("unknown ") + what + " " + quote(name) +
                       (known.empty() ? "" : " (known: " + known + ")"));
     }
     return it->second;
@@ -377,7 +393,7 @@ class SceneReader {
         node.mesh = lookup(mesh_index_, v, w, "mesh");
         const std::string problem = closed_mesh_problem(scene_.meshes[node.mesh]);
         if (!problem.empty()) {
-          fail(w, "mesh '" + v.get<std::string>() + "' does not bound a solid: " + problem);
+          fail(w, "mesh " + quote(v.get<std::string>()) + " does not bound a solid: " + problem);
         }
         break;
       }
@@ -634,7 +650,7 @@ class ParseGuard {
       if (!l.object) {
         parts.push_back("[" + std::to_string(l.index) + "]");
       } else if (!l.key.empty()) {
-        parts.push_back((parts.empty() ? "" : ".") + quote_key(l.key));
+        parts.push_back((parts.empty() ? "" : ".") + unquoted(l.key));
       }
     }
     constexpr size_t kShown = 4;
@@ -647,11 +663,6 @@ class ParseGuard {
       w += parts[i];
     }
     return w;
-  }
-
-  static std::string quote_key(const std::string& key) {
-    const std::string q = quote(key);
-    return q.substr(1, q.size() - 2);
   }
 
   const std::string& path_;

@@ -62,7 +62,7 @@ TEST(FlatScene, TriangulationKeepsFaceIdsAndArea) {
       ell_area += area;
     }
   }
-  EXPECT_DOUBLE_EQ(ell_area, 3.0);  // the L covers three unit squares, ear clipped
+  EXPECT_DOUBLE_EQ(ell_area, 3.0);  // the L covers three unit squares, triangulated
 }
 
 TEST(FlatScene, FaceTableCoversEveryObjectKind) {

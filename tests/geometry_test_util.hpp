@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -67,18 +69,47 @@ inline Poly2 random_grid_star(std::mt19937_64& rng, int cells, int reach = 3) {
   return std::bernoulli_distribution(0.5)(rng) ? reversed(p) : p;
 }
 
-// Whether closed segments ab and cd meet (exact).
-inline bool segments_meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c,
-                          const glm::dvec2& d) {
-  const int o1 = orient2d(a, b, c), o2 = orient2d(a, b, d);
-  const int o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
-  auto within = [](const glm::dvec2& p, const glm::dvec2& q, const glm::dvec2& r) {
-    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
-           r.y <= std::max(p.y, q.y);
-  };
-  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
-  return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) ||
-         (o3 == 0 && within(c, d, a)) || (o4 == 0 && within(c, d, b));
+// Simple polygons of n corners (n a multiple of 4), counter-clockwise, on an integer grid of at
+// most 2^24 per axis, that are hard to triangulate quickly: each has n/2 reflex corners. They serve
+// the triangulation's tests and its benchmark (bench/triangulate_bench.cpp).
+//
+// A comb: n/4 teeth of width 1 standing on a spine.
+inline Poly2 comb(int n) {
+  const int teeth = std::max(1, n / 4);
+  Poly2 p{{0, 0}, {2 * teeth - 1, 0}};
+  for (int t = teeth - 1; t >= 0; --t) {
+    p.push_back({2 * t + 1, 1000});
+    p.push_back({2 * t, 1000});
+    if (t > 0) p.push_back({2 * t, 1}), p.push_back({2 * t - 1, 1});
+  }
+  return p;
+}
+
+// A star: corners alternately on two circles (radii 2^23 and 2^22).
+inline Poly2 star(int n) {
+  Poly2 p;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n, r = k % 2 == 0 ? 0x1p23 : 0x1p22;
+    p.push_back(glm::round(glm::dvec2(r * std::cos(a), r * std::sin(a))));
+  }
+  return p;
+}
+
+// A spiral: an arm of width pi wound round up to 20 times between the Archimedean spirals
+// r = theta + 1 and r = theta + 1 + pi (1e5 grid steps to a unit), out along the outer one and back
+// along the inner one.
+inline Poly2 spiral(int n) {
+  const int arm = std::max(2, n / 2);
+  const double turns = std::clamp(n / 200, 1, 20), end = 2 * std::numbers::pi * turns;
+  Poly2 p;
+  for (int side = 0; side < 2; ++side) {
+    for (int i = 0; i < arm; ++i) {
+      const double t = end * (side == 0 ? i : arm - 1 - i) / (arm - 1);
+      const double r = t + 1 + (side == 0 ? std::numbers::pi : 0.0);
+      p.push_back(glm::round(1e5 * glm::dvec2(r * std::cos(t), r * std::sin(t))));
+    }
+  }
+  return p;
 }
 
 }  // namespace vsd::test

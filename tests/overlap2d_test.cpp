@@ -143,7 +143,7 @@ Overlap reference_overlap(const Poly2& a, const Poly2& b) {
     for (size_t j = 0; j < b.size(); ++j) {
       const auto [p, q] = edge(a, i);
       const auto [r, s] = edge(b, j);
-      meet |= test::segments_meet(p, q, r, s);
+      meet |= segments_meet(p, q, r, s);
       cross |=
           orient2d(p, q, r) * orient2d(p, q, s) < 0 && orient2d(r, s, p) * orient2d(r, s, q) < 0;
     }

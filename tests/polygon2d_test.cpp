@@ -1,15 +1,12 @@
 // 2-D polygons: signed area, exact winding and convexity, exact point in polygon (edges, corners,
-// horizontal edges, points one ulp off an edge), and triangulation of convex and non-convex
-// polygons (random star-shaped ones: triangles wound like the polygon, areas adding up, interiors
-// disjoint by the exact overlap test).
+// horizontal edges, points one ulp off an edge). The triangulation is tested in
+// triangulate_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <vector>
 
-#include "core/overlap2d.hpp"
 #include "core/polygon2d.hpp"
 #include "core/predicates.hpp"
 
@@ -122,80 +119,6 @@ TEST(Polygon2d, PointInNonConvexPolygon) {
     EXPECT_EQ(point_in_polygon({1.5, 3}, p), Containment::kOutside);  // across the notch's mouth
     EXPECT_EQ(point_in_polygon({-1, 3}, p), Containment::kOutside);
     EXPECT_EQ(point_in_polygon({4, 1}, p), Containment::kOutside);
-  }
-}
-
-// A random star-shaped (so simple) polygon around the origin on an even integer grid, with the
-// midpoints of some edges added as collinear corners. The angles are spread enough that rounding
-// to the grid keeps their order.
-Poly random_star(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> jitter(-0.25, 0.25), radius(0.2, 1.0);
-  std::bernoulli_distribution midpoint(0.3);
-  Poly p;
-  for (int k = 0; k < n; ++k) {
-    const double a = 2 * std::numbers::pi * (k + jitter(rng)) / n, r = 128 * radius(rng);
-    p.push_back(2.0 * glm::round(glm::dvec2(r * std::cos(a), r * std::sin(a)) / 2.0));
-  }
-  Poly q;
-  for (int k = 0; k < n; ++k) {
-    q.push_back(p[k]);
-    if (midpoint(rng)) q.push_back((p[k] + p[(k + 1) % n]) / 2.0);
-  }
-  return q;
-}
-
-// The triangles cover the polygon exactly: wound like it, areas adding up, interiors disjoint.
-void check_triangulation(const Poly& p) {
-  std::vector<glm::uvec3> tris;
-  triangulate_polygon(p, tris);
-  const double area = signed_area(p);
-  double sum = 0;
-  for (size_t i = 0; i < tris.size(); ++i) {
-    const Poly ti{p[tris[i].x], p[tris[i].y], p[tris[i].z]};
-    const double a = signed_area(ti);
-    ASSERT_TRUE(a == 0 || (a > 0) == (area > 0)) << "triangle " << i << " wound the wrong way";
-    sum += a;
-    for (size_t j = 0; j < i; ++j) {
-      const Poly tj{p[tris[j].x], p[tris[j].y], p[tris[j].z]};
-      ASSERT_NE(convex_overlap(ti, tj), Overlap::kOverlapping) << i << " " << j;
-    }
-  }
-  ASSERT_NEAR(sum, area, 1e-9 * std::abs(area));
-}
-
-TEST(Polygon2d, TriangulatesConvexAndNonConvexPolygons) {
-  std::vector<glm::uvec3> tris;
-  triangulate_polygon(Poly{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, tris);
-  EXPECT_EQ(tris, (std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}}));  // a fan
-  tris.clear();
-  triangulate_polygon(Poly{{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 0}}, tris);  // repeats dropped
-  EXPECT_EQ(tris, (std::vector<glm::uvec3>{{0, 1, 3}}));
-  tris.clear();
-  triangulate_polygon(Poly{{0, 0}, {1, 1}}, tris);
-  EXPECT_TRUE(tris.empty());
-  const Poly u{{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}};
-  check_triangulation(u);
-  check_triangulation(reversed(u));
-  // A comb, and a polygon whose reflex corner lies exactly on a would-be diagonal.
-  check_triangulation(Poly{{0, 0},
-                           {5, 0},
-                           {5, 3},
-                           {4, 3},
-                           {4, 1},
-                           {3, 1},
-                           {3, 3},
-                           {2, 3},
-                           {2, 1},
-                           {1, 1},
-                           {1, 3},
-                           {0, 3}});
-  check_triangulation(Poly{{0, 0}, {4, 0}, {4, 4}, {2, 2}, {0, 4}});
-  check_triangulation(Poly{{0, 0}, {2, 0}, {4, 0}, {4, 4}, {2, 2}, {0, 4}, {0, 2}});
-  std::mt19937_64 rng(1);
-  for (int k = 0; k < 300; ++k) {
-    const Poly p = random_star(rng, 4 + k % 20);
-    check_triangulation(p);
-    check_triangulation(reversed(p));
   }
 }
 

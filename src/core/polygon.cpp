@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/polygon2d.hpp"
+
 namespace vsd {
 
 glm::dvec3 newell_normal(std::span<const glm::dvec3> c) {
@@ -22,24 +24,17 @@ double cross2(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-bool inside_triangle(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec2& b,
-                     const glm::dvec2& c) {
-  return cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0;
-}
-
 }  // namespace
 
 void triangulate_polygon(std::span<const glm::dvec3> corners, std::vector<glm::uvec3>& out) {
   const uint32_t n = static_cast<uint32_t>(corners.size());
   if (n < 3) return;
-  auto fan = [&] {
-    for (uint32_t i = 1; i + 1 < n; ++i) out.emplace_back(0, i, i + 1);
-  };
   if (n == 3) {
     out.emplace_back(0, 1, 2);
     return;
   }
   // Project onto the plane most facing the normal, keeping the winding counter-clockwise in 2-D.
+  // The projection copies coordinates, so the exact 2-D predicates decide on the corners as given.
   const glm::dvec3 normal = newell_normal(corners);
   const glm::dvec3 a = glm::abs(normal);
   const int drop = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
@@ -53,38 +48,20 @@ void triangulate_polygon(std::span<const glm::dvec3> corners, std::vector<glm::u
     convex = cross2(p[i], p[(i + 1) % n], p[(i + 2) % n]) >= 0;
   }
   if (convex) {
-    fan();
+    for (uint32_t i = 1; i + 1 < n; ++i) out.emplace_back(0, i, i + 1);
     return;
   }
-  // Ear clipping: repeatedly cut off a convex corner whose triangle holds no other corner.
-  std::vector<uint32_t> ring(n);
-  for (uint32_t i = 0; i < n; ++i) ring[i] = i;
+  // Not convex, so at least three distinct corners: the exact 2-D triangulation (O(n log n)). It
+  // skips corners repeating a neighbour in the projection; each gets a triangle of no area there
+  // with its neighbours, so every polygon has n - 2 triangles (core/triangle_scene relies on it).
   const size_t first = out.size();
-  while (ring.size() > 3) {
-    bool cut = false;
-    for (size_t i = 0, m = ring.size(); i < m; ++i) {
-      const uint32_t ia = ring[(i + m - 1) % m], ib = ring[i], ic = ring[(i + 1) % m];
-      if (cross2(p[ia], p[ib], p[ic]) <= 0) continue;
-      bool empty = true;
-      for (uint32_t j : ring) {
-        if (j != ia && j != ib && j != ic && inside_triangle(p[j], p[ia], p[ib], p[ic])) {
-          empty = false;
-          break;
-        }
-      }
-      if (!empty) continue;
-      out.emplace_back(ia, ib, ic);
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i));
-      cut = true;
-      break;
-    }
-    if (!cut) {  // not a simple polygon (or collinear corners): a fan at least covers it
-      out.resize(first);
-      fan();
-      return;
-    }
+  triangulate_polygon(std::span<const glm::dvec2>(p), out);
+  std::vector<bool> used(n, false);
+  for (size_t t = first; t < out.size(); ++t)
+    used[out[t].x] = used[out[t].y] = used[out[t].z] = true;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!used[i]) out.emplace_back(i == 0 ? n - 1 : i - 1, i, i + 1 == n ? 0 : i + 1);
   }
-  out.emplace_back(ring[0], ring[1], ring[2]);
 }
 
 }  // namespace vsd

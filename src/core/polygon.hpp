@@ -13,9 +13,11 @@ namespace vsd {
 glm::dvec3 newell_normal(std::span<const glm::dvec3> corners);
 
 // Triangulates a simple planar polygon (convex or not) into corners.size() - 2 triangles of local
-// corner indices, appended to `out`, each wound like the polygon. Convex polygons become a fan;
-// others are ear-clipped in the polygon's plane. A polygon too degenerate to clip falls back to a
-// fan.
+// corner indices, appended to `out`, each wound like the polygon. Convex polygons become a fan
+// (0, i, i + 1); others are projected onto the axis plane most facing their normal and
+// triangulated there exactly in O(n log n) (core/polygon2d), corners that repeat a neighbour in
+// the projection getting triangles of no area. A polygon whose projection is not simple gets a
+// fan of its distinct corners (and those triangles of no area), which need not cover it.
 void triangulate_polygon(std::span<const glm::dvec3> corners, std::vector<glm::uvec3>& out);
 
 }  // namespace vsd

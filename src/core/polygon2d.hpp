@@ -57,11 +57,17 @@ enum class Containment : uint8_t { kOutside, kBoundary, kInside };
 // simple polygon of either winding; kBoundary when p lies on an edge or is a corner.
 Containment point_in_polygon(const glm::dvec2& p, std::span<const glm::dvec2> polygon);
 
+// Whether the closed segments ab and cd have a point in common (exact).
+bool segments_meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c,
+                   const glm::dvec2& d);
+
 // Triangulates a simple polygon into triangles of local corner indices appended to `out`, each
-// wound like the polygon: a fan for a convex polygon, exact ear clipping otherwise (O(n^2) per ear
-// in the worst case: meant for a face's handful of corners). Triangles may have no area where
-// corners are collinear; repeated corners are skipped. A polygon that is not simple still gets
-// triangles of its corners, but they need not cover it.
+// wound like the polygon: a fan for a convex polygon, otherwise a plane sweep that cuts it into
+// y-monotone pieces and triangulates each in linear time, O(n log n) in all (every decision by
+// orient2d). Repeated consecutive corners (and a last corner repeating the first) are skipped, so
+// a polygon of m distinct corners gets m - 2 triangles; they may have no area where corners are
+// collinear. A polygon that is not simple (the sweep finds its boundary crossing or touching
+// itself) gets a fan of its distinct corners, which need not cover it.
 void triangulate_polygon(std::span<const glm::dvec2> polygon, std::vector<glm::uvec3>& out);
 
 }  // namespace vsd

@@ -1,6 +1,6 @@
 // The scene as triangles, for rasterisers and the oracles: the flattened scene's polygons, each
-// triangulated (core/polygon: a fan when convex, else ear clipping) keeping its face id, so every
-// rasteriser and reference draws the same triangles from the same corners.
+// triangulated (core/polygon: a fan when convex, else a monotone sweep) keeping its face id, so
+// every rasteriser and reference draws the same triangles from the same corners.
 #pragma once
 
 #include <cstdint>

@@ -24,6 +24,7 @@
 #include "core/predicates.hpp"
 #include "geometry_test_util.hpp"
 #include "test_util.hpp"
+#include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
 namespace vsd {
@@ -482,6 +483,35 @@ TEST_F(HugePolygon, LoadsAndRendersWithTheZBufferAndTheRayCaster) {
     }
   }
   EXPECT_GT(covered, size_t(kWidth));  // the spine and some teeth
+}
+
+// docs/limits.md: a face has at most 2^24 corners; one more is refused in one line naming the
+// file (a loaded mesh's name) and the face.
+TEST(Limits, AFaceHasAtMost2To24Corners) {
+  Scene scene;
+  Mesh mesh;
+  mesh.name = "big.off";
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.add_face({0, 1, 2});
+  mesh.indices.resize(3 + size_t(kMaxFaceCorners) + 1);
+  for (size_t i = 3; i < mesh.indices.size(); ++i) mesh.indices[i] = uint32_t(i % 3);
+  mesh.face_offsets = {0, 3, uint32_t(mesh.indices.size())};
+  mesh.face_material = {0, 0};
+  scene.meshes.push_back(std::move(mesh));
+  scene.objects.emplace_back();
+  try {
+    validate(scene);
+    ADD_FAILURE() << "a face of 2^24 + 1 corners was accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "mesh 0 'big.off': face 1 has 16777217 corners (at most 16777216, see "
+                 "docs/limits.md)");
+  }
+  // One corner fewer is accepted.
+  Mesh& big = scene.meshes[0];
+  big.indices.pop_back();
+  big.face_offsets.back() -= 1;
+  EXPECT_NO_THROW(validate(scene));
 }
 
 }  // namespace

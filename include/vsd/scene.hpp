@@ -33,8 +33,11 @@ struct Material {
   float ior = 1.5f;
 };
 
+// The most corners a face may have (validate() refuses more; docs/limits.md says why).
+inline constexpr uint32_t kMaxFaceCorners = uint32_t(1) << 24;
+
 // A polygon mesh: face f has the vertex indices indices[face_offsets[f] .. face_offsets[f + 1]).
-// Faces are planar polygons with three or more corners, kept exactly as the file gave them.
+// Faces are planar polygons with 3 to kMaxFaceCorners corners, kept exactly as the file gave them.
 struct VSD_API Mesh {
   std::string name;  // the file it came from, or a generated name
   std::vector<glm::vec3> positions;

@@ -187,6 +187,10 @@ void validate_mesh(const Mesh& mesh, size_t material_count, const std::string& p
       fail("face " + std::to_string(f) + " has " + std::to_string(off[f + 1] - off[f]) +
            " corners (a face needs at least 3)");
     }
+    if (off[f + 1] - off[f] > kMaxFaceCorners) {
+      fail("face " + std::to_string(f) + " has " + std::to_string(off[f + 1] - off[f]) +
+           " corners (at most " + std::to_string(kMaxFaceCorners) + ", see docs/limits.md)");
+    }
     for (uint32_t k = off[f]; k < off[f + 1]; ++k) {
       if (mesh.indices[k] >= mesh.positions.size()) {
         fail("face " + std::to_string(f) + " index " + std::to_string(mesh.indices[k]) +

@@ -599,6 +599,45 @@ TEST(RayCast, OrthographicNearerFaceWinsWithExactDepth) {
   EXPECT_EQ(f.stats.get("hits"), 164.0);
 }
 
+TEST(RayCast, LargePolygonsBecomeTrianglesWithTheSamePicture) {
+  // A planar comb: kMaxPolygonPrimCorners corners stay one primitive, one more becomes triangles
+  // (a ray meeting a polygon's box steps through every corner: 10^5 corners took minutes).
+  auto comb = [](size_t corners) {
+    test::MeshBuilder b;
+    std::vector<uint32_t> c;
+    const size_t teeth = (corners - 2) / 2;
+    for (size_t t = 0; t < teeth; ++t) {
+      const double x = 1 + 18.0 * double(t) / double(teeth);
+      c.push_back(b.vertex(x, 2, -5));
+      c.push_back(b.vertex(x + 9.0 / double(teeth), 18, -5));
+    }
+    c.push_back(b.vertex(19, 19, -5));
+    c.push_back(b.vertex(1, 19, -5));
+    std::reverse(c.begin(), c.end());
+    b.mesh.face_offsets.clear();
+    b.mesh.face_offsets.push_back(0);
+    b.mesh.indices = c;
+    b.mesh.face_offsets.push_back(uint32_t(c.size()));
+    b.mesh.face_material.push_back(0);
+    return b.mesh;
+  };
+  const View view = test::pixel_view(20, 20);
+  const Frame whole = render(one_mesh(comb(raycast::kMaxPolygonPrimCorners)), view);
+  EXPECT_EQ(whole.stats.get("polygons"), 1.0);
+  EXPECT_EQ(whole.stats.get("triangles"), 0.0);
+  const size_t n = raycast::kMaxPolygonPrimCorners + 2;
+  const Frame split = render(one_mesh(comb(n)), view);
+  EXPECT_EQ(split.stats.get("polygons"), 0.0);
+  EXPECT_EQ(split.stats.get("triangles"), double(n - 2));
+  // The same face covers what it covered as one primitive (the teeth moved a little: compare
+  // each with the z-buffer).
+  for (const Frame* f : {&whole, &split}) {
+    const Frame z = test::render_with(
+        "zbuffer", one_mesh(comb(f == &whole ? raycast::kMaxPolygonPrimCorners : n)), view, {});
+    EXPECT_EQ(f->face, z.face);
+  }
+}
+
 TEST(RayCast, CullingAClosedMeshUnderPerspective) {
   const Scene s = one_mesh(icosphere(2));
   View v;

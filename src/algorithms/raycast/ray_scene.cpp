@@ -226,10 +226,10 @@ struct Counts {
 constexpr size_t kFaceBlock = 1024;
 
 // The flat scene's polygons, in parallel: a triangle stays itself, a polygon that polygon_plane()
-// accepts becomes one polygon (its corners copied to `corners`), any other goes through
-// triangulate_polygon as core/triangle_scene does it (the same positions, the same triangles).
-// Two passes over blocks of polygons: count, then fill from each block's offsets, so the result
-// does not depend on the thread count.
+// accepts, of at most kMaxPolygonPrimCorners corners, becomes one polygon (its corners copied to
+// `corners`), any other goes through triangulate_polygon as core/triangle_scene does it (the same
+// positions, the same triangles). Two passes over blocks of polygons: count, then fill from each
+// block's offsets, so the result does not depend on the thread count.
 void add_polygons(const FlatScene& flat, HugeVector<Tri>& tris, std::vector<PolygonPrim>& polygons,
                   std::vector<int32_t>& polygon_faces, HugeVector<glm::vec3>& corners) {
   const size_t faces = flat.polygons();
@@ -249,7 +249,7 @@ void add_polygons(const FlatScene& flat, HugeVector<Tri>& tris, std::vector<Poly
         continue;
       }
       gather(f, face);
-      if (polygon_plane(face)) {
+      if (n <= kMaxPolygonPrimCorners && polygon_plane(face)) {
         ++c.polygons;
         c.corners += n;
       } else {
@@ -279,7 +279,9 @@ void add_polygons(const FlatScene& flat, HugeVector<Tri>& tris, std::vector<Poly
         continue;
       }
       gather(f, face);
-      if (std::optional<PolygonPrim> plane = polygon_plane(face)) {
+      std::optional<PolygonPrim> plane;
+      if (n <= kMaxPolygonPrimCorners) plane = polygon_plane(face);
+      if (plane) {
         plane->first = uint32_t(c.corners);
         plane->count = n;
         std::copy(face.begin(), face.end(), corners.begin() + std::ptrdiff_t(c.corners));

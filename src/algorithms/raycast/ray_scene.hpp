@@ -51,6 +51,9 @@ class PixelRays {
 constexpr double kPlanarity = 1e-6;
 constexpr double kRounding = 0x1p-22;  // 4 half-ulps of float
 constexpr double kDegenerate = 1e-12;
+// ... and has at most this many corners: a ray that meets a polygon's box tests every corner, so a
+// face of 10^5 corners filling the picture took minutes; larger ones become triangles.
+constexpr size_t kMaxPolygonPrimCorners = 64;
 
 // The plane of a polygon with these corners (count, first left 0) when it is planar and not
 // degenerate by the rule above; nullopt otherwise (non-finite corners too).
@@ -139,8 +142,9 @@ glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w);
 // distance from the world's origin. Rays go in, and points come out, through shift().
 class RayScene {
  public:
-  // Takes the flattened scene's triangles as they are, each planar polygon of more than three
-  // corners as one primitive, and triangulates the other polygons (polygon_plane() says which) as
+  // Takes the flattened scene's triangles as they are, each planar polygon of 4 to
+  // kMaxPolygonPrimCorners corners as one primitive, and triangulates the other polygons
+  // (polygon_plane() and the corner count say which) as
   // core/triangle_scene does; adds its spheres and CSG solids (one primitive each), builds the
   // BVH; keeps its planes apart. Primitives with non-finite coordinates (and spheres with radius
   // <= 0, planes with a zero normal) cannot be hit and are left out; they are counted in

@@ -41,7 +41,7 @@ void count_degenerate_faces(Mesh& mesh) {
 
 namespace {
 
-enum class Format { kOff, kObj, kPly, kAssimp, kJson };
+enum class Format { kOff, kObj, kPly, kStl, kGltf, kGlb, kJson };
 
 Format format_of(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -49,7 +49,9 @@ Format format_of(const std::string& path) {
   if (ext == ".off") return Format::kOff;
   if (ext == ".obj") return Format::kObj;
   if (ext == ".ply") return Format::kPly;
-  if (ext == ".stl" || ext == ".gltf" || ext == ".glb") return Format::kAssimp;
+  if (ext == ".stl") return Format::kStl;
+  if (ext == ".gltf") return Format::kGltf;
+  if (ext == ".glb") return Format::kGlb;
   if (ext == ".json") return Format::kJson;
   throw Error(path + ": unknown format " + (ext.empty() ? "(no extension)" : "'" + ext + "'") +
               " (known: .obj .off .ply .stl .gltf .glb .json)");
@@ -71,8 +73,14 @@ Mesh load_mesh(const std::string& path, std::vector<Material>& materials, const 
     case Format::kPly:
       mesh = read_ply(path, files.read(path));
       break;
-    case Format::kAssimp:
-      mesh = read_with_assimp(path, materials, files);
+    case Format::kStl:
+      mesh = read_stl(path, files.read(path));
+      break;
+    case Format::kGltf:
+      mesh = read_gltf(path, files.read(path), materials, files);
+      break;
+    case Format::kGlb:
+      mesh = read_glb(path, files.read(path), materials, files);
       break;
     case Format::kJson:
       throw Error(path + ": is a scene JSON, not a mesh file");

@@ -13,13 +13,22 @@ namespace vsd::io {
 // load_mesh, reading through `files` (a scene JSON's meshes are read under the scene's rules).
 Mesh load_mesh(const std::string& path, std::vector<Material>& materials, const FileAccess& files);
 
-// Strict readers of our own: assimp hides out-of-range indices, bad numbers and truncation in these
-// formats (and hangs on some broken PLY headers).
+// Strict readers of our own: assimp hid out-of-range indices, bad numbers and truncation in these
+// formats (and hung on some broken PLY headers, crashed on deep glTF node graphs). Each takes the
+// file's bytes, so a fuzz target is one call.
 Mesh read_off(const std::string& path, std::string_view text);
 // The OBJ's mtllib files are read through `files`.
 Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials,
               const FileAccess& files);
 Mesh read_ply(const std::string& path, std::string_view text);
+// Binary or ASCII STL, whichever the bytes are.
+Mesh read_stl(const std::string& path, std::string_view bytes);
+// glTF 2.0 JSON (.gltf) and its binary container (.glb): the default scene's meshes in node
+// order, node transforms baked in; external buffers are read through `files`.
+Mesh read_gltf(const std::string& path, std::string_view text, std::vector<Material>& materials,
+               const FileAccess& files);
+Mesh read_glb(const std::string& path, std::string_view bytes, std::vector<Material>& materials,
+              const FileAccess& files);
 // STL, glTF and GLB through assimp: the file's meshes in node order, node transforms baked in.
 Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials,
                       const FileAccess& files);

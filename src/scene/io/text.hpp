@@ -1,4 +1,4 @@
-// Line and token scanning over a whole-file buffer, shared by the OFF and OBJ readers.
+// Line and token scanning over a whole-file buffer, shared by the text readers.
 #pragma once
 
 #include <charconv>
@@ -134,6 +134,17 @@ inline std::string quote(std::string_view token) {
   }
   if (token.size() > 32) s += "...";
   return s + "'";
+}
+
+// The first non-blank line of a buffer, trimmed: what a "not a ... file (it starts with ...)"
+// message quotes.
+inline std::string_view first_line(std::string_view text) {
+  LineReader lines(text);
+  std::string_view line;
+  while (lines.next_raw(line)) {
+    if (!trim(line).empty()) return trim(line);
+  }
+  return {};
 }
 
 }  // namespace vsd::io

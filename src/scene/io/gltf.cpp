@@ -234,6 +234,7 @@ class GltfReader {
   std::vector<uint32_t> scene_roots();
   uint32_t material(const Json& primitive, const std::string& where,
                     std::vector<Material>& materials);
+  Accessor positions(const Json& primitive, const std::string& where);
   uint64_t mesh_cost(uint64_t mesh);
   void add_mesh(uint64_t mesh, const glm::dmat4& world, uint64_t node, Mesh& out,
                 std::vector<Material>& materials);
@@ -731,6 +732,23 @@ uint32_t GltfReader::material(const Json& primitive, const std::string& where,
   return it->second;
 }
 
+// The POSITION accessor of `primitive` (at `where`), checked: VEC3 float, or with
+// KHR_mesh_quantization VEC3 of (normalized or not) bytes or shorts.
+Accessor GltfReader::positions(const Json& primitive, const std::string& where) {
+  const Json* attributes = member(primitive, "attributes");
+  const Json* position =
+      attributes ? member(object_at(*attributes, where + ".attributes"), "POSITION") : nullptr;
+  if (!position) fail(where, "has no POSITION attribute");
+  const std::string w = where + ".attributes.POSITION";
+  Accessor a = accessor(as_index(*position, w), w);
+  if (a.components != 3 || (a.type->code != 5126 && (!quantization_ || a.type->size > 2))) {
+    fail(w, a.where + " is " + a.kind +
+                "; positions must be VEC3 float (or VEC3 of bytes or shorts in a file that "
+                "uses KHR_mesh_quantization)");
+  }
+  return a;
+}
+
 // The primitives of meshes[mesh], checked (modes, accessors), and the positions plus corners one
 // copy of it adds to the result.
 uint64_t GltfReader::mesh_cost(uint64_t mesh) {
@@ -752,16 +770,10 @@ uint64_t GltfReader::mesh_cost(uint64_t mesh) {
                    ") is not supported (faces need triangles: modes 4, 5 and 6)");
     }
     if (mode > 6) fail(wp + ".mode", std::to_string(mode) + " is not a glTF primitive mode");
-    const Json* attributes = member(primitive, "attributes");
-    const Json* position =
-        attributes ? member(object_at(*attributes, wp + ".attributes"), "POSITION") : nullptr;
-    if (!position) fail(wp, "has no POSITION attribute");
-    const uint64_t positions =
-        accessor(as_index(*position, wp + ".attributes.POSITION"), wp + ".attributes.POSITION")
-            .count;
+    const uint64_t count = positions(primitive, wp).count;
     const Json* indices = member(primitive, "indices");
     const uint64_t n =
-        indices ? accessor(as_index(*indices, wp + ".indices"), wp + ".indices").count : positions;
+        indices ? accessor(as_index(*indices, wp + ".indices"), wp + ".indices").count : count;
     const std::string what = indices ? " indices" : " vertices (it has no indices)";
     if (mode == 4 && n % 3 != 0) {
       fail(wp, "has " + std::to_string(n) + what + ", not a multiple of 3 (mode 4, triangles)");
@@ -771,7 +783,7 @@ uint64_t GltfReader::mesh_cost(uint64_t mesh) {
       fail(wp, "has morph targets with non-zero weights (meshes[" + std::to_string(mesh) +
                    "].weights), which vsd does not apply");
     }
-    cost += positions + (mode == 4 ? n : 3 * (n - 2));
+    cost += count + (mode == 4 ? n : 3 * (n - 2));
   }
   mesh_costs_[mesh] = cost;
   return cost;
@@ -790,13 +802,7 @@ void GltfReader::add_mesh(uint64_t mesh, const glm::dmat4& world, uint64_t node,
     const Json& primitive = primitives[p];
     const uint64_t mode = get_index(primitive, "mode", wp, 4);
     const std::string wpos = wp + ".attributes.POSITION";
-    const Accessor pos = accessor(primitive["attributes"]["POSITION"].get<uint64_t>(), wpos);
-    const bool float_positions = pos.type->code == 5126;
-    if (pos.components != 3 || (!float_positions && (!quantization_ || pos.type->size > 2))) {
-      fail(wpos, pos.where + " is " + pos.kind +
-                     "; positions must be VEC3 float (or VEC3 of bytes or shorts in a file that "
-                     "uses KHR_mesh_quantization)");
-    }
+    const Accessor pos = positions(primitive, wp);
     const size_t base = out.positions.size();
     for_each_element(pos, [&](uint64_t i, const unsigned char* e) {
       glm::dvec3 v;

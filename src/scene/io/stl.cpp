@@ -140,7 +140,8 @@ Mesh read_ascii(const std::string& path, std::string_view text) {
         fail(facet + ": expected 'outer loop', got " + quote(line));
       }
       for (int k = 0; k < 3; ++k) {
-        numbers(expect("vertex", "in " + facet + " (it has " + std::to_string(k) + " vertices)"),
+        numbers(expect("vertex",
+                       "in " + facet + " (after " + std::to_string(k) + " of its 3 vertices)"),
                 v[k], facet + " vertex " + std::to_string(k), true);
       }
       if (!next(rest)) fail("unexpected end of file in " + facet + " (expected 'endloop')");

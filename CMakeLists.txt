@@ -31,7 +31,6 @@ if(VSD_SANITIZE)
 endif()
 
 find_package(glm REQUIRED)
-find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -48,7 +47,7 @@ target_include_directories(vsd_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src /usr/include/stb)
 target_link_libraries(vsd_objects PUBLIC glm::glm
-  PRIVATE vsd_warnings assimp::assimp TBB::tbb nlohmann_json::nlohmann_json hwy::hwy)
+  PRIVATE vsd_warnings TBB::tbb nlohmann_json::nlohmann_json hwy::hwy)
 target_compile_definitions(vsd_objects PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
 # No fused multiply-adds behind the code's back: in the AVX2/AVX-512 variants of the SIMD code GCC
 # would otherwise contract a * b - c * d, which breaks the antisymmetry the watertight ray/triangle
@@ -59,12 +58,12 @@ add_library(vsd SHARED $<TARGET_OBJECTS:vsd_objects>)
 add_library(vsd::vsd ALIAS vsd)
 target_include_directories(vsd PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vsd PUBLIC glm::glm PRIVATE assimp::assimp TBB::tbb hwy::hwy)
+target_link_libraries(vsd PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy)
 set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 add_library(vsd_internal STATIC $<TARGET_OBJECTS:vsd_objects>)
 target_include_directories(vsd_internal PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vsd_internal PUBLIC glm::glm assimp::assimp TBB::tbb hwy::hwy)
+target_link_libraries(vsd_internal PUBLIC glm::glm TBB::tbb hwy::hwy)
 
 file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)
 add_executable(vsd_cli ${VSD_CLI_SOURCES})

@@ -3,7 +3,6 @@
 // file of issue 8 (deep node chains, shared children, lying GLB chunk lengths, buffers outside
 // the folder, devices, FIFOs, other formats under these extensions) refused with one line, fast.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -121,13 +120,6 @@ std::vector<glm::vec3> corners(const vsd::Mesh& m, size_t f) {
   std::vector<glm::vec3> c;
   for (uint32_t i : face(m, f)) c.push_back(m.positions[i]);
   return c;
-}
-
-// Peak resident memory of this process so far, in MiB.
-double peak_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;
 }
 
 class GltfStlTest : public vsd::test::ScratchDirTest {
@@ -827,58 +819,3 @@ TEST_F(GltfStlTest, GltfMirroredNodeReversesCorners) {
   const vsd::Mesh m = load(write("m.gltf", g.gltf()));
   EXPECT_EQ(corners(m, 0), (std::vector<glm::vec3>{{0, 0, 0}, {0, 1, 0}, {-1, 0, 0}}));
 }
-#include <cstdio>
-#include "scene/io/loaders.hpp"
-namespace {
-void dump(const char* what, const vsd::Mesh& m, const std::vector<vsd::Material>& mats) {
-  std::printf("== %s: %zu positions, %zu faces\n", what, m.positions.size(), m.face_count());
-  for (auto& p : m.positions) std::printf("{%.9g, %.9g, %.9g}, ", p.x, p.y, p.z);
-  std::printf("\nfaces: ");
-  for (size_t f = 0; f < m.face_count(); ++f) {
-    std::printf("{");
-    for (uint32_t k = m.face_offsets[f]; k < m.face_offsets[f + 1]; ++k)
-      std::printf("%u,", m.indices[k]);
-    std::printf("} m%u ", m.face_material[f]);
-  }
-  std::printf("\nmaterials: ");
-  for (auto& x : mats)
-    std::printf("[%s %g %g %g %g] ", x.name.c_str(), x.base_color.x, x.base_color.y, x.base_color.z,
-                x.opacity);
-  std::printf("\n");
-}
-
-class Compare : public vsd::test::ScratchDirTest {
- protected:
-  void compare(const std::string& path) {
-    SCOPED_TRACE(path);
-    vsd::LoadOptions o;
-    vsd::io::FileAccess files(path, o);
-    std::vector<vsd::Material> ma{vsd::Material{}}, mb{vsd::Material{}};
-    vsd::Mesh a = vsd::io::read_with_assimp(path, ma, files);
-    vsd::Mesh b = vsd::io::load_mesh(path, mb, files);
-    dump("assimp", a, ma);
-    dump("ours", b, mb);
-    ASSERT_EQ(a.positions.size(), b.positions.size());
-    for (size_t i = 0; i < a.positions.size(); ++i)
-      EXPECT_LT(glm::length(a.positions[i] - b.positions[i]), 1e-5f) << i;
-    EXPECT_EQ(a.indices, b.indices);
-    EXPECT_EQ(a.face_offsets, b.face_offsets);
-    EXPECT_EQ(a.face_material, b.face_material);
-    ASSERT_EQ(ma.size(), mb.size());
-    for (size_t i = 0; i < ma.size(); ++i) {
-      EXPECT_EQ(ma[i].name, mb[i].name);
-      EXPECT_EQ(ma[i].base_color, mb[i].base_color);
-      EXPECT_EQ(ma[i].opacity, mb[i].opacity);
-    }
-  }
-};
-
-TEST_F(Compare, All) {
-  compare(write("nodes.gltf", kNodesGltf));
-  GltfBuilder g = features();
-  compare(write("features.gltf", g.gltf()));
-  compare(write("features.glb", g.glb()));
-  compare(write("a.stl", kAsciiStl));
-  compare(write("b.stl", binary_stl()));
-}
-}  // namespace

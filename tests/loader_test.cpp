@@ -411,7 +411,7 @@ TEST_F(LoaderTest, PlyRejectsBadInput) {
       });
 }
 
-// --- STL, glTF (through assimp) ----------------------------------------------------------------
+// --- STL, glTF (more in gltf_stl_test.cpp) ---------------------------------------------------
 
 TEST_F(LoaderTest, StlKeepsTrianglesInOrder) {
   const vsd::Mesh m = load(write("two.stl",

@@ -29,10 +29,6 @@ Mesh read_gltf(const std::string& path, std::string_view text, std::vector<Mater
                const FileAccess& files);
 Mesh read_glb(const std::string& path, std::string_view bytes, std::vector<Material>& materials,
               const FileAccess& files);
-// STL, glTF and GLB through assimp: the file's meshes in node order, node transforms baked in.
-Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials,
-                      const FileAccess& files);
-
 // The scene's mesh files are read through `files`.
 Scene read_scene_json(const std::string& path, std::string_view text, const FileAccess& files);
 

@@ -54,11 +54,10 @@ bool all_zero(const Json* weights) {
                      [](const Json& w) { return w.is_number() && w.get<double>() == 0; });
 }
 
+// "a string", "an array" ... for messages.
 std::string type_name(const Json& v) {
-  return v.is_number()                            ? "a number"
-         : std::string(v.type_name()) == "array"  ? "an array"
-         : std::string(v.type_name()) == "object" ? "an object"
-                                                  : "a " + std::string(v.type_name());
+  const std::string t = v.is_number() ? "number" : v.type_name();
+  return (t == "array" || t == "object" ? "an " : "a ") + t;
 }
 
 uint32_t read_u32(std::string_view bytes, size_t at) {

@@ -56,8 +56,12 @@ class StrictSax {
   std::string where() const {
     std::string w;
     for (size_t i = 0; i + 1 < open_.size(); ++i) {
-      w += open_[i].object ? (w.empty() ? "" : ".") + open_[i].key
-                           : "[" + std::to_string(open_[i].index) + "]";
+      if (!open_[i].object) {
+        w += "[" + std::to_string(open_[i].index) + "]";
+        continue;
+      }
+      if (!w.empty()) w += '.';
+      for (const char c : open_[i].key) w += c >= 0x20 && c < 0x7f ? c : '?';  // one line
     }
     if (w.size() > 80) w = w.substr(0, 40) + "..." + w.substr(w.size() - 30);  // one short line
     return (w.empty() ? std::string("the top level") : w) + ": ";

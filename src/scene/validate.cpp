@@ -1,5 +1,6 @@
 // Structural checks of a scene, run after every load: everything an algorithm may index or trust.
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -187,6 +188,10 @@ void validate_mesh(const Mesh& mesh, size_t material_count, const std::string& p
       fail("face " + std::to_string(f) + " has " + std::to_string(off[f + 1] - off[f]) +
            " corners (a face needs at least 3)");
     }
+    if (off[f + 1] - off[f] > kMaxFaceCorners) {
+      fail("face " + std::to_string(f) + " has " + std::to_string(off[f + 1] - off[f]) +
+           " corners (at most " + std::to_string(kMaxFaceCorners) + ", see docs/limits.md)");
+    }
     for (uint32_t k = off[f]; k < off[f + 1]; ++k) {
       if (mesh.indices[k] >= mesh.positions.size()) {
         fail("face " + std::to_string(f) + " index " + std::to_string(mesh.indices[k]) +
@@ -252,6 +257,13 @@ void validate(const Scene& scene) {
       throw Error(name + "material " + std::to_string(*o.material) + " out of range " +
                   range(scene.materials.size()));
     }
+  }
+  // Face ids are int32 (-1 is the background); objects that share a mesh count once each.
+  if (scene.face_count() > size_t{std::numeric_limits<int32_t>::max()}) {
+    throw Error(
+        "the scene has " + std::to_string(scene.face_count()) +
+        " faces (every object's, shared meshes counted per object); face ids allow at most " +
+        std::to_string(std::numeric_limits<int32_t>::max()));
   }
   const DirectionalLight& l = scene.light;
   if (!finite(l.direction) || glm::length(l.direction) == 0) {

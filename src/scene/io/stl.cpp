@@ -104,7 +104,7 @@ Mesh read_ascii(const std::string& path, std::string_view text) {
       if (!tokens.next(token)) fail(what + " has fewer than 3 numbers");
       if (!parse_float(token, x)) fail(what + ": " + quote(token) + " is not a number");
       if (finite && !std::isfinite(x)) {
-        fail(what + " has a non-finite coordinate (" + quote(token) + ")");
+        fail(what + " " + non_finite_coordinate(token));
       }
     }
     if (!tokens.rest().empty()) fail(what + " has more than 3 numbers: " + quote(tokens.rest()));

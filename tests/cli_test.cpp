@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <array>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -188,6 +190,44 @@ TEST(Cli, RayTracedRenderWritesItsOwnColour) {
   ASSERT_EQ(traced.exit_code, 0) << traced.err;
   EXPECT_NE(slurp(scratch() / "flat.png"), slurp(scratch() / "traced.png"));
   EXPECT_NE(slurp(scratch() / "traced.json").find("trace_rays"), std::string::npos);
+}
+
+// The covered pixels' bounding box in an ids .npy (<i4, shape (H, W)): x0, y0, x1, y1 inclusive.
+std::array<int, 4> covered_box(const fs::path& npy, int w, int h) {
+  const std::string d = slurp(npy);
+  const size_t header = 10 + size_t(uint8_t(d[8])) + 256 * size_t(uint8_t(d[9]));
+  std::array<int, 4> box{w, h, -1, -1};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      int32_t id;
+      std::memcpy(&id, d.data() + header + 4 * (size_t(y) * size_t(w) + size_t(x)), 4);
+      if (id < 0) continue;
+      box = {std::min(box[0], x), std::min(box[1], y), std::max(box[2], x), std::max(box[3], y)};
+    }
+  }
+  return box;
+}
+
+// The automatic camera frames the scene through the lens asked for: narrow and wide fields of
+// view show the whole cube and reach to within 10% of an edge of the picture; orthographic with
+// the half-height asked for shows all of it.
+TEST(Cli, FramingHonoursFovyAndOrtho) {
+  const fs::path cube = write("frame_cube.off", kCube);
+  for (const std::string lens : {"--fovy 15", "--fovy 60", "--fovy 130", "--ortho 3"}) {
+    SCOPED_TRACE(lens);
+    const CliRun r = vsd("render '" + cube.string() + "' --width 200 --height 100 " + lens +
+                         " --out f.png --ids f_ids.npy");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::array<int, 4> b = covered_box(scratch() / "f_ids.npy", 200, 100);
+    EXPECT_GT(b[0], 0);
+    EXPECT_GT(b[1], 0);
+    EXPECT_LT(b[2], 199);
+    EXPECT_LT(b[3], 99);
+    if (lens != "--ortho 3") {
+      EXPECT_TRUE(b[0] < 20 || b[1] < 10 || b[2] >= 180 || b[3] >= 90)
+          << b[0] << "," << b[1] << " to " << b[2] << "," << b[3];
+    }
+  }
 }
 
 }  // namespace

@@ -74,8 +74,11 @@ VSD_API PixelRay pixel_ray(const View& view, double px, double py);
 // (0, 180), ortho <= 0, eye == target, up parallel to the view direction, non-finite values.
 VSD_API void validate(const View& view);
 
-// A camera that frames `bounds` from a pleasant three-quarter view, with near/far hugging the
-// bounds.
-VSD_API Camera frame_bounds(const Bounds& bounds, double aspect);
+// A camera that frames `bounds` from a pleasant three-quarter view through `lens`: its projection
+// and, in perspective, its fovy (the orthographic half-height is chosen to fit). Every corner of
+// the bounds is inside the picture, the farthest out within 5% of its edge, and between near and
+// far, which hug the bounds. The same at every scale: the camera for bounds scaled by s and
+// moved is that camera scaled and moved.
+VSD_API Camera frame_bounds(const Bounds& bounds, double aspect, const Camera& lens = Camera{});
 
 }  // namespace vsd

@@ -92,19 +92,28 @@ void validate(const View& view) {
   }
 }
 
-Camera frame_bounds(const Bounds& bounds, double aspect) {
+Camera frame_bounds(const Bounds& bounds, double aspect, const Camera& lens) {
   Camera c;
+  c.projection = lens.projection;
+  c.fovy = lens.fovy;
   if (bounds.empty()) return c;
   const glm::dvec3 center = bounds.center();
-  const double radius = std::max(bounds.radius(), 1e-6);
-  // Three-quarter view from the front-right and a little above, the classic product shot.
+  // Everything below is relative to the bounds' size, so the framing is the same at every scale;
+  // bounds of no size (a point) get one relative to their distance from the origin.
+  const glm::dvec3 extent = glm::abs(center) + 1.0;
+  const double radius =
+      bounds.radius() > 0 ? bounds.radius() : std::max({extent.x, extent.y, extent.z}) * 0x1p-20;
+  // Three-quarter view from the front-right and a little above, the classic product shot. The
+  // basis comes from the direction alone: center + dir rounds to center far from the origin.
   const glm::dvec3 dir = glm::normalize(glm::dvec3(0.55, 0.45, 1.0));
-  c.target = center;
   c.up = glm::dvec3(0, 1, 0);
-  c.eye = center + dir;
-  const CameraBasis b = camera_basis(c);
-  // The nearest eye distance at which every corner of the box is inside the view, with a margin.
-  const double tan_y = std::tan(glm::radians(c.fovy) * 0.5), tan_x = tan_y * aspect;
+  Camera axis;
+  axis.eye = dir;
+  axis.target = glm::dvec3(0.0);
+  const CameraBasis b = camera_basis(axis);
+  // The nearest eye distance at which every corner of the box is inside the view, with a 5% margin
+  // on the picture (not on the distance, which at a wide fovy would leave much more).
+  const double tan_y = std::tan(glm::radians(c.fovy) * 0.5) / 1.05, tan_x = tan_y * aspect;
   double dist = 0, half_height = 0;
   for (int i = 0; i < 8; ++i) {
     const glm::dvec3 p =
@@ -116,11 +125,12 @@ Camera frame_bounds(const Bounds& bounds, double aspect) {
     dist = std::max({dist, toward_eye + x / tan_x, toward_eye + y / tan_y});
     half_height = std::max({half_height, y, x / aspect});
   }
-  dist = std::max(dist * 1.05, radius * 1e-3);
+  dist = std::max(dist, radius * 1e-3);
+  c.target = center;
   c.eye = center + dir * dist;
   c.near = std::max(dist - radius * 1.1, dist * 1e-3);
   c.far = dist + radius * 1.1;
-  c.ortho = std::max(half_height * 1.05, 1e-9);
+  c.ortho = std::max(half_height * 1.05, radius * 1e-3);
   return c;
 }
 

@@ -82,8 +82,10 @@ void fit_depth_range(const Bounds& b, Camera& c, bool keep_near, bool keep_far) 
     lo = std::min(lo, d);
     hi = std::max(hi, d);
   }
-  const double span = std::max(hi - lo, 1e-9);
-  if (!keep_far) c.far = std::max(hi + 0.02 * span, 1e-6);
+  // Margins relative to the bounds, so that near and far are the same at every scale.
+  const double size = std::max(b.radius(), 0x1p-1000);
+  const double span = std::max(hi - lo, size * 1e-9);
+  if (!keep_far) c.far = std::max(hi + 0.02 * span, size * 1e-6);
   if (!keep_near) c.near = std::max(lo - 0.02 * span, c.far * 1e-4);
 }
 
@@ -98,7 +100,11 @@ View ViewFlags::view(const Scene& scene) const {
   const double aspect = double(width) / height;
   const Bounds bounds = scene.bounds();
   Camera& c = v.camera;
-  c = scene.camera ? *scene.camera : frame_bounds(bounds, aspect);
+  // The automatic camera frames the bounds through the lens the flags ask for.
+  Camera lens;
+  if (fovy) lens.fovy = *fovy;
+  if (ortho) lens.projection = Projection::kOrthographic;
+  c = scene.camera ? *scene.camera : frame_bounds(bounds, aspect, lens);
   const bool moved = !eye.empty() || !target.empty() || !up.empty();
   if (!eye.empty()) c.eye = parse_vec3("--eye", eye);
   if (!target.empty()) c.target = parse_vec3("--target", target);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -248,6 +250,89 @@ TEST_P(Conventions, LargeCoordinatesGiveTheSamePicture) {
     SCOPED_TRACE("offset " + std::to_string(offset) + ", scale " + std::to_string(scale));
     EXPECT_GE(double(same), 0.995 * double(either));
     EXPECT_NEAR(double(covered(ours)), double(base_covered), 0.02 * double(base_covered));
+  }
+}
+
+// The scene scaled by s and moved by offset: transforms in double,
+// rounded to float as a scene file's would be.
+Scene scaled(const Scene& base, double s, double offset) {
+  Scene out = base;
+  const glm::dmat4 move =
+      glm::scale(glm::translate(glm::dmat4(1.0), glm::dvec3(offset)), glm::dvec3(s));
+  for (Object& o : out.objects) o.transform = glm::mat4(move * glm::dmat4(o.transform));
+  return out;
+}
+
+// Pixels covered in either frame, and of those the ones with the same face.
+std::pair<size_t, size_t> agreement(const Frame& a, const Frame& b) {
+  size_t either = 0, same = 0;
+  for (size_t p = 0; p < a.face.size(); ++p) {
+    if (a.face[p] < 0 && b.face[p] < 0) continue;
+    ++either;
+    same += a.face[p] == b.face[p];
+  }
+  return {either, same};
+}
+
+// At every scale from 1e-30 to 1e30, at the origin and far from it relative to the scene's size,
+// with the camera framed automatically and given explicitly (the unit scene's, scaled), every
+// algorithm draws its own picture of the unit scene and agrees with the ray caster.
+TEST_P(Conventions, ExtremeScalesGiveTheSamePicture) {
+  const Scene base = default_scene();
+  const View base_view = test::framed(base, 160, 120);
+  const Frame base_ours = test::render_with(GetParam(), base, base_view);
+  const double scales[] = {1e-30, 1e-20, 1e-10, 1e-5, 1e5, 1e10, 1e13, 1e17, 1e20, 1e30};
+  for (const double s : scales) {
+    for (const double offset : {0.0, 1e3 * s}) {
+      const Scene moved = scaled(base, s, offset);
+      View given = base_view;
+      given.camera.eye = base_view.camera.eye * s + offset;
+      given.camera.target = base_view.camera.target * s + offset;
+      given.camera.near *= s;
+      given.camera.far *= s;
+      const View views[] = {test::framed(moved, 160, 120), given};
+      for (int k = 0; k < 2; ++k) {
+        const View& v = views[k];
+        char where[96];
+        std::snprintf(where, sizeof where, "scale %g, offset %g, camera %s", s, offset,
+                      k ? "given" : "framed");
+        SCOPED_TRACE(where);
+        const Frame ours = test::render_with(GetParam(), moved, v);
+        const Frame rays = test::render_with("raycast", moved, v);
+        const auto [either, same] = agreement(ours, rays);
+        EXPECT_GE(double(same), 0.995 * double(either)) << same << " of " << either;
+        const auto [either_base, same_base] = agreement(ours, base_ours);
+        EXPECT_GE(double(same_base), 0.99 * double(either_base))
+            << same_base << " of " << either_base;
+      }
+    }
+  }
+}
+
+// Coordinates near FLT_MAX: every algorithm draws the ray caster's picture, or refuses.
+TEST_P(Conventions, CoordinatesNearFloatMaxGiveOnePictureOrARefusal) {
+  Scene base;
+  test::add_mesh_object(base, test::box_mesh(glm::vec3(-1), glm::vec3(1)));
+  test::add_mesh_object(base, test::box_mesh(glm::vec3(-0.2f), glm::vec3(1.5f)));
+  for (const double s : {1e37, 1e38, 2e38}) {
+    SCOPED_TRACE("scale " + std::to_string(s / 1e37) + "e37");
+    const Scene moved = scaled(base, s, 0);
+    View v = test::framed(base, 160, 120);
+    v.camera.eye *= s, v.camera.target *= s;
+    v.camera.near *= s, v.camera.far = std::min(v.camera.far * s, 3e38);
+    const auto render = [&](const std::string& algo) -> std::optional<Frame> {
+      try {
+        return test::render_with(algo, moved, v);
+      } catch (const Error&) {
+        return std::nullopt;
+      }
+    };
+    const std::optional<Frame> ours = render(GetParam()), rays = render("raycast");
+    ASSERT_EQ(ours.has_value(), rays.has_value());
+    if (!ours) continue;
+    const auto [either, same] = agreement(*ours, *rays);
+    EXPECT_GT(either, 1000u);
+    EXPECT_GE(double(same), 0.995 * double(either));
   }
 }
 

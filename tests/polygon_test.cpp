@@ -451,7 +451,7 @@ TEST(Polygon, MixedFlatMeshCoversEveryPixelCentreOnce) {
   EXPECT_GT(faces.triangles.size(), 10u);
   const View v = test::pixel_view(14, 14);
   const Frame f = render(s, v);
-  const raycast::PixelRays rays(v, glm::dvec3(0.0));
+  const raycast::PixelRays rays(v, raycast::RaySpace{});
   size_t inside = 0;
   for (int y = 0; y < v.height; ++y) {
     for (int x = 0; x < v.width; ++x) {

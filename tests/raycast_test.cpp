@@ -453,7 +453,7 @@ TEST(RayCast, RaysLeavingASurfaceDoNotHitItAgain) {
       const glm::dvec3 from =
           aim + 3 * bounds.radius() * glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
       const raycast::Ray ray =
-          make_ray(glm::vec3(from - rs.shift()), glm::vec3(aim - from), 0.0f, Cull::kNone);
+          make_ray(glm::vec3(rs.space().to_ray(from)), glm::vec3(aim - from), 0.0f, Cull::kNone);
       Hit hit;
       raycast::RayCounts counts;
       if (!rs.intersect<false>(ray, hit, counts)) continue;

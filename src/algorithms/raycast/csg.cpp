@@ -169,7 +169,7 @@ void CsgSolids::clear() {
 }
 
 bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face,
-                    const glm::dvec3& shift, bvh::Box& box, bool& skipped) {
+                    const RaySpace& space, bvh::Box& box, bool& skipped) {
   skipped = false;
   const CsgTree& tree = object.csg;
   if (tree.nodes.empty()) {
@@ -186,7 +186,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
     return false;
   };
   const glm::dmat4 world(object.transform);
-  const glm::dmat4 to_ray = glm::translate(glm::dmat4(1.0), -shift);
+  const glm::dmat4 to_ray = space.matrix();
   std::vector<bvh::Box> leaf_box;
   std::vector<uint32_t> leaf_index(tree.nodes.size(), 0);
   uint32_t surface = 0;
@@ -222,9 +222,10 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
       // object's.
       FlatScene flat;
       append_mesh(flat, mesh, world * l.to_object, leaf.face);
-      const glm::vec3 s(shift);
+      const glm::vec3 s(space.shift);
+      const auto scale = float(space.scale);
       for (glm::vec3& p : flat.positions) {
-        p -= s;
+        p = (p - s) * scale;
         if (!finite(p)) return give_up(true);
       }
       const TriangleScene ts = triangulate(std::move(flat));

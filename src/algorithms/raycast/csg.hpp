@@ -27,6 +27,7 @@
 #include <glm/glm.hpp>
 
 #include "algorithms/raycast/intersect.hpp"
+#include "algorithms/raycast/ray_space.hpp"
 #include "bvh/bvh.hpp"
 #include "bvh/wide_bvh.hpp"
 #include "vsd/scene.hpp"
@@ -53,7 +54,7 @@ class CsgSolids {
   // left one). Returns false and adds nothing when the box is empty (the result is too) or a leaf's
   // world transform is not finite
   // (`skipped` is then set).
-  bool add(const Scene& scene, const Object& object, int32_t first_face, const glm::dvec3& shift,
+  bool add(const Scene& scene, const Object& object, int32_t first_face, const RaySpace& space,
            bvh::Box& box, bool& skipped);
   void clear();
   size_t size() const { return solids_.size(); }

@@ -21,17 +21,19 @@ inline int tile_count(const View& view) {
 
 // Calls on_pixel(tile, x, y, hit, counts) once for every pixel, from one task per tile (tile in
 // [0, tile_count(view))); hit.prim == kTriangle for the background. Hits are kept for
-// near <= t <= far, t being view-axis depth. With `packets` false each ray goes down the wide tree
-// alone (the same hits: a packet lane finds what its ray finds alone).
+// near <= t <= far, t being view-axis depth in the scene's ray space (times its scale). With
+// `packets` false each ray goes down the wide tree alone (the same hits: a packet lane finds what
+// its ray finds alone).
 template <class F>
 void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pixel,
                   bool packets = true) {
   const int w = view.width, h = view.height;
   const int tiles_x = (w + kTile - 1) / kTile;
-  const PixelRays rays(view, scene.shift());
-  const auto tnear = float(view.camera.near);
+  const PixelRays rays(view, scene.space());
+  const auto tnear = float(view.camera.near * scene.space().scale);
   // t < tmax keeps the far plane itself.
-  const float tmax = std::nextafter(float(view.camera.far), std::numeric_limits<float>::infinity());
+  const float tmax = std::nextafter(float(view.camera.far * scene.space().scale),
+                                    std::numeric_limits<float>::infinity());
   tbb::parallel_for(0, tile_count(view), [&](int tile) {
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);

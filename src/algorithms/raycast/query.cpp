@@ -33,15 +33,17 @@ struct Prepared {
   float tmax;
 };
 
-// `shift`: the ray space's (RayScene::shift), which the origin moves into before rounding.
-Prepared prepare(const Ray& r, const glm::dvec3& shift) {
-  float tnear = static_cast<float>(r.tnear);
-  if (double(tnear) > r.tnear) tnear = std::nextafter(tnear, -kInf);
-  float tmax = static_cast<float>(r.tmax);
-  if (double(tmax) < r.tmax) tmax = std::nextafter(tmax, kInf);
-  Prepared p{
-      raycast::make_ray(glm::vec3(r.origin - shift), glm::vec3(r.direction), tnear, Cull::kNone),
-      std::nextafter(tmax, kInf)};
+// `space`: the ray caster's (RayScene::space), which the origin moves into before rounding; its
+// distances are the world's times its scale.
+Prepared prepare(const Ray& r, const raycast::RaySpace& space) {
+  const double near = r.tnear * space.scale, far = r.tmax * space.scale;
+  float tnear = static_cast<float>(near);
+  if (double(tnear) > near) tnear = std::nextafter(tnear, -kInf);
+  float tmax = static_cast<float>(far);
+  if (double(tmax) < far) tmax = std::nextafter(tmax, kInf);
+  Prepared p{raycast::make_ray(glm::vec3(space.to_ray(r.origin)), glm::vec3(r.direction), tnear,
+                               Cull::kNone),
+             std::nextafter(tmax, kInf)};
   if (!(r.tnear <= r.tmax)) p.ray.valid = false;
   return p;
 }
@@ -56,9 +58,11 @@ struct SceneQuery::Impl {
   mutable std::mutex arenas_mutex;
   mutable std::map<int, tbb::task_arena> arenas;
 
-  // A query ray prepared for the ray caster's space (RayScene::shift), and its nearest (kAnyHit:
+  // A query ray prepared for the ray caster's space (RayScene::space), and its nearest (kAnyHit:
   // any) hit within its bounds.
-  Prepared prepared(const Ray& ray) const { return prepare(ray, scene.shift()); }
+  Prepared prepared(const Ray& ray) const { return prepare(ray, scene.space()); }
+  // A hit's t along the caller's ray.
+  double world_t(const Hit& h) const { return double(h.t) / scene.space().scale; }
   template <bool kAnyHit>
   bool intersect(const Prepared& p, Hit& h) const {
     h = Hit{};
@@ -75,9 +79,9 @@ struct SceneQuery::Impl {
     RayHit r;
     r.face = scene.face_of(h);
     r.object = scene.object_of(r.face);
-    r.t = h.t;
+    r.t = world_t(h);
     const raycast::SurfacePoint s = scene.surface_point(ray, h);
-    r.point = s.point + scene.shift();
+    r.point = scene.space().to_world(s.point);
     r.normal = s.normal;
     r.barycentric = barycentric(h);
     return r;
@@ -147,7 +151,7 @@ bool SceneQuery::line_of_sight(const glm::dvec3& p, const glm::dvec3& q) const {
   const glm::dvec3 d = q - p;
   const double length = glm::length(d);
   const auto rounding = [&](const glm::dvec3& end) {
-    const glm::dvec3 a = glm::abs(end - impl_->scene.shift()), e = glm::abs(d);
+    const glm::dvec3 a = glm::abs(end - impl_->scene.space().shift), e = glm::abs(d);
     return 0x1p-21 * (std::max({a.x, a.y, a.z}) + std::max({e.x, e.y, e.z})) / length;
   };
   const double tnear = rounding(p), tmax = 1 - rounding(q);
@@ -213,10 +217,10 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
     const int32_t face = scene.face_of(h);
     if (!out.face.empty()) out.face[i] = face;
     if (!out.object.empty()) out.object[i] = scene.object_of(face);
-    if (!out.t.empty()) out.t[i] = h.t;
+    if (!out.t.empty()) out.t[i] = impl_->world_t(h);
     if (!out.point.empty() || !out.normal.empty()) {
       const raycast::SurfacePoint s = scene.surface_point(p.ray, h);
-      if (!out.point.empty()) out.point[i] = s.point + scene.shift();
+      if (!out.point.empty()) out.point[i] = scene.space().to_world(s.point);
       if (!out.normal.empty()) out.normal[i] = s.normal;
     }
     if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);

@@ -296,35 +296,47 @@ void add_polygons(const FlatScene& flat, HugeVector<Tri>& tris, std::vector<Poly
   });
 }
 
-// See RayScene: per axis, the scene's centre rounded to float where the scene lies more than 4
-// half-extents from 0 (each corner is then within a factor 2 of it, so subtracting it is exact),
-// else 0.
-glm::dvec3 ray_space_shift(const Bounds& b) {
-  glm::dvec3 shift(0.0);
-  if (b.empty()) return shift;
-  for (int k = 0; k < 3; ++k) {
-    const double centre = 0.5 * (b.min[k] + b.max[k]), half = 0.5 * (b.max[k] - b.min[k]);
-    if (std::isfinite(centre) && std::isfinite(half) && std::fabs(centre) > 4 * half) {
-      shift[k] = double(static_cast<float>(centre));
-    }
-  }
-  return shift;
+}  // namespace
+
+glm::dmat4 RaySpace::matrix() const {
+  return glm::scale(glm::dmat4(1.0), glm::dvec3(scale)) * glm::translate(glm::dmat4(1.0), -shift);
 }
 
-}  // namespace
+RaySpace ray_space(const Bounds& b) {
+  RaySpace space;
+  if (b.empty()) return space;
+  double largest = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double centre = 0.5 * (b.min[k] + b.max[k]), half = 0.5 * (b.max[k] - b.min[k]);
+    // Each corner is then within a factor 2 of the shift, so subtracting it is exact.
+    if (std::isfinite(centre) && std::isfinite(half) && std::fabs(centre) > 4 * half) {
+      space.shift[k] = double(static_cast<float>(centre));
+    }
+    largest = std::max(
+        {largest, std::fabs(b.min[k] - space.shift[k]), std::fabs(b.max[k] - space.shift[k])});
+  }
+  // Scenes of everyday sizes stay unscaled (their products are far inside float's range: 2^+-60
+  // for three coordinates); others are scaled within float's normal range, so that scaling a
+  // float corner stays exact.
+  if (largest > 0 && std::isfinite(largest) && std::abs(std::ilogb(largest)) > 20) {
+    space.scale = std::ldexp(1.0, std::clamp(-std::ilogb(largest), -126, 126));
+  }
+  return space;
+}
 
 void RayScene::build(const Scene& scene) {
   first_face_ = scene.first_face_ids();
   const std::vector<int32_t>& first_face = first_face_;
-  shift_ = ray_space_shift(scene.bounds());
-  const glm::dmat4 to_ray = glm::translate(glm::dmat4(1.0), -shift_);
+  space_ = ray_space(scene.bounds());
+  const glm::dmat4 to_ray = space_.matrix();
   FlatScene flat = flatten(scene);
   HugeVector<glm::vec3>& world = flat.positions;  // in ray space from here on
-  if (shift_ != glm::dvec3(0.0)) {
-    const glm::vec3 s(shift_);
+  if (space_.shift != glm::dvec3(0.0) || space_.scale != 1) {
+    const glm::vec3 s(space_.shift);
+    const auto scale = float(space_.scale);
     tbb::parallel_for(size_t(0), world.size(), size_t(16384), [&](size_t begin) {
       for (size_t i = begin, end = std::min(world.size(), begin + 16384); i < end; ++i) {
-        world[i] -= s;
+        world[i] = (world[i] - s) * scale;
       }
     });
   }
@@ -412,7 +424,7 @@ void RayScene::build(const Scene& scene) {
     if (obj.kind != Object::Kind::kCsg) continue;
     bvh::Box b;
     bool skipped = false;
-    if (shapes_.csg.add(scene, obj, first_face[o], shift_, b, skipped)) {
+    if (shapes_.csg.add(scene, obj, first_face[o], space_, b, skipped)) {
       csg_boxes.push_back(b);
       csg_faces.push_back(first_face[o]);
     }

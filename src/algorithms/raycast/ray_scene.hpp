@@ -11,6 +11,7 @@
 
 #include "algorithms/raycast/csg.hpp"
 #include "algorithms/raycast/intersect.hpp"
+#include "algorithms/raycast/ray_space.hpp"
 #include "algorithms/raycast/traverse.hpp"
 #include "bvh/bvh.hpp"
 #include "bvh/frustum.hpp"
@@ -23,14 +24,14 @@ namespace vsd::raycast {
 
 // Pixel-centre rays of a view (core/ray_generator), which are affine in the pixel coordinates: set
 // up once, then stepped per pixel, in double, rounded to float for the tests; origins in the ray
-// space of a RayScene (world minus RayScene::shift()).
+// space of a RayScene (RaySpace: their t is view-axis depth times the space's scale).
 class PixelRays {
  public:
-  PixelRays(const View& view, const glm::dvec3& shift) {
+  PixelRays(const View& view, const RaySpace& space) {
     const RayGenerator rays(view);
     const PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
-    org_ = r00.origin - shift, dir_ = r00.direction;
-    ox_ = r10.origin - r00.origin, oy_ = r01.origin - r00.origin;
+    org_ = space.to_ray(r00.origin), dir_ = r00.direction;
+    ox_ = (r10.origin - r00.origin) * space.scale, oy_ = (r01.origin - r00.origin) * space.scale;
     dx_ = r10.direction - r00.direction, dy_ = r01.direction - r00.direction;
   }
   // The ray through the centre of pixel (x, y); any real x, y (pixel units, 0 = the first centre).
@@ -130,13 +131,10 @@ struct SurfacePoint {
 // from t > 0.
 glm::vec3 offset_origin(const SurfacePoint& s, const glm::dvec3& w);
 
-// The ray caster works in a ray space: the world moved by -shift(), where shift() puts the float
-// coordinates' precision where the scene is. Along an axis on which the scene lies far from 0
-// (its centre more than 4 half-extents away) shift() is the centre rounded to float, else 0; the
-// world's float corners then move exactly (Sterbenz: each lies within a factor 2 of the shift),
-// so the ray caster sees the corners every algorithm sees (core/flat_scene), while a ray's origin
-// near a scene far from the origin keeps the precision of the scene's own size, not of its
-// distance from the world's origin. Rays go in, and points come out, through shift().
+// The ray caster works in a ray space (ray_space.hpp): the world moved and scaled exactly, so it
+// sees the corners every algorithm sees (core/flat_scene) at the precision of the scene's own
+// size, not of its distance from the world's origin, and with products inside float's range at
+// any scale. Rays go in, and points and distances come out, through space().
 class RayScene {
  public:
   // Takes the flattened scene's triangles as they are, each planar polygon of more than three
@@ -146,8 +144,7 @@ class RayScene {
   // <= 0, planes with a zero normal) cannot be hit and are left out; they are counted in
   // skipped().
   void build(const Scene& scene);
-  // World = ray space + shift().
-  const glm::dvec3& shift() const { return shift_; }
+  const RaySpace& space() const { return space_; }
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
@@ -237,7 +234,7 @@ class RayScene {
   bvh::Bvh bvh_;
   bvh::WideBvh wide_;
   std::vector<int32_t> first_face_;  // per object, Scene::first_face_ids()
-  glm::dvec3 shift_{0.0};
+  RaySpace space_;
   size_t triangles_ = 0, skipped_ = 0;
 };
 

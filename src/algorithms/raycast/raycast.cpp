@@ -85,7 +85,7 @@ class RayCast final : public Algorithm {
             const size_t p = frame.pixel(x, y);
             if (hit.prim != raycast::kTriangle) {
               frame.face[p] = scene_.face_of(hit);
-              frame.depth[p] = hit.t;
+              frame.depth[p] = float(double(hit.t) / scene_.space().scale);
               ++tc.hits;
             } else {
               frame.face[p] = -1;
@@ -191,8 +191,8 @@ class RayCast final : public Algorithm {
     const double half_h =
         persp ? std::tan(glm::radians(view.camera.fovy) * 0.5) : view.camera.ortho;
     const double half_w = half_h * view.width / view.height;
-    auto to_view = [&](const glm::dvec3& p) {  // p in the ray space (RayScene::shift)
-      const glm::dvec3 d = p + scene_.shift() - view.camera.eye;
+    auto to_view = [&](const glm::dvec3& p) {  // p in the ray space (RayScene::space)
+      const glm::dvec3 d = scene_.space().to_world(p) - view.camera.eye;
       return glm::dvec3(glm::dot(d, basis.right), glm::dot(d, basis.up),
                         glm::dot(d, basis.forward));
     };

@@ -169,11 +169,12 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const Surface
     if (cos > 0) light += glm::dvec3(light_.color) * (1 - ambient) * cos * visible(to_light, kFar);
   }
   for (const PointLight& l : point_lights_) {
-    // Light positions are in the world; the tracer works in the ray space (RayScene::shift).
-    const glm::dvec3 d = glm::dvec3(l.position) - c.rays.shift() - glm::dvec3(origin);
-    const double dist = glm::length(d);
+    // Light positions are in the world; the tracer works in the ray space (RayScene::space), whose
+    // distances are the world's times its scale.
+    const glm::dvec3 d = c.rays.space().to_ray(glm::dvec3(l.position)) - glm::dvec3(origin);
+    const double dist = glm::length(d) / c.rays.space().scale;
     if (!(dist > 0)) continue;
-    const double cos = glm::dot(n, d / dist);
+    const double cos = glm::dot(n, glm::normalize(d));
     // The shadow ray's t runs to the light (the direction is not normalised): stop just short.
     if (cos > 0) {
       light += glm::dvec3(l.color) * double(l.intensity) * cos / (dist * dist) *
@@ -227,9 +228,9 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
                         Cull cull, Frame& frame) const {
   const int w = view.width, h = view.height;
   const int n = std::max(1, options.samples);
-  const PixelRays pixel(view, rays.shift());
-  const auto tnear = float(view.camera.near);
-  const float tmax = std::nextafter(float(view.camera.far), kFar);
+  const PixelRays pixel(view, rays.space());
+  const auto tnear = float(view.camera.near * rays.space().scale);
+  const float tmax = std::nextafter(float(view.camera.far * rays.space().scale), kFar);
   frame.color.resize(size_t(w) * h);
   std::vector<uint64_t> row_rays(size_t(h), 0);
   ProgressReporter progress(options.progress, h);

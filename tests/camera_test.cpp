@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vsd/camera.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 namespace {
@@ -79,6 +80,22 @@ TEST(FrameBounds, SameFramingAtEveryScale) {
       EXPECT_NEAR(c.ortho / s, unit.ortho, 1e-9 * unit.ortho);
     }
   }
+}
+
+// Depth is written as float: a far plane beyond the largest float is refused, saying what works.
+TEST(Validate, FarBeyondTheLargestFloatIsRefused) {
+  View v;
+  v.camera.eye = {0, 0, 4e38};
+  v.camera.near = 1e38;
+  v.camera.far = 5e38;
+  try {
+    validate(v);
+    ADD_FAILURE() << "far 5e38 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("largest float"), std::string::npos) << e.what();
+  }
+  v.camera.far = 3e38;
+  EXPECT_NO_THROW(validate(v));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -78,6 +80,14 @@ void validate(const View& view) {
   if (!std::isfinite(c.far) || c.near >= c.far) {
     throw Error("near must be < far (got near " + std::to_string(c.near) + ", far " +
                 std::to_string(c.far) + ")");
+  }
+  if (c.far > std::numeric_limits<float>::max()) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "far %.3g is beyond the largest float (%.3g), in which depth is written: give a "
+                  "smaller far or scale the scene down",
+                  c.far, double(std::numeric_limits<float>::max()));
+    throw Error(text);
   }
   const glm::dvec3 d = c.target - c.eye;
   if (glm::length(d) == 0) throw Error("camera eye and target are the same point");

@@ -20,7 +20,7 @@ TEST(TriangleSetup, DepthPlaneIsAnchoredAtTheTriangle) {
   const View v = test::pixel_view(32768, 8);
   const glm::dmat4 mvp =
       projection_matrix(v.camera, double(v.width) / v.height) * view_matrix(v.camera);
-  const Viewport vp(v);
+  const Viewport vp(v, false);
   // A steep triangle three pixels wide near x = 30000: window z runs from ~0 to ~0.8.
   const glm::dvec3 world[3] = {{30000.3, -1.2, 8.9}, {30003.1, -6.7, -70.0}, {30001.7, -7.4, 2.0}};
   glm::dvec4 clip[3];

@@ -17,22 +17,26 @@ struct DepthTraits;
 template <>
 struct DepthTraits<DepthFormat::kFloat32> {
   using Stored = float;
+  static constexpr bool kReversed = false;
   static constexpr Stored kClear = std::numeric_limits<float>::infinity();
   static Stored encode(double z) { return static_cast<float>(z); }
   static bool closer(Stored a, Stored b) { return a < b; }
 };
 
+// encode() takes the depth key the rasteriser interpolates (Viewport::reversed): 1 - window z here.
 template <>
 struct DepthTraits<DepthFormat::kReversedFloat32> {
   using Stored = float;
+  static constexpr bool kReversed = true;
   static constexpr Stored kClear = -std::numeric_limits<float>::infinity();
-  static Stored encode(double z) { return static_cast<float>(1.0 - z); }
+  static Stored encode(double r) { return static_cast<float>(r); }
   static bool closer(Stored a, Stored b) { return a > b; }
 };
 
 template <int Bits>
 struct UnormTraits {
   using Stored = uint32_t;
+  static constexpr bool kReversed = false;
   static constexpr double kMax = double((uint64_t{1} << Bits) - 1);
   static constexpr Stored kClear = static_cast<Stored>(kMax) + 1;
   static Stored encode(double z) {

@@ -17,14 +17,14 @@ constexpr size_t kVertexBlock = 16384;
 
 }  // namespace
 
-void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width,
-                       int tile_height) {
+void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
+                       bool reversed_z) {
   counts_ = SetupCounts{};
   width_ = view.width, height_ = view.height;
   tile_w_ = std::clamp(tile_width, 1, width_), tile_h_ = std::clamp(tile_height, 1, height_);
   tiles_x_ = (width_ + tile_w_ - 1) / tile_w_, tiles_y_ = (height_ + tile_h_ - 1) / tile_h_;
   const int tiles = tiles_x_ * tiles_y_;
-  const Viewport vp(view);
+  const Viewport vp(view, reversed_z);
   const glm::dmat4 mvp =
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
   const Camera& cam = view.camera;

@@ -58,8 +58,10 @@ class Rasterizer {
  public:
   // Clips, sets up and bins `input` for `view` into tiles of tile_width x tile_height pixels (a
   // tile_width of at least the image width makes bands of scan lines), in parallel in the
-  // caller's task arena. Storage is kept from frame to frame.
-  void setup(const View& view, const RasterInput& input, int tile_width, int tile_height);
+  // caller's task arena. Storage is kept from frame to frame. With `reversed_z` the triangles'
+  // depth key is 1 - window z (Viewport::reversed).
+  void setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
+             bool reversed_z = false);
 
   int tiles() const { return tiles_x_ * tiles_y_; }
   TileRect tile(int t) const {

@@ -5,11 +5,15 @@
 
 namespace vsd {
 
-Viewport::Viewport(const View& view)
+Viewport::Viewport(const View& view, bool reversed_z)
     : width(view.width),
       height(view.height),
       planes(view_volume_planes(1.0 + 2.0 * kGuardBandPixels / view.width,
-                                1.0 + 2.0 * kGuardBandPixels / view.height)) {}
+                                1.0 + 2.0 * kGuardBandPixels / view.height)),
+      reversed(reversed_z),
+      perspective(view.camera.projection == Projection::kPerspective),
+      near(view.camera.near),
+      far(view.camera.far) {}
 
 namespace {
 
@@ -27,8 +31,12 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
   const double inv_w = 1.0 / c.w;
   const double sx = (c.x * inv_w * 0.5 + 0.5) * vp.width;
   const double sy = (0.5 - c.y * inv_w * 0.5) * vp.height;
-  const double z = std::clamp(c.z * inv_w * 0.5 + 0.5, 0.0, 1.0);
-  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), z};
+  // Perspective: w is the view-axis depth d; 1 - window z = (w - z) / 2w, with w - z written out
+  // from the projection so that nothing cancels.
+  const double z = !vp.reversed     ? c.z * inv_w * 0.5 + 0.5
+                   : vp.perspective ? vp.near * (vp.far - c.w) / ((vp.far - vp.near) * c.w)
+                                    : 0.5 - c.z * inv_w * 0.5;
+  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0)};
 }
 
 int64_t ceil_div(int64_t n, int64_t d) {  // d > 0

@@ -35,7 +35,7 @@ struct RasterTriangle {
   // when E >= 0 (the top-left bias is folded into ec).
   int64_t ea[3], eb[3], ec[3];
   int32_t xmin, xmax, ymin, ymax;  // covered-pixel bounds, clamped to the image
-  PixelPlane z;                    // window z in [0, 1] (0 = near plane)
+  PixelPlane z;                    // the depth key: window z, or 1 - window z (Viewport::reversed)
   uint32_t prim;                   // the primitive it belongs to (raster/rasterizer's input)
 
   // Window z at the centre of pixel (x, y).
@@ -46,7 +46,13 @@ struct RasterTriangle {
 struct Viewport {
   int width, height;
   std::array<glm::dvec4, 6> planes;  // the view volume with the guard band
-  explicit Viewport(const View& view);
+  // The depth key interpolated over a triangle: window z in [0, 1] (0 = near), or with `reversed`
+  // 1 - window z (1 = near) computed from the depth itself, n (f - d) / ((f - n) d) in perspective,
+  // so its relative precision holds at any near / far (1 minus a window z that rounds to 1 in
+  // double loses it all beyond far / near = 1e12).
+  bool reversed = false, perspective = true;
+  double near = 0, far = 1;
+  Viewport(const View& view, bool reversed_z);
 };
 
 struct SetupCounts {

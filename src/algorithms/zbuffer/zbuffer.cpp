@@ -104,7 +104,8 @@ class ZBuffer final : public Algorithm {
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
     arena.execute([&] {
-      raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize);
+      raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize,
+                   Traits::kReversed);
       tile_counts.assign(size_t(raster.tiles()), TileCounts{});
       tbb::parallel_for(0, raster.tiles(), [&](int tile) {
         const TileRect r = raster.tile(tile);

@@ -230,4 +230,20 @@ TEST(Cli, FramingHonoursFovyAndOrtho) {
   }
 }
 
+// Near and far beyond the depth format's precision: one warning line naming the formats that
+// would do; the default format needs none.
+TEST(Cli, DepthPrecisionBeyondTheFormatIsWarnedAbout) {
+  const fs::path cube = write("precision_cube.off", kCube);
+  const std::string view =
+      "render '" + cube.string() + "' --width 64 --height 48 --near 1e-7 --far 1000 --out p.png";
+  const CliRun low = vsd(view + " --depth-format float32");
+  EXPECT_EQ(low.exit_code, 0) << low.err;
+  EXPECT_EQ(std::count(low.err.begin(), low.err.end(), '\n'), 1) << low.err;
+  EXPECT_NE(low.err.find("vsd: warning: near 1e-07 and far 1000"), std::string::npos) << low.err;
+  EXPECT_NE(low.err.find("--depth-format reversed would do"), std::string::npos) << low.err;
+  const CliRun fine = vsd(view);
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
+  EXPECT_TRUE(fine.err.empty()) << fine.err;
+}
+
 }  // namespace

@@ -91,7 +91,7 @@ TEST(ZBuffer, CullingCountsTheFacesItDrops) {
 // Two parallel planes a small gap apart, 50 units away, near plane at 0.01: window z crowds towards
 // 1, so float32 window z and 16-bit fixed point cannot separate them (z-fighting) where reversed
 // float and 24-bit can. Ties keep the first drawn, the far plane, so every wrong pixel shows.
-int wrong_pixels(double gap, DepthFormat fmt) {
+Frame two_planes(double gap, DepthFormat fmt, double near) {
   test::MeshBuilder b;
   const double zs[2] = {-50 - gap, -50};
   for (double z : zs) {  // tilted a little, so window z varies over the image
@@ -105,13 +105,15 @@ int wrong_pixels(double gap, DepthFormat fmt) {
   v.camera.eye = {0, 0, 0};
   v.camera.target = {0, 0, -1};
   v.camera.fovy = 20;
-  v.camera.near = 0.01;
+  v.camera.near = near;
   v.camera.far = 1000;
   RenderOptions o;
   o.depth_format = fmt;
-  const Frame f = render(s, v, o);
+  return render(s, v, o);
+}
+int wrong_pixels(double gap, DepthFormat fmt, double near = 0.01) {
   int bad = 0;
-  for (int32_t id : f.face) bad += id != 1;
+  for (int32_t id : two_planes(gap, fmt, near).face) bad += id != 1;
   return bad;
 }
 
@@ -120,6 +122,40 @@ TEST(ZBuffer, DepthFormatsShowZFighting) {
   EXPECT_GT(wrong_pixels(0.001, DepthFormat::kFloat32), 64 * 64 / 4);
   EXPECT_EQ(wrong_pixels(0.1, DepthFormat::kUnorm24), 0);
   EXPECT_GT(wrong_pixels(0.1, DepthFormat::kUnorm16), 64 * 64 / 4);
+}
+
+// Reversed-Z stores 1 - window z computed from the depth itself (not as 1 minus a window z that
+// rounds to 1), so its relative precision does not depend on near / far: 1e-15 / 1000 too.
+TEST(ZBuffer, ReversedZSeparatesAtAnyNearFarRatio) {
+  for (const double near : {1e-3, 1e-7, 1e-12, 1e-15, 1e-20}) {
+    EXPECT_EQ(wrong_pixels(0.001, DepthFormat::kReversedFloat32, near), 0) << "near " << near;
+  }
+}
+
+// The default depth format gives the right picture with a tiny near plane (float32 window z gave
+// the first face drawn everywhere: every fragment rounded to 1).
+TEST(ZBuffer, DefaultDepthFormatGivesTheRightIdsWithATinyNear) {
+  EXPECT_EQ(wrong_pixels(0.01, RenderOptions{}.depth_format, 1e-7), 0);
+}
+
+// Near and far beyond a format's precision: the frame says so, and the formats that separate
+// depths 0.1% apart there are the ones that give the right picture.
+TEST(ZBuffer, FramesFlagDepthPrecisionBeyondTheFormat) {
+  Camera c;
+  c.near = 1e-7;
+  c.far = 1000;
+  for (const DepthFormat f : kDepthFormats) {
+    SCOPED_TRACE(std::string(depth_format_name(f)));
+    const bool enough = depth_resolution(f, c) <= kDepthResolutionLimit;
+    EXPECT_EQ(enough, f == DepthFormat::kReversedFloat32);
+    const Frame frame = two_planes(0.01, f, c.near);
+    EXPECT_EQ(frame.stats.get("depth_precision_low"), enough ? 0.0 : 1.0);
+    EXPECT_EQ(wrong_pixels(0.01, f, c.near) == 0, enough);
+  }
+  // The default camera (near 0.1, far 100): every format but 16-bit fixed point will do.
+  for (const DepthFormat f : kDepthFormats) {
+    EXPECT_EQ(depth_resolution(f, Camera{}) <= kDepthResolutionLimit, f != DepthFormat::kUnorm16);
+  }
 }
 
 TEST(ZBuffer, UnknownAlgorithmIsAnError) { EXPECT_THROW(make_algorithm("nope"), Error); }

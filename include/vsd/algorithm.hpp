@@ -102,4 +102,12 @@ VSD_API std::unique_ptr<Algorithm> make_algorithm(std::string_view name);
 // The name the CLI gives a depth format: float32, unorm24, unorm16, reversed.
 VSD_API std::string_view depth_format_name(DepthFormat format);
 
+// The depth precision of a format for a camera's near and far: the smallest relative difference
+// of view-axis depth it separates at the worst depth between near and far (at far for window z
+// in perspective, 2^-24 (f - n) / n in float32 and unorm24; about 2^-24 everywhere for reversed-Z
+// in perspective). A rasteriser whose format's resolution is above kDepthResolutionLimit sets
+// the statistic depth_precision_low to 1 (the CLI warns, naming the formats that would do).
+VSD_API double depth_resolution(DepthFormat format, const Camera& camera);
+inline constexpr double kDepthResolutionLimit = 1e-3;  // depths 0.1% apart are told apart
+
 }  // namespace vsd

@@ -24,7 +24,9 @@ inline constexpr DepthFormat kDepthFormats[] = {DepthFormat::kFloat32, DepthForm
 
 struct RenderOptions {
   CullMode cull = CullMode::kNone;
-  DepthFormat depth_format = DepthFormat::kFloat32;
+  // Reversed-Z by default: it gives the ray caster's ids at any near / far
+  // (docs/algorithms/zbuffer.md).
+  DepthFormat depth_format = DepthFormat::kReversedFloat32;
   int threads = 0;          // 0: every core. Results never depend on it.
   std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
   // Ray tracing (Capabilities::supersampling and ray_tracing; raycast): samples x samples rays per

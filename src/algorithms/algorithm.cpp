@@ -148,4 +148,21 @@ std::string_view depth_format_name(DepthFormat format) {
   return "unknown";
 }
 
+double depth_resolution(DepthFormat format, const Camera& camera) {
+  const double n = camera.near, f = camera.far, ratio = (f - n) / n;
+  const bool perspective = camera.projection == Projection::kPerspective;
+  // The step of the stored value where it is coarsest, relative to the value's range [0, 1].
+  switch (format) {
+    case DepthFormat::kFloat32:  // window z near 1: perspective crowds the far depths there
+      return 0x1p-24 * (perspective ? ratio : 1.0);
+    case DepthFormat::kUnorm24:
+      return 0x1p-24 * ratio;
+    case DepthFormat::kUnorm16:
+      return 0x1p-16 * ratio;
+    case DepthFormat::kReversedFloat32:  // float's relative precision, until 1 - z is subnormal
+      return perspective ? 0x1p-24 * std::max(1.0, 0x1p-126 * f / n) : 0x1p-24 * ratio;
+  }
+  return 1.0;
+}
+
 }  // namespace vsd

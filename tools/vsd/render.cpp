@@ -42,6 +42,28 @@ void report_transparency(const Scene& scene, const AlgorithmInfo& info, Progress
                count, count == 1 ? "" : "s", info.name.c_str());
 }
 
+// A rasteriser's depth format that cannot separate depths 0.1% apart between near and far gives
+// z-fighting: say so once, with the formats that would do.
+void report_depth_precision(const Frame& frame, const View& view, const RenderOptions& options,
+                            const AlgorithmInfo& info, Progress& progress) {
+  if (frame.stats.get("depth_precision_low") == 0) return;
+  std::string better;
+  for (DepthFormat d : info.capabilities.depth_formats) {
+    if (depth_resolution(d, view.camera) <= kDepthResolutionLimit) {
+      better += (better.empty() ? "" : " or ") + std::string(depth_format_name(d));
+    }
+  }
+  progress.done();
+  std::fprintf(stderr,
+               "vsd: warning: near %g and far %g exceed the precision of depth format %s (it "
+               "separates depths %.2g%% apart, 0.1%% wanted): z-fighting likely; %s\n",
+               view.camera.near, view.camera.far,
+               std::string(depth_format_name(options.depth_format)).c_str(),
+               100 * depth_resolution(options.depth_format, view.camera),
+               better.empty() ? "no depth format would do: raise near"
+                              : ("--depth-format " + better + " would do").c_str());
+}
+
 void run_render(const RenderFlags& f) {
   Progress progress;
   std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
@@ -63,6 +85,7 @@ void run_render(const RenderFlags& f) {
     progress.update(rendering + ", rows", done, total);
   };
   Frame frame = algo->render(view, options);
+  report_depth_precision(frame, view, options, algo->info(), progress);
   progress.update("writing");
   const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
                          : f.color == "depth" ? ShadeMode::kDepth

@@ -18,7 +18,7 @@ struct ViewFlags {
   std::string eye, target, up;  // "X,Y,Z"
   std::optional<double> fovy, ortho, near, far;
   std::string cull = "none";
-  std::string depth_format = "float32";
+  std::string depth_format{depth_format_name(RenderOptions{}.depth_format)};
   int threads = 0;
   int samples = 1, max_depth = 0;
   std::vector<std::string> params;  // NAME=VALUE

@@ -166,6 +166,9 @@ class ZBuffer final : public Algorithm {
     s.set("depth_complexity_mean",
           total.covered ? double(total.tested) / double(total.covered) : 0.0);
     s.set("depth_complexity_max", double(total.max_tested));
+    const double resolution = depth_resolution(F, view.camera);
+    s.set("depth_resolution", resolution);
+    s.set("depth_precision_low", resolution > kDepthResolutionLimit ? 1.0 : 0.0);
     if (!options.explain_dir.empty())
       explain(options.explain_dir, view, F, zbuf, tested, total.max_tested);
   }

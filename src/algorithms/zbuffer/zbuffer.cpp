@@ -104,7 +104,8 @@ class ZBuffer final : public Algorithm {
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
     arena.execute([&] {
-      raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize);
+      raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize,
+                   Traits::kReversed);
       tile_counts.assign(size_t(raster.tiles()), TileCounts{});
       tbb::parallel_for(0, raster.tiles(), [&](int tile) {
         const TileRect r = raster.tile(tile);
@@ -165,6 +166,9 @@ class ZBuffer final : public Algorithm {
     s.set("depth_complexity_mean",
           total.covered ? double(total.tested) / double(total.covered) : 0.0);
     s.set("depth_complexity_max", double(total.max_tested));
+    const double resolution = depth_resolution(F, view.camera);
+    s.set("depth_resolution", resolution);
+    s.set("depth_precision_low", resolution > kDepthResolutionLimit ? 1.0 : 0.0);
     if (!options.explain_dir.empty())
       explain(options.explain_dir, view, F, zbuf, tested, total.max_tested);
   }

@@ -165,12 +165,13 @@ TEST_F(SceneJsonTest, MeshFilesAreRelativeToTheJsonFolder) {
 
 TEST_F(SceneJsonTest, KeysGivenTwiceAreErrors) {
   // nlohmann::json would keep the last one silently.
-  expect_error(R"({"objects": [], "objects": []})", "objects: given twice");
+  expect_error(R"({"objects": [], "objects": []})", "the top level: duplicate key 'objects'",
+               false);
   expect_error(scene_with_object(R"({"mesh": "tri", "material": "a", "material": "b"})"),
-               "objects[0].material: given twice (a key may appear once per object)", false);
+               "objects[0]: duplicate key 'material'", false);
   expect_error(std::string(R"({"meshes": {)") + kTriangle + ", " + kTriangle +
                    R"(}, "objects": [{"mesh": "tri"}]})",
-               "meshes.tri: given twice", true);
+               "meshes: duplicate key 'tri'", false);
   // The same key in two objects is fine.
   const std::string path =
       write("ok.json", scene_with_object(R"({"mesh": "tri"}, {"mesh": "tri"})"));
@@ -193,8 +194,11 @@ TEST_F(SceneJsonTest, DeepNestingIsRefusedQuickly) {
   vsd::test::expect_contains(message, "nested deeper than 256 levels");
   EXPECT_LT(message.size(), 300u) << message;
   // Plain arrays too.
-  expect_error(R"({"objects": )" + std::string(300, '[') + std::string(300, ']') + "}",
-               "objects[0][0][0]...[0][0][0][0]: nested deeper than 256 levels", false);
+  const std::string arrays =
+      error_of(R"({"objects": )" + std::string(300, '[') + std::string(300, ']') + "}");
+  vsd::test::expect_contains(arrays, ": objects[0][0][0]");
+  vsd::test::expect_contains(arrays, "[0][0]: nested deeper than 256 levels");
+  EXPECT_LT(arrays.size(), 300u) << arrays;
   // 100 levels of CSG are fine.
   const std::string path = write("deep.json", nested(100));
   EXPECT_EQ(vsd::load_scene(path).objects.size(), 1u);

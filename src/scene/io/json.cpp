@@ -10,11 +10,10 @@ namespace vsd::io {
 
 namespace {
 
-using Json = nlohmann::json;
-
 // nlohmann's DOM builder, told about every event first: where the parser is, each open object's
 // keys. (nlohmann's parse callback would do, but it rescans the enclosing array at the end of
 // every object: quadratic in an array of 10^5 nodes.)
+template <class Json>
 class StrictSax {
  public:
   StrictSax(const std::string& path, Json& root) : path_(path), dom_(root, true) {}
@@ -88,11 +87,12 @@ class StrictSax {
 
 }  // namespace
 
-Json parse_strict_json(const std::string& path, std::string_view text) {
+template <class Json>
+Json parse_strict_json(const std::string& path, std::string_view text, bool comments) {
   Json root;
   try {
-    StrictSax sax(path, root);
-    Json::sax_parse(text, &sax);
+    StrictSax<Json> sax(path, root);
+    Json::sax_parse(text, &sax, nlohmann::detail::input_format_t::json, true, comments);
   } catch (const Json::exception& e) {
     // "[json.exception.parse_error.101] parse error at line L, column C: reason" (a parse error
     // reaches us as the base class), "[json.exception.out_of_range.406] number overflow ...".
@@ -106,5 +106,8 @@ Json parse_strict_json(const std::string& path, std::string_view text) {
   }
   return root;
 }
+
+template nlohmann::json parse_strict_json(const std::string&, std::string_view, bool);
+template nlohmann::ordered_json parse_strict_json(const std::string&, std::string_view, bool);
 
 }  // namespace vsd::io

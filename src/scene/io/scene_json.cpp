@@ -9,13 +9,13 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_access.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scene/io/json.hpp"
 #include "scene/io/loaders.hpp"
 #include "scene/io/text.hpp"
 #include "vsd/error.hpp"
@@ -590,106 +590,10 @@ class SceneReader {
   std::map<std::string, uint32_t> mesh_index_, material_index_;
 };
 
-// Watches the parse for what nlohmann::json accepts but a scene must not have: a key given twice
-// in one object (the parser would keep the last silently) and nesting deeper than kMaxJsonDepth
-// (our reader walks CSG trees recursively, and every level's element path is a string).
-class ParseGuard {
- public:
-  static constexpr int kMaxJsonDepth = 256;
-
-  explicit ParseGuard(const std::string& path) : path_(path) {}
-
-  bool operator()(int depth, nlohmann::detail::parse_event_t event, Json& parsed) {
-    using Event = nlohmann::detail::parse_event_t;
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        if (depth >= kMaxJsonDepth) {
-          throw Error(path_ + ": " + where() + (where().empty() ? "" : ": ") +
-                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-        }
-        levels_.push_back({event == Event::object_start, {}, {}, 0});
-        break;
-      case Event::key: {
-        Level& l = levels_.back();
-        l.key = parsed.get<std::string>();
-        if (!l.keys.insert(l.key).second) {
-          throw Error(path_ + ": " + where() + ": given twice (a key may appear once per object)");
-        }
-        break;
-      }
-      case Event::object_end:
-      case Event::array_end:
-        levels_.pop_back();
-        next_item();
-        break;
-      case Event::value:
-        next_item();
-        break;
-    }
-    return true;
-  }
-
- private:
-  struct Level {
-    bool object;
-    std::set<std::string> keys;
-    std::string key;
-    size_t index;
-  };
-
-  void next_item() {
-    if (!levels_.empty() && !levels_.back().object) ++levels_.back().index;
-  }
-
-  // The element being parsed, as the reader names elements: objects[2].csg.union[0]; levels in
-  // the middle of a deep path are left out.
-  std::string where() const {
-    std::vector<std::string> parts;
-    for (const Level& l : levels_) {
-      if (!l.object) {
-        parts.push_back("[" + std::to_string(l.index) + "]");
-      } else if (!l.key.empty()) {
-        parts.push_back((parts.empty() ? "" : ".") + unquoted(l.key));
-      }
-    }
-    constexpr size_t kShown = 4;
-    std::string w;
-    for (size_t i = 0; i < parts.size(); ++i) {
-      if (i == kShown && parts.size() > 2 * kShown + 1) {
-        w += "...";
-        i = parts.size() - kShown;
-      }
-      w += parts[i];
-    }
-    return w;
-  }
-
-  const std::string& path_;
-  std::vector<Level> levels_;
-};
-
 }  // namespace
 
 Scene read_scene_json(const std::string& path, std::string_view text, const FileAccess& files) {
-  Json root;
-  try {
-    root = Json::parse(text, ParseGuard(path), true, /*ignore_comments=*/true);
-  } catch (const Json::parse_error& e) {
-    // nlohmann says "[json.exception.parse_error.101] parse error at line L, column C: reason".
-    const std::string what = e.what();
-    const size_t at = what.find("at line ");
-    throw Error(path + ": malformed JSON " +
-                (at != std::string::npos ? what.substr(at)
-                                         : "at byte " + std::to_string(e.byte) + ": " + what));
-  } catch (const Json::exception& e) {
-    // "[json.exception.out_of_range.406] number overflow parsing '1e999'": keep the reason.
-    const std::string what = e.what();
-    const size_t end = what.find("] ");
-    throw Error(path +
-                ": malformed JSON: " + (end != std::string::npos ? what.substr(end + 2) : what));
-  }
-  return SceneReader(path, files).read(root);
+  return SceneReader(path, files).read(parse_strict_json<Json>(path, text, /*comments=*/true));
 }
 
 }  // namespace vsd::io

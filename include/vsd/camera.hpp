@@ -70,8 +70,9 @@ struct PixelRay {
 };
 VSD_API PixelRay pixel_ray(const View& view, double px, double py);
 
-// Throws vsd::Error naming the bad field: width/height <= 0, near <= 0 or near >= far, fovy outside
-// (0, 180), ortho <= 0, eye == target, up parallel to the view direction, non-finite values.
+// Throws vsd::Error naming the bad field: width/height <= 0 or > 32768; then, as "camera: ...",
+// non-finite values, eye == target, up zero or parallel to the view direction, fovy outside
+// (0, 180), ortho <= 0, near <= 0 or near >= far (in that order: the cause before what it breaks).
 VSD_API void validate(const View& view);
 
 // A camera that frames `bounds` from a pleasant three-quarter view, with near/far hugging the

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -56,11 +57,30 @@ PixelRay RayGenerator::at(double px, double py) const {
 }
 
 namespace {
+
 bool finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
+
+// A number as the user wrote it, not std::to_string's six fixed decimals (1e-07, not 0.000000).
+std::string num(double x) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%g", x);
+  return s;
+}
+
+// v / |v| without squaring huge or tiny components (glm::length(1e300) overflows to inf); zero
+// stays zero.
+glm::dvec3 unit(const glm::dvec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  return m > 0 ? glm::normalize(v / m) : glm::dvec3(0.0);
+}
+
+void fail(const std::string& why) { throw Error("camera: " + why); }
+
 }  // namespace
 
+// The order names the cause: a camera without a direction makes near/far meaningless.
 void validate(const View& view) {
   const Camera& c = view.camera;
   if (view.width <= 0) throw Error("width must be > 0 (got " + std::to_string(view.width) + ")");
@@ -69,27 +89,28 @@ void validate(const View& view) {
     throw Error("width and height must be at most 32768 (got " + std::to_string(view.width) + "x" +
                 std::to_string(view.height) + ")");
   }
-  if (!finite(c.eye)) throw Error("camera eye is not finite");
-  if (!finite(c.target)) throw Error("camera target is not finite");
-  if (!finite(c.up)) throw Error("camera up is not finite");
-  if (!std::isfinite(c.near) || c.near <= 0) {
-    throw Error("near must be > 0 (got " + std::to_string(c.near) + ")");
-  }
-  if (!std::isfinite(c.far) || c.near >= c.far) {
-    throw Error("near must be < far (got near " + std::to_string(c.near) + ", far " +
-                std::to_string(c.far) + ")");
-  }
-  const glm::dvec3 d = c.target - c.eye;
-  if (glm::length(d) == 0) throw Error("camera eye and target are the same point");
-  if (glm::length(c.up) == 0 || glm::length(glm::cross(glm::normalize(d), c.up)) < 1e-9) {
-    throw Error("camera up must not be zero or parallel to the view direction");
+  if (!finite(c.eye)) fail("eye is not finite");
+  if (!finite(c.target)) fail("target is not finite");
+  if (!finite(c.up)) fail("up is not finite");
+  const glm::dvec3 forward = unit(c.target - c.eye);
+  if (forward == glm::dvec3(0.0)) fail("eye and target are the same point");
+  const glm::dvec3 up = unit(c.up);
+  if (up == glm::dvec3(0.0)) fail("up is zero");
+  if (glm::length(glm::cross(forward, up)) < 1e-9) {
+    fail("up (" + num(c.up.x) + ", " + num(c.up.y) + ", " + num(c.up.z) +
+         ") is parallel to the view direction");
   }
   if (c.projection == Projection::kPerspective && !(c.fovy > 0 && c.fovy < 180)) {
-    throw Error("fovy must be in (0, 180) degrees (got " + std::to_string(c.fovy) + ")");
+    fail("fovy must be in (0, 180) degrees, got " + num(c.fovy));
   }
   if (c.projection == Projection::kOrthographic && !(std::isfinite(c.ortho) && c.ortho > 0)) {
-    throw Error("ortho half-height must be > 0 (got " + std::to_string(c.ortho) + ")");
+    fail("ortho half-height must be > 0, got " + num(c.ortho));
   }
+  if (!std::isfinite(c.near)) fail("near is not finite");
+  if (!std::isfinite(c.far)) fail("far is not finite");
+  if (!(c.near > 0)) fail("near must be > 0, got " + num(c.near));
+  if (!(c.near < c.far))
+    fail("near must be < far (near " + num(c.near) + ", far " + num(c.far) + ")");
 }
 
 Camera frame_bounds(const Bounds& bounds, double aspect) {

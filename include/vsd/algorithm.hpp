@@ -8,6 +8,7 @@
 // for; the CLI and `vsd algos` read the same declarations.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -41,6 +42,9 @@ struct Capabilities {
   bool transparency = false;    // composites materials with opacity < 1 (others draw them opaque)
   bool streaming_rows = false;  // finishes the picture row by row, top to bottom
   std::vector<AlgorithmOption> options;
+  // Memory a frame takes per pixel: the Frame's face ids, depth and colour (12 bytes) plus the
+  // algorithm's own per-pixel buffers (check_frame_size).
+  uint64_t bytes_per_pixel = 12;
 };
 
 struct AlgorithmInfo {
@@ -60,6 +64,16 @@ VSD_API const AlgorithmInfo& algorithm_info(std::string_view name);
 VSD_API void check_scene(const AlgorithmInfo& info, const Scene& scene);
 VSD_API void check_options(const AlgorithmInfo& info, const RenderOptions& options);
 
+// Bytes of memory this process can still take: MemAvailable in /proc/meminfo (else the free
+// physical pages), less where a cgroup (v2) limit leaves less.
+VSD_API uint64_t available_memory();
+// Throws vsd::Error, before anything is allocated, for a width x height frame that needs more
+// memory than is available (width x height x Capabilities::bytes_per_pixel): "32768×32768 needs
+// 20.0 GiB with zbuffer (20 bytes per pixel); 11.3 GiB is available"; or that has more pixels than
+// int32 indices reach. Algorithm::render calls it; sizes <= 0 are left to vsd::validate.
+VSD_API void check_frame_size(const AlgorithmInfo& info, int width, int height,
+                              uint64_t available = available_memory());
+
 class VSD_API Algorithm {
  public:
   virtual ~Algorithm() = default;
@@ -73,8 +87,9 @@ class VSD_API Algorithm {
   // algorithm cannot take (check_scene).
   void build(const Scene& scene);
   // Renders the built scene into `frame`, reusing its storage when the size matches (so a loop of
-  // frames allocates nothing). Throws vsd::Error for a bad view (vsd::validate), options the
-  // algorithm does not honour (check_options), or when nothing was built.
+  // frames allocates nothing). Throws vsd::Error for a frame too large (check_frame_size), a bad
+  // view (vsd::validate), options the algorithm does not honour (check_options), or when nothing
+  // was built.
   void render(const View& view, const RenderOptions& options, Frame& frame);
   Frame render(const View& view, const RenderOptions& options) {
     Frame frame;

@@ -3,6 +3,8 @@
 #include "vsd/algorithm.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <limits>
 
 #include "vsd/error.hpp"
 
@@ -46,7 +48,36 @@ constexpr Feature kFeatures[] = {
     {&Capabilities::vector_output, [](const RenderOptions& o) { return o.vector_output; },
      "--svg/--visible-polygons", "makes no vector output", "algorithms that do"}};
 
+// "20.0 GiB": binary units, one decimal.
+std::string bytes_text(double bytes) {
+  static const char* const kUnits[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int unit = 0;
+  while (bytes >= 1024 && unit < 6) bytes /= 1024, ++unit;
+  char s[48];
+  std::snprintf(s, sizeof s, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, kUnits[unit]);
+  return s;
+}
+
 }  // namespace
+
+void check_frame_size(const AlgorithmInfo& info, int width, int height, uint64_t available) {
+  if (width <= 0 || height <= 0) return;
+  const uint64_t pixels = uint64_t(width) * uint64_t(height);
+  const std::string size = std::to_string(width) + "×" + std::to_string(height);
+  const uint64_t per_pixel = info.capabilities.bytes_per_pixel;
+  // In double: 10^12 pixels times bytes per pixel stays exact enough and cannot wrap.
+  const double needed = double(pixels) * double(per_pixel);
+  if (needed > double(available)) {
+    throw Error(size + " needs " + bytes_text(needed) + " with " + info.name + " (" +
+                std::to_string(per_pixel) + " bytes per pixel); " + bytes_text(double(available)) +
+                " is available");
+  }
+  constexpr uint64_t kMaxPixels = std::numeric_limits<int32_t>::max();
+  if (pixels > kMaxPixels) {
+    throw Error(size + " is " + std::to_string(pixels) + " pixels; at most " +
+                std::to_string(kMaxPixels) + ", the most an int32 pixel index reaches");
+  }
+}
 
 void check_scene(const AlgorithmInfo& info, const Scene& scene) {
   for (const Primitive& p : kPrimitives) {
@@ -120,6 +151,11 @@ void Algorithm::build(const Scene& scene) {
 
 void Algorithm::render(const View& view, const RenderOptions& options, Frame& frame) {
   if (!built_) throw Error(info_.name + ": render called before build (or after a failed build)");
+  // A frame already this size holds its memory: only a new size is checked, before the view's own
+  // size limit, so a huge request is told what it would need.
+  if (frame.width != view.width || frame.height != view.height) {
+    check_frame_size(info_, view.width, view.height);
+  }
   validate(view);
   check_options(info_, options);
   render_frame(view, options, frame);

@@ -215,6 +215,8 @@ const AlgorithmInfo& zbuffer_info() {
         "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
         {}};
     i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
+    // The frame's 12 plus the depth buffer and the fragments-tested counts, 4 bytes each.
+    i.capabilities.bytes_per_pixel = 12 + sizeof(float) + sizeof(uint32_t);
     i.capabilities.options = {{"bins",
                                "how the picture is cut for the threads: bands of 16 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",

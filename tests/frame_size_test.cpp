@@ -10,6 +10,7 @@
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
+#include "vsd/io.hpp"
 #include "vsd/shade.hpp"
 
 namespace {
@@ -94,6 +95,18 @@ TEST(FrameSize, EstimatesMatchWhatARenderAllocates) {
     const double declared = double(info.capabilities.bytes_per_pixel);
     EXPECT_GT(grown, declared * 0.85) << grown << " bytes per pixel";
     EXPECT_LT(grown, declared * 1.15) << grown << " bytes per pixel";
+  }
+}
+
+// stb's PNG encoder keeps its buffers in int: past 2^30 bytes of rows it would overflow.
+TEST(FrameSize, PngsTheEncoderCannotHoldAreRefused) {
+  EXPECT_NO_THROW(vsd::check_png_size("a.png", 16383, 16383));
+  try {
+    vsd::check_png_size("a.png", 32768, 32768);
+    ADD_FAILURE() << "no error";
+  } catch (const vsd::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("a.png: cannot write a 32768×32768 PNG: ", 0), 0u)
+        << e.what();
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vsd/export.hpp"
@@ -43,8 +44,16 @@ VSD_API void validate(const Scene& scene);
 // the CGAL meshes are installed (see `make deps`), a real mesh.
 VSD_API Scene default_scene();
 
-// Writers: PNG (8-bit sRGB), NPY (ids <i4 (H, W); depth <f4 (H, W)), statistics JSON.
+// Writers: PNG (8-bit sRGB), NPY (ids <i4 (H, W); depth <f4 (H, W)), statistics JSON. Every
+// writer replaces the file, or writes to standard output when the path is "-", and checks every
+// write: a full disk is a vsd::Error("<path>: cannot write: No space left on device").
 VSD_API void write_png(const std::string& path, const Frame& frame);
+// The PNG encoder indexes its buffers with int: a width x height picture whose raw rows
+// ((4 x width + 1) x height bytes) pass 2^30 cannot be written. Throws vsd::Error naming `path`;
+// write_png calls it, and a caller can before rendering.
+VSD_API void check_png_size(const std::string& path, int width, int height);
+// Any text (JSON a caller made), written and checked as the writers above write theirs.
+VSD_API void write_text_file(const std::string& path, std::string_view text);
 VSD_API void write_ids_npy(const std::string& path, const Frame& frame);
 VSD_API void write_depth_npy(const std::string& path, const Frame& frame);
 VSD_API void write_stats_json(const std::string& path, const Frame& frame,

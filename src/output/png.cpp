@@ -29,6 +29,7 @@ void write_png(const std::string& path, const Frame& frame) {
     throw Error(path + ": cannot write: the frame's colour has " +
                 std::to_string(frame.color.size()) + " pixels, expected " + std::to_string(pixels));
   }
+  check_png_size(path, frame.width, frame.height);
   // RGB unless some pixel is translucent: smaller files, same picture.
   const bool alpha = std::any_of(frame.color.begin(), frame.color.end(),
                                  [](const Rgba8& c) { return c.a != 255; });
@@ -50,6 +51,18 @@ void write_png(const std::string& path, const Frame& frame) {
     throw Error(path + ": cannot write: PNG encoding failed");
   }
   write_file(path, encoded.data(), encoded.size());
+}
+
+void check_png_size(const std::string& path, int width, int height) {
+  // stb's buffer of filtered rows, and its compressed copy (grown by doubling an int), must stay
+  // within 2^30 bytes; counted with alpha, which is known only once the frame is shaded.
+  constexpr uint64_t kMaxBytes = uint64_t{1} << 30;
+  const uint64_t bytes = (4 * uint64_t(std::max(width, 0)) + 1) * uint64_t(std::max(height, 0));
+  if (bytes > kMaxBytes) {
+    throw Error(path + ": cannot write a " + std::to_string(width) + "×" + std::to_string(height) +
+                " PNG: the encoder handles at most 2^30 bytes of rows ((4 × width + 1) × height; " +
+                "16383×16383 at most when square)");
+  }
 }
 
 }  // namespace vsd

@@ -6,8 +6,8 @@
 
 namespace vsd {
 
-// Writes `size` bytes to `path` (replacing it). Throws vsd::Error("<path>: cannot write:
-// <reason>").
+// Writes `size` bytes to `path` (replacing it), or to standard output when `path` is "-". Throws
+// vsd::Error("<path>: cannot write: <reason>").
 void write_file(const std::string& path, const void* data, size_t size);
 
 }  // namespace vsd

@@ -13,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "algorithms/raycast/primary.hpp"
+#include "core/threads.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd {
@@ -92,7 +93,8 @@ struct SceneQuery::Impl {
     tbb::task_arena* arena;
     {
       const std::lock_guard<std::mutex> lock(arenas_mutex);
-      arena = &arenas.try_emplace(threads, threads).first->second;
+      const int n = arena_threads(threads);
+      arena = &arenas.try_emplace(n, n).first->second;
     }
     arena->execute(f);
   }

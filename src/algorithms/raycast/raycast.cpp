@@ -21,6 +21,7 @@
 
 #include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/trace.hpp"
+#include "core/threads.hpp"
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "vsd/error.hpp"
@@ -76,7 +77,7 @@ class RayCast final : public Algorithm {
     visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
     const Cull cull = to_cull(options.cull);
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    tbb::task_arena arena(arena_threads(options.threads));
     arena.execute([&] {
       raycast::cast_primary(
           scene_, view, cull,

@@ -33,6 +33,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/progress.hpp"
+#include "core/threads.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd::raycast {
@@ -233,7 +234,7 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
   frame.color.resize(size_t(w) * h);
   std::vector<uint64_t> row_rays(size_t(h), 0);
   ProgressReporter progress(options.progress, h);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(arena_threads(options.threads));
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
       const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};

@@ -22,6 +22,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/backface.hpp"
+#include "core/threads.hpp"
 #include "core/triangle_scene.hpp"
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
@@ -100,7 +101,7 @@ class ZBuffer final : public Algorithm {
     }
     const bool bands = option(options, "bins") == "bands";
 
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    tbb::task_arena arena(arena_threads(options.threads));
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
     arena.execute([&] {

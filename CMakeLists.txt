@@ -70,6 +70,7 @@ file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)
 add_executable(vsd_cli ${VSD_CLI_SOURCES})
 set_target_properties(vsd_cli PROPERTIES OUTPUT_NAME vsd)
 target_link_libraries(vsd_cli PRIVATE vsd vsd_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(vsd_cli PRIVATE VSD_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS vsd EXPORT vsdTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS vsd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,7 +9,8 @@ target_include_directories(vsd_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(vsd_tests PRIVATE
   VSD_MESH_DIR="${VSD_MESH_DIR}"
   VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  VSD_CLI="$<TARGET_FILE:vsd_cli>")
+  VSD_CLI="$<TARGET_FILE:vsd_cli>"
+  VSD_VERSION="${PROJECT_VERSION}")
 add_dependencies(vsd_tests vsd_cli)
 gtest_discover_tests(vsd_tests DISCOVERY_TIMEOUT 60)
 

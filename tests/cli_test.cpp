@@ -34,14 +34,17 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-CliRun vsd(const std::string& args) {
+// Runs `vsd ARGS` in the scratch folder, after the shell commands `prefix` (e.g. a ulimit).
+CliRun vsd_in_shell(const std::string& prefix, const std::string& args) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = "cd '" + scratch().string() + "' && '" VSD_CLI "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const std::string cmd = "cd '" + scratch().string() + "' && " + prefix + "'" VSD_CLI "' " + args +
+                          " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) != 0, slurp(out),
           slurp(err)};
 }
+
+CliRun vsd(const std::string& args) { return vsd_in_shell("", args); }
 
 fs::path write(const std::string& name, const std::string& text) {
   const fs::path p = scratch() / name;
@@ -188,6 +191,187 @@ TEST(Cli, RayTracedRenderWritesItsOwnColour) {
   ASSERT_EQ(traced.exit_code, 0) << traced.err;
   EXPECT_NE(slurp(scratch() / "flat.png"), slurp(scratch() / "traced.png"));
   EXPECT_NE(slurp(scratch() / "traced.json").find("trace_rays"), std::string::npos);
+}
+
+// --- the error contract: one line, bounded, our words; every write checked --------------------
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  const CliRun r = vsd("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "vsd " VSD_VERSION "\n");
+}
+
+// A size no machine has the memory for is refused before the scene is even loaded, with what it
+// would need; so is one past what int32 pixel indices reach.
+TEST(Cli, FrameTooLargeForMemoryIsRefusedUpFront) {
+  expect_error("render /nonexistent.off --width 1000000 --height 1000000",
+               {"1000000×1000000 needs", "TiB with zbuffer (20 bytes per pixel)", "is available"});
+  expect_error("render --algo raycast --width 1000000 --height 1000000",
+               {"with raycast (16 bytes per pixel)"});
+  expect_error("bench --width 1000000 --height 1000000 --frames 1", {"1000000×1000000 needs"});
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define VSD_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VSD_UNDER_ASAN 1
+#endif
+#endif
+
+// Running out of memory anyway (here: an address-space limit the up-front check cannot see) is one
+// line saying what was being done.
+TEST(Cli, OutOfMemorySaysWhatWasBeingDone) {
+#ifdef VSD_UNDER_ASAN
+  GTEST_SKIP() << "AddressSanitizer needs more address space than the limit leaves";
+#else
+  const fs::path cube = write("oom_cube.off", kCube);
+  // One thread and one malloc arena, so the address space left does not depend on the cores.
+  const CliRun r = vsd_in_shell(
+      "ulimit -v 400000; MALLOC_ARENA_MAX=1 ",
+      "render " + cube.string() + " --width 6000 --height 6000 --threads 1 --out o.png");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(r.signalled);
+  EXPECT_EQ(r.err, "vsd: error: out of memory while rendering 6000x6000\n");
+#endif
+}
+
+TEST(Cli, CameraErrorsArePlainWords) {
+  const std::string c = write("cam_cube.off", kCube).string();
+  expect_error("render " + c + " --eye 1,1,1 --target 1,1,1",
+               {"camera: eye and target are the same point"});
+  expect_error("render " + c + " --eye 1,1,1 --target 1,1,1 --near 1",
+               {"camera: eye and target are the same point"});
+  expect_error("render " + c + " --eye 0,5,0 --target 0,0,0",
+               {"camera: up", "is parallel to the view direction"});
+  expect_error("render " + c + " --near 1e999", {"--near", "out of range"});
+  expect_error("render " + c + " --far 1e999", {"--far", "out of range"});
+  expect_error("render " + c + " --fovy nan", {"--fovy", "finite"});
+  expect_error("render " + c + " --eye 1e999,0,0", {"--eye", "out of range"});
+  expect_error("render " + c + " --width 99999999999999999999", {"--width", "out of range"});
+  expect_error("render " + c + " --near inf", {"--near", "finite"});
+  for (const std::string& e :
+       std::initializer_list<std::string>{vsd("render " + c + " --near 1e999").err,
+                                          vsd("render " + c + " --eye 1,1,1 --target 1,1,1").err}) {
+    EXPECT_EQ(e.find("inf"), std::string::npos) << e;
+  }
+  // Far away but finite: no overflow makes up look parallel to the view direction.
+  EXPECT_EQ(vsd("render " + c + " --eye 1e300,0,0 --target 0,0,0").err.find("parallel"),
+            std::string::npos);
+}
+
+TEST(Cli, ThreadsAreCheckedInOurWordsAndClampedQuietly) {
+  const std::string c = write("threads_cube.off", kCube).string();
+  for (const char* bad : {"0", "-1", "1.5", "two", "99999999999999999999"}) {
+    expect_error("render " + c + " --threads " + bad, {"--threads", "whole number"});
+    const CliRun r = vsd("render " + c + " --threads " + bad);
+    EXPECT_LT(r.err.size(), 200u) << r.err;  // no DBL_MAX in full
+  }
+  const CliRun many = vsd("render " + c + " --width 64 --height 48 --threads 1000 --ids many.npy");
+  EXPECT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_EQ(many.err.find("TBB"), std::string::npos) << many.err;
+  ASSERT_EQ(vsd("render " + c + " --width 64 --height 48 --threads 1 --ids one.npy").exit_code, 0);
+  EXPECT_EQ(slurp(scratch() / "many.npy"), slurp(scratch() / "one.npy"));
+  const CliRun bench = vsd("bench " + c + " --width 64 --height 48 --frames 1 --threads 1000");
+  EXPECT_EQ(bench.exit_code, 0) << bench.err;
+  EXPECT_EQ(bench.err.find("TBB"), std::string::npos) << bench.err;
+}
+
+// Whatever an exception carries, main prints one short line.
+TEST(Cli, ErrorLinesAreShortAndSingle) {
+  const std::string huge(100000, '7');
+  for (const std::string& args : std::initializer_list<std::string>{
+           "render --width " + huge, "render --eye " + huge + ",0,0", "render --option " + huge,
+           "render --algo " + huge, "render /nonexistent/" + std::string(3000, 'd') + ".off",
+           std::string("render --option \"$(printf 'a\\nb\\tc')\"")}) {
+    const CliRun r = vsd(args);
+    SCOPED_TRACE(args.substr(0, 40));
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_LE(r.err.size(), 501u) << r.err.substr(0, 200);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("vsd: error: ", 0), 0u) << r.err;
+    EXPECT_TRUE(std::none_of(r.err.begin(), r.err.end() - 1,
+                             [](char ch) { return ch == '\t' || ch == '\r' || ch == '\n'; }));
+  }
+  const fs::path obj = write("huge_token.obj", "v 0 0 " + huge + "x\n");
+  const CliRun r = vsd("render " + obj.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LE(r.err.size(), 501u);
+  EXPECT_NE(r.err.find("..."), std::string::npos) << r.err.substr(0, 200);
+}
+
+TEST(Cli, OutputExtensionsAreCheckedBeforeRendering) {
+  const std::string c = write("ext_cube.off", kCube).string();
+  // A missing scene would fail later: the extension is refused first.
+  expect_error("render /nonexistent.off --out x.jpg", {"--out x.jpg", ".png"});
+  expect_error("render " + c + " --ids ids.png", {"--ids ids.png", ".npy"});
+  expect_error("render " + c + " --depth d.txt", {"--depth d.txt", ".npy"});
+  expect_error("render " + c + " --algo raycast --svg x.png", {"--svg x.png", ".svg"});
+  expect_error("render " + c + " --stats s.txt", {"--stats s.txt", ".json"});
+  expect_error("render " + c + " --visible-polygons v.svg", {"--visible-polygons v.svg", ".json"});
+  expect_error("bench " + c + " --frames 1 --json b.csv", {"--json b.csv", ".json"});
+  expect_error("algos --json a.txt", {"--json a.txt", ".json"});
+  EXPECT_FALSE(fs::exists(scratch() / "x.jpg"));
+  // Upper case and names without an extension are accepted.
+  ASSERT_EQ(vsd("render " + c + " --width 32 --height 24 --out UPPER.PNG").exit_code, 0);
+  EXPECT_EQ(slurp(scratch() / "UPPER.PNG").substr(1, 3), "PNG");
+}
+
+TEST(Cli, EveryWriteIsChecked) {
+  const std::string c = write("full_cube.off", kCube).string();
+  const std::string small = " --width 32 --height 24";
+  for (const std::string& args : std::initializer_list<std::string>{
+           "render " + c + small + " --out /dev/full", "render " + c + small + " --stats /dev/full",
+           "render " + c + small + " --ids /dev/full", "algos --json /dev/full",
+           "bench " + c + small + " --frames 1 --warmup 0 --json /dev/full"}) {
+    expect_error(args, {"/dev/full: cannot write: No space left on device"});
+  }
+}
+
+TEST(Cli, EmptyPictureWarnsWhy) {
+  const std::string c = write("empty_cube.off", kCube).string();
+  // A square in the plane of the default camera's view direction and up: seen exactly edge-on.
+  const fs::path edge =
+      write("edge_on.off", "OFF\n4 1 0\n0 -1 0\n0 1 0\n1.1 1 2\n1.1 -1 2\n4 0 1 2 3\n");
+  const auto expect_warning = [](const std::string& args, const std::string& why) {
+    SCOPED_TRACE(args);
+    const CliRun r = vsd(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err.rfind("vsd: warning: nothing is in view", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  };
+  expect_warning("render " + edge.string() + " --width 64 --height 48", "edge-on");
+  expect_warning("render " + c + " --width 64 --height 48 --eye 0,0,5 --target 0,0,10 --far 100",
+                 "outside the view");
+  const fs::path quad =
+      write("away.off", "OFF\n4 1 0\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 0 1 2 3\n");
+  expect_warning("render " + quad.string() + " --width 64 --height 48 --cull back --eye 0,0,-5",
+                 "culled");
+  expect_warning("render " + c +
+                     " --algo raycast --width 64 --height 48 --eye 0,0,5 --target 0,0,10"
+                     " --far 100",
+                 "");
+  const CliRun seen = vsd("render " + c + " --width 64 --height 48");
+  EXPECT_TRUE(seen.err.empty()) << seen.err;
+}
+
+// `-` is standard output for the JSON outputs; nothing named `-` appears.
+TEST(Cli, DashWritesToStandardOutput) {
+  const std::string c = write("dash_cube.off", kCube).string();
+  fs::remove(scratch() / "-");
+  const CliRun r = vsd("render " + c + " --width 32 --height 24 --stats -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\n  \"algorithm\": \"zbuffer\"", 0), 0u) << r.out;
+  const CliRun b = vsd("bench " + c + " --width 32 --height 24 --frames 1 --json -");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(b.out.rfind("{\n  \"results\"", 0), 0u) << b.out;  // the summary line goes to stderr
+  EXPECT_NE(b.err.find("median"), std::string::npos) << b.err;
+  const CliRun a = vsd("algos --json -");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.out.rfind("{\n  \"algorithms\"", 0), 0u) << a.out;
+  EXPECT_FALSE(fs::exists(scratch() / "-"));
+  expect_error("render " + c + " --stats - --out -", {"only one output can go to standard output"});
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "outputs.hpp"
 #include "vsd/algorithm.hpp"
-#include "vsd/error.hpp"
+#include "vsd/io.hpp"
 
 namespace vsd::cli {
 
@@ -35,21 +35,22 @@ std::string features(const Capabilities& c) {
   return s.empty() ? "polygon meshes only" : "polygon meshes, " + s;
 }
 
-void print_details(const AlgorithmInfo& a) {
+void print_details(std::FILE* out, const AlgorithmInfo& a) {
   const Capabilities& c = a.capabilities;
-  std::printf("%s\n  %s\n  draws and takes: %s\n", a.name.c_str(), a.description.c_str(),
-              features(c).c_str());
+  std::fprintf(out, "%s\n  %s\n  draws and takes: %s\n  memory: %llu bytes per pixel\n",
+               a.name.c_str(), a.description.c_str(), features(c).c_str(),
+               static_cast<unsigned long long>(c.bytes_per_pixel));
   std::string formats;
   for (DepthFormat f : c.depth_formats) {
     formats += (formats.empty() ? "" : ", ") + std::string(depth_format_name(f));
   }
-  std::printf("  --depth-format: %s\n",
-              formats.empty() ? "none (no depth buffer: depth is exact)" : formats.c_str());
+  std::fprintf(out, "  --depth-format: %s\n",
+               formats.empty() ? "none (no depth buffer: depth is exact)" : formats.c_str());
   for (const AlgorithmOption& o : c.options) {
     std::string choices;
     for (const std::string& v : o.choices) choices += (choices.empty() ? "" : "|") + v;
-    std::printf("  --option %s=%s (default %s): %s\n", o.name.c_str(), choices.c_str(),
-                o.default_value.c_str(), o.description.c_str());
+    std::fprintf(out, "  --option %s=%s (default %s): %s\n", o.name.c_str(), choices.c_str(),
+                 o.default_value.c_str(), o.description.c_str());
   }
 }
 
@@ -69,6 +70,7 @@ nlohmann::ordered_json to_json(const AlgorithmInfo& a) {
   caps["vector_output"] = c.vector_output;
   caps["transparency"] = c.transparency;
   caps["streaming_rows"] = c.streaming_rows;
+  caps["bytes_per_pixel"] = c.bytes_per_pixel;
   caps["options"] = nlohmann::ordered_json::array();
   for (const AlgorithmOption& o : c.options) {
     caps["options"].push_back({{"name", o.name},
@@ -81,20 +83,20 @@ nlohmann::ordered_json to_json(const AlgorithmInfo& a) {
 }
 
 void run_algos(const AlgosFlags& f) {
+  check_outputs({{"--json", f.json, ".json", "JSON"}});
+  // With the JSON on standard output, the list goes to stderr.
+  std::FILE* list = f.json == "-" ? stderr : stdout;
   for (const AlgorithmInfo& a : algorithms()) {
     if (f.details) {
-      print_details(a);
+      print_details(list, a);
     } else {
-      std::printf("%-10s %s\n", a.name.c_str(), a.description.c_str());
+      std::fprintf(list, "%-10s %s\n", a.name.c_str(), a.description.c_str());
     }
   }
   if (f.json.empty()) return;
-  nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const AlgorithmInfo& a : algorithms()) list.push_back(to_json(a));
-  std::ofstream out(f.json);
-  out << nlohmann::ordered_json{{"algorithms", list}}.dump(2) << "\n";
-  out.flush();
-  if (!out) throw Error(f.json + ": cannot write");
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  for (const AlgorithmInfo& a : algorithms()) all.push_back(to_json(a));
+  write_text_file(f.json, nlohmann::ordered_json{{"algorithms", all}}.dump(2) + "\n");
 }
 
 }  // namespace
@@ -105,7 +107,8 @@ void add_algos(CLI::App& app) {
       app.add_subcommand("algos", "list the algorithms, one per line, with a short description");
   cmd->add_flag("--details", flags->details,
                 "what each draws, its depth formats and its own options (--option NAME=VALUE)");
-  cmd->add_option("--json", flags->json, "write every algorithm's capabilities as JSON");
+  cmd->add_option("--json", flags->json,
+                  "write every algorithm's capabilities as JSON (- for standard output)");
   cmd->callback([flags] { run_algos(*flags); });
 }
 

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "outputs.hpp"
 #include "progress.hpp"
 #include "view_flags.hpp"
 #include "vsd/vsd.hpp"
@@ -28,8 +29,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void run_bench(const BenchFlags& f) {
-  Progress progress;
+void run_bench(const BenchFlags& f, Progress& progress) {
+  check_outputs({{"--json", f.json, ".json", "JSON"}});
   const RenderOptions options = f.view.options();
   std::vector<std::string> names;
   std::stringstream list(f.algos);
@@ -38,8 +39,9 @@ void run_bench(const BenchFlags& f) {
   for (const std::string& name : names) {  // fail before loading and timing
     algos.push_back(make_algorithm(name));
     check_options(algos.back()->info(), options);
+    check_frame_size(algos.back()->info(), f.view.width, f.view.height);
   }
-  progress.update("loading " + f.scene);
+  progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = f.view.load_scene_or_default(f.scene);
   for (const auto& a : algos) check_scene(a->info(), scene);
   const View view = f.view.view(scene);
@@ -67,9 +69,12 @@ void run_bench(const BenchFlags& f) {
     const double median = times.size() % 2
                               ? times[times.size() / 2]
                               : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
-    std::printf("%-10s %dx%d  %zu faces  median %.3f ms  min %.3f ms  build %.1f ms  (%d frames)\n",
-                names[a].c_str(), view.width, view.height, scene.face_count(), median,
-                times.front(), build_ms, f.frames);
+    // With the JSON on standard output, the summary goes to stderr.
+    std::fprintf(
+        f.json == "-" ? stderr : stdout,
+        "%-10s %dx%d  %zu faces  median %.3f ms  min %.3f ms  build %.1f ms  (%d frames)\n",
+        names[a].c_str(), view.width, view.height, scene.face_count(), median, times.front(),
+        build_ms, f.frames);
     nlohmann::ordered_json r;
     r["algo"] = names[a];
     r["frame_ms_median"] = median;
@@ -85,9 +90,8 @@ void run_bench(const BenchFlags& f) {
     results.push_back(r);
   }
   if (!f.json.empty()) {
-    std::ofstream out(f.json);
-    out << nlohmann::ordered_json{{"results", results}}.dump(2) << "\n";
-    if (!out) throw Error(f.json + ": cannot write");
+    progress.update("writing " + f.json);
+    write_text_file(f.json, nlohmann::ordered_json{{"results", results}}.dump(2) + "\n");
   }
 }
 
@@ -99,14 +103,17 @@ void add_bench(CLI::App& app) {
   cmd->add_option("scene", flags->scene, "a mesh file or scene JSON (default: the built-in scene)");
   cmd->add_option("--algo", flags->algos, "algorithms, comma-separated")->capture_default_str();
   cmd->add_option("--frames", flags->frames, "timed frames per algorithm")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_number(1, std::numeric_limits<int>::max()))
       ->capture_default_str();
   cmd->add_option("--warmup", flags->warmup, "untimed frames first")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
-  cmd->add_option("--json", flags->json, "write the results as JSON");
+  cmd->add_option("--json", flags->json, "write the results as JSON (- for standard output)");
   flags->view.add_to(*cmd);
-  cmd->callback([flags] { run_bench(*flags); });
+  cmd->callback([flags] {
+    Progress progress;
+    progress.run([&] { run_bench(*flags, progress); });
+  });
 }
 
 }  // namespace vsd::cli

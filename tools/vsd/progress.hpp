@@ -1,12 +1,16 @@
 // Progress on a terminal: a single status line on stderr, redrawn in place, only when stderr is a
-// terminal (quiet in pipes, logs and CI).
+// terminal (quiet in pipes, logs and CI). The phase is kept either way, so running out of memory
+// can say what was being done.
 #pragma once
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <new>
 #include <string>
+
+#include "vsd/error.hpp"
 
 namespace vsd::cli {
 
@@ -20,8 +24,8 @@ class Progress {
   // "label" or "label k/n", with the time since the label first appeared (and, for k/n, an
   // estimate of the time left).
   void update(const std::string& label, int k = 0, int n = 0) {
-    if (!enabled_) return;
     if (label != label_) label_ = label, start_ = std::chrono::steady_clock::now();
+    if (!enabled_) return;
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (n > 0 && k > 0 && k < n) {
@@ -38,6 +42,16 @@ class Progress {
   void done() {
     if (shown_) std::fprintf(stderr, "\r\033[K"), std::fflush(stderr);
     shown_ = false;
+  }
+  // Runs `work`; std::bad_alloc becomes vsd::Error("out of memory while <the phase>").
+  template <class Work>
+  void run(Work&& work) {
+    try {
+      work();
+    } catch (const std::bad_alloc&) {
+      done();
+      throw Error("out of memory while " + (label_.empty() ? std::string("starting") : label_));
+    }
   }
 
  private:

@@ -4,6 +4,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "messages.hpp"
+#include "outputs.hpp"
 #include "progress.hpp"
 #include "view_flags.hpp"
 #include "vsd/vsd.hpp"
@@ -27,8 +29,8 @@ void report_degenerate_faces(const Scene& scene, Progress& progress) {
   }
   if (count == 0) return;
   progress.done();
-  std::fprintf(stderr, "vsd: note: %zu degenerate face%s (zero area) kept; they cover no pixel\n",
-               count, count == 1 ? "" : "s");
+  print_message("note", std::to_string(count) + " degenerate face" + (count == 1 ? "" : "s") +
+                            " (zero area) kept; they cover no pixel");
 }
 
 // Transparent materials are drawn opaque by an algorithm that does not composite: say so once.
@@ -38,17 +40,50 @@ void report_transparency(const Scene& scene, const AlgorithmInfo& info, Progress
                                    [](const Material& m) { return m.opacity < 1.0f; });
   if (count == 0) return;
   progress.done();
-  std::fprintf(stderr, "vsd: note: %td material%s with opacity < 1; %s draws every face opaque\n",
-               count, count == 1 ? "" : "s", info.name.c_str());
+  print_message("note", std::to_string(count) + " material" + (count == 1 ? "" : "s") +
+                            " with opacity < 1; " + info.name + " draws every face opaque");
 }
 
-void run_render(const RenderFlags& f) {
-  Progress progress;
+// A picture with no face in it is rarely what was meant: say so, and why when the algorithm's
+// statistics tell (the z-buffer's do; others report what they can).
+void report_empty_picture(const Frame& frame, const Scene& scene, const RenderFlags& f,
+                          Progress& progress) {
+  if (std::any_of(frame.face.begin(), frame.face.end(), [](int32_t id) { return id >= 0; })) {
+    return;
+  }
+  const Stats& s = frame.stats;
+  const double culled = s.get("faces_culled");
+  const std::string cull = "culled (--cull " + f.view.cull + ")";
+  std::string why = "no face covers a pixel centre";
+  if (scene.face_count() == 0) {
+    why = "the scene has no faces";
+  } else if (culled > 0 && culled + s.get("faces_degenerate") >= double(scene.face_count())) {
+    why = "every face is " + cull;
+  } else if (s.has("triangles_rasterized") && s.get("triangles_rasterized") == 0) {
+    why = s.get("triangles_degenerate") > 0
+              ? "the faces in view are seen edge-on or too small to cover a pixel centre"
+              : std::string("every face is ") + (culled > 0 ? cull + " or " : "") +
+                    "outside the view (see --eye, --target, --near, --far)";
+  }
+  progress.done();
+  print_message("warning", "nothing is in view: " + why);
+}
+
+void run_render(const RenderFlags& f, Progress& progress) {
+  // Everything that can be refused is refused before the (possibly long) load.
+  check_outputs({{"--out", f.out, ".png", "PNG"},
+                 {"--ids", f.ids, ".npy", "NumPy .npy"},
+                 {"--depth", f.depth, ".npy", "NumPy .npy"},
+                 {"--svg", f.svg, ".svg", "SVG"},
+                 {"--visible-polygons", f.visible_polygons, ".json", "JSON"},
+                 {"--stats", f.stats, ".json", "JSON"}});
   std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;
   options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
-  check_options(algo->info(), options);  // before the (possibly long) load
+  check_options(algo->info(), options);
+  check_frame_size(algo->info(), f.view.width, f.view.height);
+  check_png_size(f.out, f.view.width, f.view.height);
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = f.view.load_scene_or_default(f.scene);
   report_degenerate_faces(scene, progress);
@@ -63,18 +98,24 @@ void run_render(const RenderFlags& f) {
     progress.update(rendering + ", rows", done, total);
   };
   Frame frame = algo->render(view, options);
-  progress.update("writing");
+  report_empty_picture(frame, scene, f, progress);
+  progress.update("shading");
   const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
                          : f.color == "depth" ? ShadeMode::kDepth
                                               : ShadeMode::kLambert;
   // A ray-traced frame comes with its colour.
   if (mode != ShadeMode::kLambert || frame.color.empty()) shade(frame, scene, view, mode);
-  write_png(f.out, frame);
-  if (!f.ids.empty()) write_ids_npy(f.ids, frame);
-  if (!f.depth.empty()) write_depth_npy(f.depth, frame);
-  if (!f.stats.empty()) write_stats_json(f.stats, frame, f.algo);
-  if (!f.svg.empty()) write_svg(f.svg, frame, flat_colors(scene, view));
-  if (!f.visible_polygons.empty()) write_visible_polygons_json(f.visible_polygons, frame);
+  const auto write = [&](const std::string& path, auto&& writer) {
+    if (path.empty()) return;
+    progress.update("writing " + path);
+    writer(path);
+  };
+  write(f.out, [&](const std::string& p) { write_png(p, frame); });
+  write(f.ids, [&](const std::string& p) { write_ids_npy(p, frame); });
+  write(f.depth, [&](const std::string& p) { write_depth_npy(p, frame); });
+  write(f.stats, [&](const std::string& p) { write_stats_json(p, frame, f.algo); });
+  write(f.svg, [&](const std::string& p) { write_svg(p, frame, flat_colors(scene, view)); });
+  write(f.visible_polygons, [&](const std::string& p) { write_visible_polygons_json(p, frame); });
 }
 
 }  // namespace
@@ -85,7 +126,8 @@ void add_render(CLI::App& app) {
       app.add_subcommand("render", "render a scene (or the built-in default scene) to a picture");
   cmd->add_option("scene", flags->scene, "a mesh file (OBJ, OFF, PLY, STL, glTF) or a scene JSON");
   cmd->add_option("--algo", flags->algo, "algorithm (see vsd algos)")->capture_default_str();
-  cmd->add_option("--out", flags->out, "colour picture (PNG)")->capture_default_str();
+  cmd->add_option("--out", flags->out, "colour picture (PNG; - for standard output)")
+      ->capture_default_str();
   cmd->add_option("--color", flags->color,
                   "colouring: lambert, ids (false colour per face) or depth")
       ->check(CLI::IsMember({"lambert", "ids", "depth"}))
@@ -99,7 +141,10 @@ void add_render(CLI::App& app) {
   cmd->add_option("--stats", flags->stats, "statistics as JSON");
   cmd->add_option("--explain", flags->explain, "folder for pictures of the algorithm's inside");
   flags->view.add_to(*cmd);
-  cmd->callback([flags] { run_render(*flags); });
+  cmd->callback([flags] {
+    Progress progress;
+    progress.run([&] { run_render(*flags, progress); });
+  });
 }
 
 }  // namespace vsd::cli

@@ -3,23 +3,75 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
 namespace vsd::cli {
 
+namespace {
+
+constexpr long long kIntMax = std::numeric_limits<int>::max();
+
+// Parses all of `text` as a finite double; returns what is wrong, or "".
+std::string parse_real(std::string_view text, double& x) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  const std::string quoted = "'" + std::string(text) + "'";
+  if (ec == std::errc::result_out_of_range) return quoted + " is out of range of a double";
+  if (ec != std::errc() || end != text.data() + text.size())
+    return "expected a number, got " + quoted;
+  if (!std::isfinite(x)) return "must be a finite number, got " + quoted;
+  return "";
+}
+
+}  // namespace
+
+CLI::Validator whole_number(long long lo, long long hi) {
+  const std::string range = hi == kIntMax
+                                ? ">= " + std::to_string(lo)
+                                : "from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec == std::errc::result_out_of_range) {
+          return "'" + text + "' is out of range (expected a whole number " + range + ")";
+        }
+        if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi) {
+          return "expected a whole number " + range + ", got '" + text + "'";
+        }
+        return "";
+      },
+      "INT " + range);
+}
+
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double x = 0;
+        return parse_real(text, x);
+      },
+      "FLOAT");
+}
+
 void ViewFlags::add_to(CLI::App& app) {
-  app.add_option("--width", width, "image width in pixels")->capture_default_str();
-  app.add_option("--height", height, "image height in pixels")->capture_default_str();
+  app.add_option("--width", width, "image width in pixels")
+      ->check(whole_number(1, kIntMax))
+      ->capture_default_str();
+  app.add_option("--height", height, "image height in pixels")
+      ->check(whole_number(1, kIntMax))
+      ->capture_default_str();
   app.add_option("--eye", eye, "camera position X,Y,Z (default: frames the scene)");
   app.add_option("--target", target, "point the camera looks at X,Y,Z");
   app.add_option("--up", up, "camera up vector X,Y,Z");
-  auto* f = app.add_option("--fovy", fovy, "perspective: vertical field of view in degrees");
-  auto* o = app.add_option("--ortho", ortho, "orthographic: vertical half-height in world units");
+  auto* f = app.add_option("--fovy", fovy, "perspective: vertical field of view in degrees")
+                ->check(finite_number());
+  auto* o = app.add_option("--ortho", ortho, "orthographic: vertical half-height in world units")
+                ->check(finite_number());
   f->excludes(o);
-  app.add_option("--near", near, "near plane distance along the view axis");
-  app.add_option("--far", far, "far plane distance along the view axis");
+  app.add_option("--near", near, "near plane distance along the view axis")->check(finite_number());
+  app.add_option("--far", far, "far plane distance along the view axis")->check(finite_number());
   app.add_option("--cull", cull, "back-face culling: none, back or front")
       ->check(CLI::IsMember({"none", "back", "front"}))
       ->capture_default_str();
@@ -30,15 +82,16 @@ void ViewFlags::add_to(CLI::App& app) {
       ->check(CLI::IsMember(formats))
       ->capture_default_str();
   app.add_option("--threads", threads,
-                 "worker threads (default: every core); results never depend on it")
-      ->check(CLI::NonNegativeNumber);
+                 "worker threads (default: every core; more than the cores run as every core); "
+                 "results never depend on it")
+      ->check(whole_number(1, kIntMax));
   app.add_option("--samples", samples,
                  "N x N samples per pixel (algorithms that supersample: see vsd algos --details)")
-      ->check(CLI::Range(1, 16))
+      ->check(whole_number(1, 16))
       ->capture_default_str();
   app.add_option("--max-depth", max_depth,
                  "bounces of mirror reflection and refraction, with shadows (ray tracing)")
-      ->check(CLI::Range(0, 16))
+      ->check(whole_number(0, 16))
       ->capture_default_str();
   app.add_option("--option", params,
                  "an algorithm's own option NAME=VALUE, repeatable (see vsd algos --details)");
@@ -48,26 +101,24 @@ void ViewFlags::add_to(CLI::App& app) {
 }
 
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text) {
+  const std::string malformed = flag + ": expected three finite numbers X,Y,Z, got '" + text + "'";
   glm::dvec3 v;
-  const char* p = text.data();
-  const char* end = text.data() + text.size();
+  size_t begin = 0;
   for (int i = 0; i < 3; ++i) {
-    while (p < end && *p == ' ') ++p;
-    double x = 0;
-    auto [next, ec] = std::from_chars(p, end, x);
-    if (ec != std::errc() || !std::isfinite(x)) {
-      throw Error(flag + ": expected three finite numbers X,Y,Z, got '" + text + "'");
+    const size_t comma = i < 2 ? text.find(',', begin) : text.size();
+    if (comma == std::string::npos || (i == 2 && text.find(',', begin) != std::string::npos)) {
+      throw Error(malformed);
     }
-    v[i] = x;
-    p = next;
-    while (p < end && *p == ' ') ++p;
-    if (i < 2) {
-      if (p == end || *p != ',')
-        throw Error(flag + ": expected three finite numbers X,Y,Z, got '" + text + "'");
-      ++p;
+    std::string_view part(text.data() + begin, comma - begin);
+    while (!part.empty() && part.front() == ' ') part.remove_prefix(1);
+    while (!part.empty() && part.back() == ' ') part.remove_suffix(1);
+    const std::string wrong = parse_real(part, v[i]);
+    if (!wrong.empty()) {
+      throw Error(wrong.find("out of range") != std::string::npos ? flag + ": " + wrong
+                                                                  : malformed);
     }
+    begin = comma + 1;
   }
-  if (p != end) throw Error(flag + ": expected three finite numbers X,Y,Z, got '" + text + "'");
   return v;
 }
 
@@ -75,8 +126,9 @@ namespace {
 
 // Near and far that hug the scene's bounds as seen from this camera.
 void fit_depth_range(const Bounds& b, Camera& c, bool keep_near, bool keep_far) {
-  if (b.empty()) return;
   const glm::dvec3 fwd = camera_basis(c).forward;
+  // Without a direction (eye = target) there is nothing to fit: vsd::validate names the cause.
+  if (b.empty() || !(glm::length(fwd) > 0.5)) return;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int i = 0; i < 8; ++i) {
     const glm::dvec3 p(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y,
@@ -96,8 +148,6 @@ View ViewFlags::view(const Scene& scene) const {
   View v;
   v.width = width;
   v.height = height;
-  if (width <= 0) throw Error("--width: must be > 0 (got " + std::to_string(width) + ")");
-  if (height <= 0) throw Error("--height: must be > 0 (got " + std::to_string(height) + ")");
   const double aspect = double(width) / height;
   const Bounds bounds = scene.bounds();
   Camera& c = v.camera;
@@ -112,18 +162,7 @@ View ViewFlags::view(const Scene& scene) const {
   if (near) c.near = *near;
   if (far) c.far = *far;
   if (near && !far && c.far <= c.near) fit_depth_range(bounds, c, true, false);
-  // Name the flag, not the camera field, where the user gave it.
-  if (fovy && !(*fovy > 0 && *fovy < 180)) {
-    throw Error("--fovy: must be in (0, 180) degrees (got " + std::to_string(*fovy) + ")");
-  }
-  if (ortho && !(*ortho > 0))
-    throw Error("--ortho: must be > 0 (got " + std::to_string(*ortho) + ")");
-  if (near && !(*near > 0)) throw Error("--near: must be > 0 (got " + std::to_string(*near) + ")");
-  if ((near || far) && !(c.near < c.far)) {
-    throw Error("--near/--far: near must be < far (got near " + std::to_string(c.near) + ", far " +
-                std::to_string(c.far) + ")");
-  }
-  validate(v);
+  validate(v);  // in the camera's words, named as the flags are: "camera: fovy must be in ..."
   return v;
 }
 

@@ -19,7 +19,7 @@ struct ViewFlags {
   std::optional<double> fovy, ortho, near, far;
   std::string cull = "none";
   std::string depth_format = "float32";
-  int threads = 0;
+  int threads = 0;  // 0: every core (the flag takes 1 and up)
   int samples = 1, max_depth = 0;
   std::vector<std::string> params;  // NAME=VALUE
   std::vector<std::string> allow_paths;
@@ -35,7 +35,14 @@ struct ViewFlags {
   Scene load_scene_or_default(const std::string& path) const;
 };
 
-// Parses "X,Y,Z" into a vector; throws vsd::Error("--flag: ...") if malformed or not finite.
+// Parses "X,Y,Z" into a vector; throws vsd::Error("--flag: ...") if malformed, out of range or
+// not finite.
 glm::dvec3 parse_vec3(const std::string& flag, const std::string& text);
+
+// Flag checks in our words, before CLI11 converts the text (whose own messages print DBL_MAX in
+// full or say "Could not convert"): a whole number in [lo, hi], or a finite real number; a value
+// that overflows says so.
+CLI::Validator whole_number(long long lo, long long hi);
+CLI::Validator finite_number();
 
 }  // namespace vsd::cli

@@ -22,6 +22,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/backface.hpp"
+#include "core/threads.hpp"
 #include "core/triangle_scene.hpp"
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
@@ -100,7 +101,7 @@ class ZBuffer final : public Algorithm {
     }
     const bool bands = option(options, "bins") == "bands";
 
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    tbb::task_arena arena(arena_threads(options.threads));
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
     arena.execute([&] {
@@ -219,6 +220,8 @@ const AlgorithmInfo& zbuffer_info() {
         "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
         {}};
     i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
+    // The frame's 12 plus the depth buffer and the fragments-tested counts, 4 bytes each.
+    i.capabilities.bytes_per_pixel = 12 + sizeof(float) + sizeof(uint32_t);
     i.capabilities.options = {{"bins",
                                "how the picture is cut for the threads: bands of 16 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",

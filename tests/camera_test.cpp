@@ -176,7 +176,7 @@ TEST(Camera, ErrorsArePlainWords) {
 TEST(Camera, FarAwayFiniteCameraIsNotMistakenForParallelUp) {
   vsd::View v = good();
   v.camera.eye = {1e300, 0, 0};
-  v.camera.far = 1e301;
+  v.camera.far = 3e38;
   EXPECT_EQ(error_of(v), "(no error)");
   v.camera.eye = {1e-300, 0, 0};
   v.camera.target = {0, 0, 0};

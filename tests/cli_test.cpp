@@ -247,6 +247,7 @@ TEST(Cli, DepthPrecisionBeyondTheFormatIsWarnedAbout) {
   const CliRun fine = vsd(view);
   EXPECT_EQ(fine.exit_code, 0) << fine.err;
   EXPECT_TRUE(fine.err.empty()) << fine.err;
+}
 
 // --- the error contract: one line, bounded, our words; every write checked --------------------
 

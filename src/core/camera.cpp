@@ -81,7 +81,8 @@ void fail(const std::string& why) { throw Error("camera: " + why); }
 
 }  // namespace
 
-// The order names the cause: a camera without a direction makes near/far meaningless.
+// The order names the cause: the automatic camera places the eye through the lens, and a camera
+// without a direction makes near/far meaningless.
 void validate(const View& view) {
   const Camera& c = view.camera;
   if (view.width <= 0) throw Error("width must be > 0 (got " + std::to_string(view.width) + ")");
@@ -89,6 +90,12 @@ void validate(const View& view) {
   if (view.width > 32768 || view.height > 32768) {
     throw Error("width and height must be at most 32768 (got " + std::to_string(view.width) + "x" +
                 std::to_string(view.height) + ")");
+  }
+  if (c.projection == Projection::kPerspective && !(c.fovy > 0 && c.fovy < 180)) {
+    fail("fovy must be in (0, 180) degrees, got " + num(c.fovy));
+  }
+  if (c.projection == Projection::kOrthographic && !(std::isfinite(c.ortho) && c.ortho > 0)) {
+    fail("ortho half-height must be > 0, got " + num(c.ortho));
   }
   if (!finite(c.eye)) fail("eye is not finite");
   if (!finite(c.target)) fail("target is not finite");
@@ -100,12 +107,6 @@ void validate(const View& view) {
   if (glm::length(glm::cross(forward, up)) < 1e-9) {
     fail("up (" + num(c.up.x) + ", " + num(c.up.y) + ", " + num(c.up.z) +
          ") is parallel to the view direction");
-  }
-  if (c.projection == Projection::kPerspective && !(c.fovy > 0 && c.fovy < 180)) {
-    fail("fovy must be in (0, 180) degrees, got " + num(c.fovy));
-  }
-  if (c.projection == Projection::kOrthographic && !(std::isfinite(c.ortho) && c.ortho > 0)) {
-    fail("ortho half-height must be > 0, got " + num(c.ortho));
   }
   if (!std::isfinite(c.near)) fail("near is not finite");
   if (!std::isfinite(c.far)) fail("far is not finite");

@@ -63,8 +63,9 @@ void report_depth_precision(const Frame& frame, const View& view, const RenderOp
                 view.camera.near, view.camera.far,
                 std::string(depth_format_name(options.depth_format)).c_str(),
                 100 * depth_resolution(options.depth_format, view.camera));
-  print_message("warning", text + (better.empty() ? std::string("no depth format would do: raise near")
-                                                  : "--depth-format " + better + " would do"));
+  print_message("warning",
+                text + (better.empty() ? std::string("no depth format would do: raise near")
+                                       : "--depth-format " + better + " would do"));
 }
 
 // A picture with no face in it is rarely what was meant: say so, and why when the algorithm's

@@ -20,13 +20,15 @@ class StrictSax {
 
   bool null() { return value(), dom_.null(); }
   bool boolean(bool v) { return value(), dom_.boolean(v); }
-  bool number_integer(Json::number_integer_t v) { return value(), dom_.number_integer(v); }
-  bool number_unsigned(Json::number_unsigned_t v) { return value(), dom_.number_unsigned(v); }
-  bool number_float(Json::number_float_t v, const std::string& s) {
+  bool number_integer(typename Json::number_integer_t v) { return value(), dom_.number_integer(v); }
+  bool number_unsigned(typename Json::number_unsigned_t v) {
+    return value(), dom_.number_unsigned(v);
+  }
+  bool number_float(typename Json::number_float_t v, const std::string& s) {
     return value(), dom_.number_float(v, s);
   }
   bool string(std::string& v) { return value(), dom_.string(v); }
-  bool binary(Json::binary_t& v) { return value(), dom_.binary(v); }
+  bool binary(typename Json::binary_t& v) { return value(), dom_.binary(v); }
   bool start_object(size_t n) { return open(true), dom_.start_object(n); }
   bool start_array(size_t n) { return open(false), dom_.start_array(n); }
   bool end_object() { return close(), dom_.end_object(); }
@@ -93,7 +95,7 @@ Json parse_strict_json(const std::string& path, std::string_view text, bool comm
   try {
     StrictSax<Json> sax(path, root);
     Json::sax_parse(text, &sax, nlohmann::detail::input_format_t::json, true, comments);
-  } catch (const Json::exception& e) {
+  } catch (const nlohmann::detail::exception& e) {
     // "[json.exception.parse_error.101] parse error at line L, column C: reason" (a parse error
     // reaches us as the base class), "[json.exception.out_of_range.406] number overflow ...".
     const std::string what = e.what();

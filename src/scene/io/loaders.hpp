@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "vsd/scene.hpp"
@@ -18,6 +19,10 @@ void check_readable(const std::string& path);
 // formats (and hangs on some broken PLY headers).
 Mesh read_off(const std::string& path, std::string_view text);
 Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials);
+// An OBJ's material library `text` (read from `path`) into `out`, by material name: Kd r [g b] is
+// the base colour; d [-halo] is the opacity, else 1 - Tr.
+void read_mtl(const std::string& path, std::string_view text,
+              std::unordered_map<std::string, Material>& out);
 Mesh read_ply(const std::string& path, std::string_view text);
 // STL, glTF and GLB through assimp: the file's meshes in node order, node transforms baked in.
 Mesh read_with_assimp(const std::string& path, std::vector<Material>& materials);

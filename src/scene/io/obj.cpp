@@ -32,10 +32,10 @@ bool is_free_form_statement(std::string_view s) {
   return false;
 }
 
-// Reads an .mtl file into `out` (by material name). Kd r [g b] is the base colour; d [-halo] is
-// the opacity, else 1 - Tr.
-void read_mtl(const std::string& path, std::unordered_map<std::string, Material>& out) {
-  const std::string text = read_file(path);
+}  // namespace
+
+void read_mtl(const std::string& path, std::string_view text,
+              std::unordered_map<std::string, Material>& out) {
   LineReader lines(text);
   std::string_view line, token;
   Material* current = nullptr;
@@ -82,6 +82,8 @@ void read_mtl(const std::string& path, std::unordered_map<std::string, Material>
     if (current->opacity < 0.0f || current->opacity > 1.0f) fail("opacity must be in [0, 1]");
   }
 }
+
+namespace {
 
 // Positive OBJ indices may point forward, so each kind (vertex, texture, normal) keeps only its
 // largest index and where it was, to be checked at the end.
@@ -224,7 +226,8 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
       }
       // A missing library is not an error: its materials fall back to the default colours.
       for (const auto& file : files) {
-        if (std::filesystem::exists(file, ec)) read_mtl(file.string(), library);
+        if (std::filesystem::exists(file, ec))
+          read_mtl(file.string(), read_file(file.string()), library);
       }
     } else if (keyword == "l" || keyword == "p") {
       fail(std::string(keyword == "l" ? "lines ('l')" : "points ('p')") +

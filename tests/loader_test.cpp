@@ -300,6 +300,10 @@ TEST_F(LoaderTest, ObjRejectsBadInput) {
           {v + "f 0 1 2\n", ":6: face 1: index 0 is not valid (OBJ counts from 1)"},
           {v + "f -5 1 2\n",
            ":6: face 1: relative index -5 reaches before the first one (4 so far)"},
+          // Found by the fuzzer: negating the most negative int64 overflowed.
+          {v + "f -9223372036854775808 1 2\n",
+           ":6: face 1: relative index -9223372036854775808 reaches before the first one (4 so "
+           "far)"},
           {v + "f 1 2.5 3\n", ":6: face 1: '2.5' is not an integer index"},
           {v + "f 1/2/3/4 2 3\n", ":6: face 1: '1/2/3/4' is not a corner"},
           {v + "f 1 2\n", ":6: face 1 has 2 corners (a face needs at least 3)"},

@@ -123,7 +123,7 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
     }
     if (i == 0) fail(face() + kIndexKind[kind] + "index 0 is not valid (OBJ counts from 1)");
     if (i < 0) {
-      if (-i > count) {
+      if (i < -count) {  // not -i > count: -INT64_MIN overflows
         fail(face() + "relative " + kIndexKind[kind] + "index " + std::to_string(i) +
              " reaches before the first one (" + std::to_string(count) + " so far)");
       }

@@ -92,7 +92,10 @@ void check_options(const AlgorithmInfo& info, const RenderOptions& options) {
                 }) +
                 ")");
   }
-  for (const auto& [name, value] : options.params) {
+  // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+  for (const auto& param : options.params) {
+    const std::string& name = param.first;
+    const std::string& value = param.second;
     const auto own = std::find_if(caps.options.begin(), caps.options.end(),
                                   [&](const AlgorithmOption& o) { return o.name == name; });
     if (own == caps.options.end()) {

@@ -13,6 +13,8 @@ endif()
 option(VSD_BUILD_TESTS "Build the tests and oracles" ON)
 option(VSD_BUILD_BENCH "Build the benchmarks (needs OSMesa)" ON)
 option(VSD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VSD_TSAN "Build with ThreadSanitizer, and only the tests of threaded code" OFF)
+option(VSD_FUZZ "Build only the libFuzzer targets of tests/fuzz/ (needs clang)" OFF)
 set(VSD_MESH_DIR "$ENV{HOME}/.cache/vsd/cgal/data/meshes" CACHE PATH
     "Where `make deps` unpacked CGAL's meshes (used by tests and benchmarks)")
 
@@ -27,6 +29,23 @@ target_compile_options(vsd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
                        -Wno-sign-conversion -Werror=return-type)
 if(VSD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VSD_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+if(VSD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VSD_FUZZ needs clang (CC=clang CXX=clang++): libFuzzer is clang's")
+  endif()
+  # Coverage for libFuzzer in every object; the fuzzer's main is linked into the targets only.
+  # The SIMD code for the compiler's baseline target only, and no pointer-overflow checks: with
+  # every Highway target and those checks clang takes 10 minutes over the ray caster's traversal
+  # alone (ASan still sees every bad access).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=pointer-overflow
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(HWY_COMPILE_ONLY_STATIC=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -55,16 +74,23 @@ target_compile_definitions(vsd_objects PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_
 # test relies on, and results would depend on the CPU.
 target_compile_options(vsd_objects PRIVATE -ffp-contract=off)
 
+add_library(vsd_internal STATIC $<TARGET_OBJECTS:vsd_objects>)
+target_include_directories(vsd_internal PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vsd_internal PUBLIC glm::glm assimp::assimp TBB::tbb hwy::hwy)
+
+if(VSD_FUZZ)
+  # Only what the fuzz targets link: no shared library, command line, tests or benchmarks.
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 add_library(vsd SHARED $<TARGET_OBJECTS:vsd_objects>)
 add_library(vsd::vsd ALIAS vsd)
 target_include_directories(vsd PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vsd PUBLIC glm::glm PRIVATE assimp::assimp TBB::tbb hwy::hwy)
 set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
-
-add_library(vsd_internal STATIC $<TARGET_OBJECTS:vsd_objects>)
-target_include_directories(vsd_internal PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vsd_internal PUBLIC glm::glm assimp::assimp TBB::tbb hwy::hwy)
 
 file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)
 add_executable(vsd_cli ${VSD_CLI_SOURCES})

@@ -1,9 +1,23 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+if(VSD_TSAN)
+  # ThreadSanitizer: only the tests of code that runs on several threads (the algorithms, the
+  # BVH build, the flattening and triangulation, the rasteriser, queries); see docs/testing.md.
+  add_executable(vsd_tsan_tests conventions_test.cpp zbuffer_test.cpp raycast_test.cpp
+                 query_test.cpp bvh_test.cpp trace_test.cpp flat_scene_test.cpp raster_test.cpp
+                 visible_regions_test.cpp csg_test.cpp)
+  target_link_libraries(vsd_tsan_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main)
+  target_compile_definitions(vsd_tsan_tests PRIVATE VSD_MESH_DIR="${VSD_MESH_DIR}"
+                             VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(vsd_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+    "TSAN_OPTIONS=halt_on_error=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+  return()
+endif()
+
 # Unit and CLI tests: one executable, every tests/*_test.cpp.
 file(GLOB VSD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(vsd_tests ${VSD_TEST_SOURCES})
+add_executable(vsd_tests ${VSD_TEST_SOURCES} fuzz/targets.cpp)
 target_link_libraries(vsd_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(vsd_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(vsd_tests PRIVATE

@@ -27,12 +27,15 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 add_library(vsd_warnings INTERFACE)
 target_compile_options(vsd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion -Werror=return-type)
+# The sanitizer builds keep line tables only (-g1): enough for their stack traces, and quicker to
+# build than full debug information.
 if(VSD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(VSD_TSAN)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=thread)
 endif()
 if(VSD_FUZZ)
@@ -44,7 +47,7 @@ if(VSD_FUZZ)
   # every Highway target and those checks clang takes 10 minutes over the ray caster's traversal
   # alone (ASan still sees every bad access).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=pointer-overflow
-                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all -gline-tables-only)
   add_compile_definitions(HWY_COMPILE_ONLY_STATIC=1)
   add_link_options(-fsanitize=address,undefined)
 endif()

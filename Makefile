@@ -47,7 +47,7 @@ test-tsan: deps
 
 # libFuzzer (clang): only the fuzz targets, in their own folder (docs/testing.md).
 $(BUILD_FUZZ)/build.ninja:
-	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	  -DVSD_FUZZ=ON $(CMAKE_FLAGS)
 
 fuzz-build: deps $(BUILD_FUZZ)/build.ninja

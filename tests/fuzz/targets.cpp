@@ -18,8 +18,9 @@ namespace vsd::fuzz {
 
 namespace {
 
-// A path in an empty folder of our own, so that what a file references (an OBJ's mtllib, a scene
-// JSON's mesh files) finds nothing: a target reads only its bytes. Made once per process.
+// A path in an empty folder of our own, the only one its FileAccess allows, so that what a file
+// references (an OBJ's mtllib, a scene JSON's mesh files) finds nothing or is refused: a target
+// reads only its bytes. Made once per process.
 std::string scratch_path(const char* name) {
   static const std::filesystem::path folder = [] {
     std::string templ = (std::filesystem::temp_directory_path() / "vsd-fuzz-XXXXXX").string();
@@ -45,7 +46,7 @@ void off(std::string_view bytes) { scene_of(io::read_off("fuzz.off", bytes), "fu
 void obj(std::string_view bytes) {
   static const std::string path = scratch_path("fuzz.obj");
   Scene scene;
-  Mesh mesh = io::read_obj(path, bytes, scene.materials);
+  Mesh mesh = io::read_obj(path, bytes, scene.materials, io::FileAccess(path, {}));
   scene_of(std::move(mesh), path, std::move(scene));
 }
 
@@ -58,7 +59,7 @@ void ply(std::string_view bytes) { scene_of(io::read_ply("fuzz.ply", bytes), "fu
 
 void scene_json(std::string_view bytes) {
   static const std::string path = scratch_path("fuzz.json");
-  validate(io::read_scene_json(path, bytes));
+  validate(io::read_scene_json(path, bytes, io::FileAccess(path, {})));
 }
 
 // Geometry that breaks an algorithm is as bad as a file that breaks a reader: the bytes as an OFF

@@ -32,6 +32,17 @@ bool is_free_form_statement(std::string_view s) {
   return false;
 }
 
+// MTL statements we read past: colours, maps and options we do not use (Wavefront's MTL and the
+// common PBR extension). Anything else is an error, so a file that is not MTL is not taken as one.
+bool is_ignored_mtl_statement(std::string_view s) {
+  for (std::string_view k :
+       {"Ka",    "Ks",   "Ke",   "Ns", "Ni", "Tf", "illum", "sharpness", "bump",  "disp",
+        "decal", "refl", "norm", "Pr", "Pm", "Ps", "Pc",    "Pcr",       "aniso", "anisor"}) {
+    if (s == k) return true;
+  }
+  return s.starts_with("map_");
+}
+
 }  // namespace
 
 void read_mtl(const std::string& path, std::string_view text,
@@ -61,7 +72,8 @@ void read_mtl(const std::string& path, std::string_view text,
       has_d = false;
       continue;
     }
-    if (token != "Kd" && token != "d" && token != "Tr") continue;
+    if (is_ignored_mtl_statement(token)) continue;
+    if (token != "Kd" && token != "d" && token != "Tr") fail("unknown statement " + quote(token));
     if (!current) fail(std::string(token) + " before the first newmtl");
     if (token == "Kd") {
       const float r = number(tokens, "Kd");
@@ -80,6 +92,10 @@ void read_mtl(const std::string& path, std::string_view text,
     }
     if (!tokens.rest().empty()) fail("unexpected " + quote(tokens.rest()));
     if (current->opacity < 0.0f || current->opacity > 1.0f) fail("opacity must be in [0, 1]");
+    const glm::vec3& c = current->base_color;
+    if (!(c.r >= 0 && c.r <= 1 && c.g >= 0 && c.g <= 1 && c.b >= 0 && c.b <= 1)) {
+      fail("Kd must be in [0, 1], as in a scene JSON's base_color");
+    }
   }
 }
 
@@ -96,7 +112,8 @@ constexpr const char* kIndexKind[3] = {"", "texture ", "normal "};
 
 }  // namespace
 
-Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials) {
+Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials,
+              const FileAccess& files) {
   LineReader lines(text);
   std::string_view raw, token;
   std::string joined;  // a statement continued over lines with '\'
@@ -161,7 +178,7 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
         }
         if (!parse_float(token, p[k])) fail(vertex() + ": " + quote(token) + " is not a number");
         if (!std::isfinite(p[k])) {
-          fail(vertex() + " has a non-finite coordinate (" + quote(token) + ")");
+          fail(vertex() + " " + non_finite_coordinate(token));
         }
       }
       // Optional w, or a vertex colour r g b (a common extension), or both.
@@ -216,18 +233,20 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
       if (inserted) used_names.push_back(name);
       slot = it->second;
     } else if (keyword == "mtllib") {
-      // Usually one file; a name with blanks is tried whole before splitting it.
-      const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-      std::vector<std::filesystem::path> files{folder / std::string(tokens.rest())};
+      // Usually one file; a name with blanks is tried whole before splitting it. Each must lie
+      // where the load may read.
+      const std::string where = path + ":" + std::to_string(lines.number()) + ": mtllib";
+      const std::string whole(tokens.rest());
+      std::vector<std::string> names{whole};
       std::error_code ec;
-      if (!std::filesystem::exists(files[0], ec)) {
-        files.clear();
-        while (tokens.next(token)) files.push_back(folder / std::string(token));
+      if (!std::filesystem::exists(std::filesystem::path(path).parent_path() / whole, ec)) {
+        names.clear();
+        while (tokens.next(token)) names.emplace_back(token);
       }
       // A missing library is not an error: its materials fall back to the default colours.
-      for (const auto& file : files) {
-        if (std::filesystem::exists(file, ec))
-          read_mtl(file.string(), read_file(file.string()), library);
+      for (const std::string& name : names) {
+        const std::string file = files.resolve(path, name, where);
+        if (std::filesystem::exists(file, ec)) read_mtl(file, files.read(file), library);
       }
     } else if (keyword == "l" || keyword == "p") {
       fail(std::string(keyword == "l" ? "lines ('l')" : "points ('p')") +

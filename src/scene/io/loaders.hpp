@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "scene/io/files.hpp"
@@ -20,6 +21,10 @@ Mesh read_off(const std::string& path, std::string_view text);
 // The OBJ's mtllib files are read through `files`.
 Mesh read_obj(const std::string& path, std::string_view text, std::vector<Material>& materials,
               const FileAccess& files);
+// An OBJ's material library `text` (read from `path`) into `out`, by material name: Kd r [g b] is
+// the base colour; d [-halo] is the opacity, else 1 - Tr.
+void read_mtl(const std::string& path, std::string_view text,
+              std::unordered_map<std::string, Material>& out);
 Mesh read_ply(const std::string& path, std::string_view text);
 // Binary or ASCII STL, whichever the bytes are.
 Mesh read_stl(const std::string& path, std::string_view bytes);

@@ -43,11 +43,10 @@ bool is_ignored_mtl_statement(std::string_view s) {
   return s.starts_with("map_");
 }
 
-// Reads an .mtl file into `out` (by material name). Kd r [g b] is the base colour; d [-halo] is
-// the opacity, else 1 - Tr.
-void read_mtl(const std::string& path, std::unordered_map<std::string, Material>& out,
-              const FileAccess& files) {
-  const std::string text = files.read(path);
+}  // namespace
+
+void read_mtl(const std::string& path, std::string_view text,
+              std::unordered_map<std::string, Material>& out) {
   LineReader lines(text);
   std::string_view line, token;
   Material* current = nullptr;
@@ -100,6 +99,8 @@ void read_mtl(const std::string& path, std::unordered_map<std::string, Material>
   }
 }
 
+namespace {
+
 // Positive OBJ indices may point forward, so each kind (vertex, texture, normal) keeps only its
 // largest index and where it was, to be checked at the end.
 struct LargestIndex {
@@ -139,7 +140,7 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
     }
     if (i == 0) fail(face() + kIndexKind[kind] + "index 0 is not valid (OBJ counts from 1)");
     if (i < 0) {
-      if (-i > count) {
+      if (i < -count) {  // not -i > count: -INT64_MIN overflows
         fail(face() + "relative " + kIndexKind[kind] + "index " + std::to_string(i) +
              " reaches before the first one (" + std::to_string(count) + " so far)");
       }
@@ -245,7 +246,7 @@ Mesh read_obj(const std::string& path, std::string_view text, std::vector<Materi
       // A missing library is not an error: its materials fall back to the default colours.
       for (const std::string& name : names) {
         const std::string file = files.resolve(path, name, where);
-        if (std::filesystem::exists(file, ec)) read_mtl(file, library, files);
+        if (std::filesystem::exists(file, ec)) read_mtl(file, files.read(file), library);
       }
     } else if (keyword == "l" || keyword == "p") {
       fail(std::string(keyword == "l" ? "lines ('l')" : "points ('p')") +

@@ -56,6 +56,18 @@ void mtl(std::string_view bytes) {
 }
 
 void ply(std::string_view bytes) { scene_of(io::read_ply("fuzz.ply", bytes), "fuzz.ply"); }
+void stl(std::string_view bytes) { scene_of(io::read_stl("fuzz.stl", bytes), "fuzz.stl"); }
+// glTF buffers other than data: URIs find nothing in the empty folder.
+template <Mesh (*read)(const std::string&, std::string_view, std::vector<Material>&,
+                       const io::FileAccess&)>
+void gltf_container(std::string_view bytes, const char* name) {
+  static const std::string path = scratch_path(name);
+  Scene scene;
+  Mesh mesh = read(path, bytes, scene.materials, io::FileAccess(path, {}));
+  scene_of(std::move(mesh), path, std::move(scene));
+}
+void gltf(std::string_view bytes) { gltf_container<io::read_gltf>(bytes, "fuzz.gltf"); }
+void glb(std::string_view bytes) { gltf_container<io::read_glb>(bytes, "fuzz.glb"); }
 
 void scene_json(std::string_view bytes) {
   static const std::string path = scratch_path("fuzz.json");
@@ -87,8 +99,9 @@ void render(std::string_view bytes) {
 }
 
 constexpr Target kTargets[] = {
-    {"off", off},       {"obj", obj}, {"mtl", mtl}, {"ply", ply}, {"scene_json", scene_json},
-    {"render", render},
+    {"off", off}, {"obj", obj},       {"mtl", mtl},
+    {"ply", ply}, {"stl", stl},       {"gltf", gltf},
+    {"glb", glb}, {"render", render}, {"scene_json", scene_json},
 };
 
 }  // namespace

@@ -37,6 +37,11 @@ endif()
 if(VSD_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=thread)
+  # oneTBB's libtbb.so is not instrumented, so ThreadSanitizer misses its wait for a parallel_for's
+  # tasks and reports the caller's later reads of their results (and its reuse of their stack) as
+  # races. With TBB's assertions on, ~wait_context reads the tasks' counter with acquire in our
+  # instrumented code (TBB_USE_ASSERT keeps the ABI; the release libtbb exports its assertion).
+  add_compile_definitions(TBB_USE_ASSERT=1)
 endif()
 if(VSD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -11,7 +11,7 @@ if(VSD_TSAN)
   target_compile_definitions(vsd_tsan_tests PRIVATE VSD_MESH_DIR="${VSD_MESH_DIR}"
                              VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(vsd_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
-    "TSAN_OPTIONS=halt_on_error=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+                       "TSAN_OPTIONS=halt_on_error=1")
   return()
 endif()
 

@@ -22,12 +22,20 @@ namespace {
 // references (an OBJ's mtllib, a scene JSON's mesh files) finds nothing or is refused: a target
 // reads only its bytes. Made once per process.
 std::string scratch_path(const char* name) {
-  static const std::filesystem::path folder = [] {
-    std::string templ = (std::filesystem::temp_directory_path() / "vsd-fuzz-XXXXXX").string();
-    if (!mkdtemp(templ.data())) throw std::runtime_error("fuzz: cannot make a scratch folder");
-    return std::filesystem::path(templ);
-  }();
-  return (folder / name).string();
+  struct Folder {
+    std::filesystem::path path;
+    Folder() {
+      std::string templ = (std::filesystem::temp_directory_path() / "vsd-fuzz-XXXXXX").string();
+      if (!mkdtemp(templ.data())) throw std::runtime_error("fuzz: cannot make a scratch folder");
+      path = templ;
+    }
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder folder;
+  return (folder.path / name).string();
 }
 
 // What load_scene does with a mesh file after its reader: no faces is an error, degenerate faces

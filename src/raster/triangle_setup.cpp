@@ -22,8 +22,12 @@ struct ScreenVertex {
   double z;      // window z
 };
 
-// Round half away from zero, inline (std::llround is a library call on baseline x86-64).
+// Round half away from zero, inline (std::llround is a library call on baseline x86-64). Defined
+// for any input: a camera whose matrices overflow (an eye at 1e300) gives infinities and NaN here,
+// and converting those to an integer is undefined; clipped geometry never comes near the clamp.
 int64_t round_to_int(double v) {
+  constexpr double kLimit = 0x1p62;
+  v = v >= -kLimit ? std::min(v, kLimit) : (v < -kLimit ? -kLimit : 0.0);
   return v >= 0 ? static_cast<int64_t>(v + 0.5) : -static_cast<int64_t>(0.5 - v);
 }
 

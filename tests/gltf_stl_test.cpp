@@ -313,7 +313,30 @@ TEST_F(GltfStlTest, StlErrorsNameTheLine) {
 
 // --- glTF: what a valid file gives ---------------------------------------------------------------
 
-// The loader test's file, as assimp read it: node order (A, its child C, then B), transforms
+TEST_F(GltfStlTest, GltfBakesNodeTransformsInSceneGraphOrder) {
+  const vsd::Mesh m = load(write("nodes.gltf", kNodesGltf));
+  const std::vector<vsd::Material>& materials = materials_;
+  ASSERT_EQ(m.face_count(), 6u);  // A, then its child C, then B
+  auto corner = [&](size_t f, size_t k) { return m.positions[face(m, f)[k]]; };
+  EXPECT_EQ(corner(0, 0), glm::vec3(10, 0, 0));
+  EXPECT_EQ(corner(0, 1), glm::vec3(11, 0, 0));
+  EXPECT_EQ(corner(2, 0), glm::vec3(10, 5, 0));
+  EXPECT_EQ(corner(4, 0), glm::vec3(0, 0, 0));
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    // Every face still faces +z: the mirrored node's corners were reversed.
+    const glm::vec3 n = glm::cross(corner(f, 1) - corner(f, 0), corner(f, 2) - corner(f, 0));
+    EXPECT_GT(n.z, 0.0f) << "face " << f;
+  }
+  ASSERT_EQ(materials.size(), 3u);
+  EXPECT_EQ(materials[1].name, "red");
+  EXPECT_EQ(materials[1].base_color, glm::vec3(1, 0, 0));
+  EXPECT_FLOAT_EQ(materials[1].opacity, 0.5f);
+  EXPECT_EQ(materials[2].name, "material 1");
+  EXPECT_EQ(materials[2].base_color, glm::vec3(0, 1, 0));
+  EXPECT_EQ(m.face_material, (std::vector<uint32_t>{1, 1, 1, 1, 2, 2}));
+}
+
+// The same file, as assimp read it: node order (A, its child C, then B), transforms
 // baked in, the mirrored node's corners reversed, materials by first use.
 TEST_F(GltfStlTest, GltfNodesAsAssimpReadThem) {
   const vsd::Mesh m = load(write("nodes.gltf", kNodesGltf));

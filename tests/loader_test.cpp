@@ -468,46 +468,6 @@ TEST_F(LoaderTest, StlKeepsTrianglesInOrder) {
   EXPECT_EQ(m.positions[face(m, 1)[2]], glm::vec3(0, 1, 0));
 }
 
-// Node A (translate x 10, quad "red") with child C (translate y 5, the same quad), then node B
-// (mirror in x, the quad with an unnamed green material). Each quad is two triangles.
-constexpr const char* kGltf =
-    R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
-    R"("nodes":[{"name":"A","mesh":0,"translation":[10,0,0],"children":[2]},)"
-    R"({"name":"B","mesh":1,"scale":[-1,1,1]},{"name":"C","mesh":0,"translation":[0,5,0]}],)"
-    R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]},)"
-    R"({"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":1}]}],)"
-    R"("materials":[{"name":"red","pbrMetallicRoughness":{"baseColorFactor":[1,0,0,0.5]},)"
-    R"("alphaMode":"BLEND"},{"pbrMetallicRoughness":{"baseColorFactor":[0,1,0,1]}}],)"
-    R"("buffers":[{"byteLength":60,"uri":"data:application/octet-stream;base64,)"
-    R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAABAAIAAAACAAMA"}],)"
-    R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},)"
-    R"({"buffer":0,"byteOffset":48,"byteLength":12}],)"
-    R"("accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3",)"
-    R"("min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}]})";
-
-TEST_F(LoaderTest, GltfBakesNodeTransformsInSceneGraphOrder) {
-  std::vector<vsd::Material> materials{vsd::Material{}};
-  const vsd::Mesh m = vsd::load_mesh(write("nodes.gltf", kGltf), materials);
-  ASSERT_EQ(m.face_count(), 6u);  // A, then its child C, then B
-  auto corner = [&](size_t f, size_t k) { return m.positions[face(m, f)[k]]; };
-  EXPECT_EQ(corner(0, 0), glm::vec3(10, 0, 0));
-  EXPECT_EQ(corner(0, 1), glm::vec3(11, 0, 0));
-  EXPECT_EQ(corner(2, 0), glm::vec3(10, 5, 0));
-  EXPECT_EQ(corner(4, 0), glm::vec3(0, 0, 0));
-  for (size_t f = 0; f < m.face_count(); ++f) {
-    // Every face still faces +z: the mirrored node's corners were reversed.
-    const glm::vec3 n = glm::cross(corner(f, 1) - corner(f, 0), corner(f, 2) - corner(f, 0));
-    EXPECT_GT(n.z, 0.0f) << "face " << f;
-  }
-  ASSERT_EQ(materials.size(), 3u);
-  EXPECT_EQ(materials[1].name, "red");
-  EXPECT_EQ(materials[1].base_color, glm::vec3(1, 0, 0));
-  EXPECT_FLOAT_EQ(materials[1].opacity, 0.5f);
-  EXPECT_EQ(materials[2].name, "material 1");
-  EXPECT_EQ(materials[2].base_color, glm::vec3(0, 1, 0));
-  EXPECT_EQ(m.face_material, (std::vector<uint32_t>{1, 1, 1, 1, 2, 2}));
-}
-
 TEST_F(LoaderTest, GltfMalformedNamesTheFile) {
   const std::string path = write("broken.gltf", R"({"asset":{"version":"2.0"},"nodes":[{)");
   expect_contains(error_of([&] { load(path); }), path + ": ");

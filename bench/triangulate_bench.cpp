@@ -15,9 +15,9 @@ namespace {
 
 using Shape = test::Poly2 (*)(int);
 
-void triangulate_3d(benchmark::State& state, Shape shape) {
-  std::vector<glm::dvec3> corners;
-  for (const glm::dvec2& p : shape(int(state.range(0)))) corners.push_back({p.x, p.y, 0.5 * p.x});
+// Times triangulate_polygon on `corners` (2-D or 3-D), n = the benchmark's argument.
+template <class Corner>
+void time_triangulation(benchmark::State& state, const std::vector<Corner>& corners) {
   std::vector<glm::uvec3> out;
   for (auto _ : state) {
     out.clear();
@@ -27,15 +27,14 @@ void triangulate_3d(benchmark::State& state, Shape shape) {
   state.SetComplexityN(state.range(0));
 }
 
+void triangulate_3d(benchmark::State& state, Shape shape) {
+  std::vector<glm::dvec3> corners;
+  for (const glm::dvec2& p : shape(int(state.range(0)))) corners.push_back({p.x, p.y, 0.5 * p.x});
+  time_triangulation(state, corners);
+}
+
 void triangulate_2d(benchmark::State& state, Shape shape) {
-  const test::Poly2 p = shape(int(state.range(0)));
-  std::vector<glm::uvec3> out;
-  for (auto _ : state) {
-    out.clear();
-    triangulate_polygon(p, out);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetComplexityN(state.range(0));
+  time_triangulation(state, shape(int(state.range(0))));
 }
 
 void sizes(benchmark::internal::Benchmark* b) {

@@ -37,11 +37,6 @@ endif()
 if(VSD_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=thread)
-  # oneTBB's libtbb.so is not instrumented, so ThreadSanitizer misses its wait for a parallel_for's
-  # tasks and reports the caller's later reads of their results (and its reuse of their stack) as
-  # races. With TBB's assertions on, ~wait_context reads the tasks' counter with acquire in our
-  # instrumented code (TBB_USE_ASSERT keeps the ABI; the release libtbb exports its assertion).
-  add_compile_definitions(TBB_USE_ASSERT=1)
 endif()
 if(VSD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -59,6 +54,12 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
+if(VSD_TSAN AND TBB_DIR MATCHES "^/usr/")
+  # An uninstrumented libtbb hides its tasks' spawn and wait from ThreadSanitizer, which then
+  # reports every hand-over between a parallel loop and its caller as a race.
+  message(FATAL_ERROR "VSD_TSAN needs a oneTBB built with -fsanitize=thread, not ${TBB_DIR}: "
+                      "`make test-tsan` builds one (scripts/tbb-tsan.sh) and passes its TBB_DIR")
+endif()
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(hwy REQUIRED)

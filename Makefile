@@ -38,11 +38,13 @@ test-asan: deps
 	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j $(JOBS)
 
-# ThreadSanitizer on the tests of threaded code only (tests/CMakeLists.txt), in its own folder.
+# ThreadSanitizer on the tests of threaded code only (tests/CMakeLists.txt), in its own folder,
+# linked with a oneTBB instrumented too (built once from Debian's source by scripts/tbb-tsan.sh).
 test-tsan: deps
+	tbb=$$(bash scripts/tbb-tsan.sh) && \
 	cmake -S . -B $(BUILD_TSAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSD_TSAN=ON \
-	  -DVSD_BUILD_BENCH=OFF $(CMAKE_FLAGS)
-	cmake --build $(BUILD_TSAN) -j $(JOBS) --target vsd_tsan_tests
+	  -DVSD_BUILD_BENCH=OFF -DTBB_DIR=$$tbb/lib/cmake/TBB $(CMAKE_FLAGS)
+	cmake --build $(BUILD_TSAN) -j $(JOBS) --target vsd_tsan_tests vsd_tsan_canary
 	ctest --test-dir $(BUILD_TSAN) --output-on-failure -j $(JOBS)
 
 # libFuzzer (clang): only the fuzz targets, in their own folder (docs/testing.md).

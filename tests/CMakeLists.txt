@@ -12,6 +12,13 @@ if(VSD_TSAN)
                              VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(vsd_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
                        "TSAN_OPTIONS=halt_on_error=1")
+  # The canary: exactly one report, the deliberate race (not the hand-over).
+  add_executable(vsd_tsan_canary tsan_canary.cpp)
+  target_link_libraries(vsd_tsan_canary PRIVATE vsd_warnings TBB::tbb)
+  add_test(NAME TsanCanary.ReportsTheRaceAndOnlyIt
+           COMMAND sh -c "TSAN_OPTIONS=exitcode=0 \"$0\" >canary.log 2>&1; cat canary.log; \
+                          test \"$(grep -c 'WARNING: ThreadSanitizer' canary.log)\" = 1"
+                   $<TARGET_FILE:vsd_tsan_canary>)
   return()
 endif()
 

@@ -17,14 +17,15 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # A private apt state with deb-src lines, so the machine's own sources are left as they are.
-mkdir -p "$work/apt/lists/partial"
+mkdir -p "$work/apt/lists/partial" "$work/apt/cache/archives/partial"
 cat >"$work/apt/sources.list" <<'EOF'
 deb-src http://deb.debian.org/debian bookworm main
 deb-src http://deb.debian.org/debian bookworm-updates main
 deb-src http://deb.debian.org/debian-security bookworm-security main
 EOF
 apt_opts=(-o "Dir::Etc::SourceList=$work/apt/sources.list" -o Dir::Etc::SourceParts=/dev/null
-          -o "Dir::State::Lists=$work/apt/lists" -o APT::Sandbox::User=root)
+          -o "Dir::State::Lists=$work/apt/lists" -o "Dir::Cache=$work/apt/cache"
+          -o APT::Sandbox::User=root)
 echo "tbb-tsan: fetching Debian's source of onetbb $version" >&2
 apt-get "${apt_opts[@]}" update -qq >&2
 (cd "$work" && apt-get "${apt_opts[@]}" source --download-only "onetbb=$version" >/dev/null)

@@ -72,4 +72,17 @@ double coordinate_magnitude(const Fragments& fragments) {
   return coordinate_magnitude(std::span<const glm::dvec3>(fragments.points));
 }
 
+glm::dvec3 bounds_centre(const Fragments& fragments) {
+  if (fragments.points.empty()) return glm::dvec3(0.0);
+  glm::dvec3 lo = fragments.points[0], hi = lo;
+  for (const glm::dvec3& p : fragments.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  return (lo + hi) * 0.5;
+}
+
+void translate(Fragments& fragments, const glm::dvec3& offset) {
+  for (glm::dvec3& p : fragments.points) p += offset;
+  // dot(n, x - offset) + d = 0 is dot(n, x) + (d - dot(n, offset)) = 0.
+  for (Plane& plane : fragments.plane) plane.offset -= glm::dot(plane.normal, offset);
+}
+
 }  // namespace vsd

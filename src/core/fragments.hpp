@@ -39,4 +39,12 @@ Fragments convex_fragments(const FlatScene& flat, size_t& degenerate);
 // takes, one for the whole scene so that shared corners are classified alike everywhere).
 double coordinate_magnitude(const Fragments& fragments);
 
+// The centre of the corners' bounding box (0 for none).
+glm::dvec3 bounds_centre(const Fragments& fragments);
+
+// Moves every corner and plane by `offset`. Splitting works on a scene moved to its own centre:
+// tolerances scale with the coordinates' magnitude, and a unit scene 1e6 from the origin would
+// otherwise get a tolerance of a whole unit.
+void translate(Fragments& fragments, const glm::dvec3& offset);
+
 }  // namespace vsd

@@ -11,21 +11,28 @@ namespace vsd {
 
 void Painter::set_fragments(const Fragments& fragments) {
   const size_t n = fragments.size();
+  centre_ = bounds_centre(fragments);
   positions_.resize(fragments.points.size());
   corners_.resize(fragments.points.size());
   for (size_t i = 0; i < positions_.size(); ++i) {
-    positions_[i] = glm::vec3(fragments.points[i]);
+    positions_[i] = glm::vec3(fragments.points[i] - centre_);
     corners_[i] = static_cast<uint32_t>(i);
   }
   offsets_.assign(fragments.offsets.begin(), fragments.offsets.end());
   face_.assign(fragments.face.begin(), fragments.face.end());
   planes_.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    planes_[i] = {fragments.plane[i].normal, -fragments.plane[i].offset};
+    const Plane& p = fragments.plane[i];
+    planes_[i] = {p.normal, -(p.offset + glm::dot(p.normal, centre_))};
   }
 }
 
-PaintCounts Painter::paint(const View& view, std::span<const uint32_t> order, Frame& frame) {
+PaintCounts Painter::paint(const View& world_view, std::span<const uint32_t> order, Frame& frame,
+                           bool front_to_back, std::vector<int32_t>* winners) {
+  // The same picture, with the scene and the camera moved by -centre_.
+  View view = world_view;
+  view.camera.eye -= centre_;
+  view.camera.target -= centre_;
   frame.reshape(view.width, view.height);
   RasterInput input;
   input.positions = positions_;
@@ -34,6 +41,7 @@ PaintCounts Painter::paint(const View& view, std::span<const uint32_t> order, Fr
   input.order = order;
   input.face = face_;
   PaintCounts counts;
+  if (winners) winners->assign(frame.face.size(), -1);
   if (order.empty()) {
     std::fill(frame.face.begin(), frame.face.end(), -1);
     std::fill(frame.depth.begin(), frame.depth.end(), std::numeric_limits<float>::infinity());
@@ -52,10 +60,23 @@ PaintCounts Painter::paint(const View& view, std::span<const uint32_t> order, Fr
     PaintCounts& c = tile_counts[size_t(tile)];
     raster_.for_each_triangle(tile, [&](const RasterTriangle& t) {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
-        std::fill(winner + size_t(y) * w + x0, winner + size_t(y) * w + x1 + 1, int32_t(t.prim));
-        c.painted += uint64_t(x1 - x0 + 1);
+        int32_t* row = winner + size_t(y) * w;
+        if (!front_to_back) {
+          std::fill(row + x0, row + x1 + 1, int32_t(t.prim));
+          c.painted += uint64_t(x1 - x0 + 1);
+          return;
+        }
+        for (int x = x0; x <= x1; ++x) {
+          if (row[x] < 0) row[x] = int32_t(t.prim), ++c.painted;
+        }
       });
     });
+    if (winners) {
+      for (int y = r.y0; y < r.y1; ++y) {
+        std::copy(winner + size_t(y) * w + r.x0, winner + size_t(y) * w + r.x1,
+                  winners->data() + size_t(y) * w + r.x0);
+      }
+    }
     c.covered = raster_.resolve(view, input, planes_, r, frame);
   });
   for (const PaintCounts& c : tile_counts) counts.painted += c.painted, counts.covered += c.covered;
@@ -95,8 +116,8 @@ void project_fragments(const View& view, const Fragments& fragments,
     for (const glm::dvec4& c : poly) {
       pixels.emplace_back((c.x / c.w * 0.5 + 0.5) * view.width,
                           (0.5 - c.y / c.w * 0.5) * view.height);
-      depth.push_back(float(perspective ? c.w
-                                        : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near))));
+      depth.push_back(
+          float(perspective ? c.w : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near))));
     }
     out.add(fragments.face[f], pixels, depth);
   }

@@ -33,10 +33,18 @@ class Painter {
   void set_fragments(const Fragments& fragments);
 
   // Paints fragments `order` (indices into the fragments, back to front) into `frame`, which it
-  // reshapes to the view; runs in the caller's task arena.
-  PaintCounts paint(const View& view, std::span<const uint32_t> order, Frame& frame);
+  // reshapes to the view; runs in the caller's task arena. With `front_to_back` the order is
+  // nearest first and a pixel keeps the first fragment painted on it (the same frame, painted
+  // once per pixel).
+  // With `winners`, it also gets per pixel the index of the fragment that shows there (-1: none),
+  // for pictures of the algorithm's inside.
+  PaintCounts paint(const View& view, std::span<const uint32_t> order, Frame& frame,
+                    bool front_to_back = false, std::vector<int32_t>* winners = nullptr);
 
  private:
+  // Corners and planes relative to the fragments' centre, in float: split corners rounded to
+  // float in world coordinates far from the origin would move by a float ulp of the offset.
+  glm::dvec3 centre_{0.0};
   std::vector<glm::vec3> positions_;
   std::vector<uint32_t> corners_, offsets_;
   std::vector<int32_t> face_;

@@ -1,11 +1,13 @@
-// The z-buffer against the oracles: Embree 3 (one ray through each pixel centre) and Mesa's
-// llvmpipe (OpenGL with the depth test on, faces drawn with their id as colour), on real CGAL
-// meshes and on adversarial scenes: >= 99.9% of covered pixels the same face, view-axis depth
-// within 1e-3 relative where the face is the same.
+// Every registered algorithm but the ray caster (tests/oracles/raycast_oracle_test.cpp) against
+// the oracles: Embree 3 (one ray through each pixel centre) and Mesa's llvmpipe (OpenGL with the
+// depth test on, faces drawn with their id as colour), on real CGAL meshes and on adversarial
+// scenes: >= 99.9% of covered pixels the same face, view-axis depth within 1e-3 relative where
+// the face is the same. The oracles render each case once for all the algorithms.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -31,33 +33,48 @@ struct Case {
   CullMode cull = CullMode::kNone;
 };
 
+// The algorithms to check: every one vsd has but the ray caster, in registry order.
+std::vector<std::string> algorithms_under_test() {
+  std::vector<std::string> names;
+  for (const AlgorithmInfo& a : algorithms()) {
+    if (a.name != "raycast") names.push_back(a.name);
+  }
+  return names;
+}
+
 void check(const Case& c) {
   SCOPED_TRACE(c.name);
-  auto zb = make_algorithm("zbuffer");
-  zb->build(c.scene);
-  RenderOptions o;
-  o.cull = c.cull;
-  const Frame ours = zb->render(c.view, o);
   const TriangleScene ts = triangulate(c.scene);
-  // Embree has no culling: compare it only where culling is off.
-  if (c.cull == CullMode::kNone) {
-    const Frame rays = embree_render(ts, c.view);
-    const Agreement a = compare(ours, rays, kDepthTol);
-    std::printf("[ oracle ] %-28s embree   %9.5f%% of %zu covered pixels, %zu depth misses\n",
-                c.name.c_str(), 100 * a.fraction, a.covered, a.depth_bad);
-    EXPECT_GE(a.fraction, kMinAgreement);
-    EXPECT_EQ(a.depth_bad, 0u);
-    EXPECT_GT(a.covered, size_t(c.view.width) * c.view.height / 50)
-        << "the view must show something";
-  }
+  // Embree has no culling: compare with it only where culling is off.
+  Frame rays;
+  if (c.cull == CullMode::kNone) rays = embree_render(ts, c.view);
   MesaRenderer mesa(ts, c.view.width, c.view.height);
   const Frame gl = mesa.render(c.view, c.cull);
   const auto ranges = test::face_depth_ranges(c.scene, c.view.camera);
-  const Agreement m = compare(ours, gl, kDepthTol, &ranges);
-  std::printf("[ oracle ] %-28s llvmpipe %9.5f%% of %zu covered pixels, %zu depth misses\n",
-              c.name.c_str(), 100 * m.fraction, m.covered, m.depth_bad);
-  EXPECT_GE(m.fraction, kMinAgreement);
-  EXPECT_EQ(m.depth_bad, 0u);
+  for (const std::string& algo : algorithms_under_test()) {
+    SCOPED_TRACE(algo);
+    auto a = make_algorithm(algo);
+    a->build(c.scene);
+    RenderOptions o;
+    o.cull = c.cull;
+    const Frame ours = a->render(c.view, o);
+    if (c.cull == CullMode::kNone) {
+      const Agreement e = compare(ours, rays, kDepthTol);
+      std::printf(
+          "[ oracle ] %-28s %-9s embree   %9.5f%% of %zu covered pixels, %zu depth "
+          "misses\n",
+          c.name.c_str(), algo.c_str(), 100 * e.fraction, e.covered, e.depth_bad);
+      EXPECT_GE(e.fraction, kMinAgreement);
+      EXPECT_EQ(e.depth_bad, 0u);
+      EXPECT_GT(e.covered, size_t(c.view.width) * c.view.height / 50)
+          << "the view must show something";
+    }
+    const Agreement m = compare(ours, gl, kDepthTol, &ranges);
+    std::printf("[ oracle ] %-28s %-9s llvmpipe %9.5f%% of %zu covered pixels, %zu depth misses\n",
+                c.name.c_str(), algo.c_str(), 100 * m.fraction, m.covered, m.depth_bad);
+    EXPECT_GE(m.fraction, kMinAgreement);
+    EXPECT_EQ(m.depth_bad, 0u);
+  }
 }
 
 class RealMeshes : public testing::TestWithParam<const char*> {};

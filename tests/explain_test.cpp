@@ -10,20 +10,11 @@
 #include <utility>
 #include <vector>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb/stb_image.h>
-#pragma GCC diagnostic pop
 
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "explain/text.hpp"
+#include "png_util.hpp"
 #include "test_util.hpp"
 #include "vsd/error.hpp"
 
@@ -408,23 +399,6 @@ TEST(ExplainPictures, TinyImagesGiveValidPictures) {
 
 class ExplainFiles : public test::ScratchDirTest {};
 
-struct Png {
-  int width = 0, height = 0;
-  std::vector<Rgba8> color;
-};
-Png read_png(const std::filesystem::path& path) {
-  Png p;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 4);
-  if (!data) return p;
-  p.color.resize(size_t(p.width) * p.height);
-  for (size_t i = 0; i < p.color.size(); ++i) {
-    p.color[i] = {data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]};
-  }
-  stbi_image_free(data);
-  return p;
-}
-
 TEST_F(ExplainFiles, AlgorithmPicturesLineUpWithTheRender) {
   Scene s;
   test::add_mesh_object(s, test::box_mesh());
@@ -435,7 +409,7 @@ TEST_F(ExplainFiles, AlgorithmPicturesLineUpWithTheRender) {
   const int top = explain_header_height(64);
   int background = 0;
   for (const char* name : {"depth_buffer.png", "overdraw.png"}) {
-    const Png p = read_png(dir_ / "zbuffer" / name);
+    const test::Png p = test::read_png(dir_ / "zbuffer" / name);
     ASSERT_EQ(p.width, 64) << name;
     ASSERT_GT(p.height, top + 48) << name;
     // The background is one colour, exactly where the render has no face.
@@ -452,7 +426,7 @@ TEST_F(ExplainFiles, AlgorithmPicturesLineUpWithTheRender) {
   o.explain_dir = (dir_ / "raycast").string();
   test::render_with("raycast", s, v, o);
   for (const char* name : {"bvh.png", "nodes_visited.png"}) {
-    const Png p = read_png(dir_ / "raycast" / name);
+    const test::Png p = test::read_png(dir_ / "raycast" / name);
     EXPECT_EQ(p.width, 64) << name;
     EXPECT_GT(p.height, top + 48) << name;
   }

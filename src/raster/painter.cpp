@@ -11,22 +11,30 @@ namespace vsd {
 
 void Painter::set_fragments(const Fragments& fragments) {
   const size_t n = fragments.size();
-  positions_.resize(fragments.points.size());
-  corners_.resize(fragments.points.size());
-  for (size_t i = 0; i < positions_.size(); ++i) {
-    positions_[i] = glm::vec3(fragments.points[i]);
-    corners_[i] = static_cast<uint32_t>(i);
-  }
+  points_.assign(fragments.points.begin(), fragments.points.end());
+  positions_.resize(points_.size());
+  corners_.resize(points_.size());
+  for (size_t i = 0; i < corners_.size(); ++i) corners_[i] = static_cast<uint32_t>(i);
   offsets_.assign(fragments.offsets.begin(), fragments.offsets.end());
   face_.assign(fragments.face.begin(), fragments.face.end());
+  world_planes_.assign(fragments.plane.begin(), fragments.plane.end());
   planes_.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    planes_[i] = {fragments.plane[i].normal, -fragments.plane[i].offset};
-  }
 }
 
-PaintCounts Painter::paint(const View& view, std::span<const uint32_t> order, Frame& frame) {
-  frame.reshape(view.width, view.height);
+PaintCounts Painter::paint(const View& world_view, std::span<const uint32_t> order, Frame& frame) {
+  frame.reshape(world_view.width, world_view.height);
+  // The rasteriser takes float corners: relative to the eye, so that the new corners of cuts made
+  // in double keep their precision however far from the origin the scene lies (rounded in world
+  // space, a cut 10^6 away moved by a sixteenth of a unit). Depth along the view is unchanged.
+  const glm::dvec3 origin = world_view.camera.eye;
+  View view = world_view;
+  view.camera.eye -= origin;
+  view.camera.target -= origin;
+  for (size_t i = 0; i < points_.size(); ++i) positions_[i] = glm::vec3(points_[i] - origin);
+  for (size_t i = 0; i < planes_.size(); ++i) {
+    const Plane& p = world_planes_[i];
+    planes_[i] = {p.normal, -(p.offset + glm::dot(p.normal, origin))};
+  }
   RasterInput input;
   input.positions = positions_;
   input.corners = corners_;

@@ -37,10 +37,12 @@ class Painter {
   PaintCounts paint(const View& view, std::span<const uint32_t> order, Frame& frame);
 
  private:
-  std::vector<glm::vec3> positions_;
+  std::vector<glm::dvec3> points_;    // world space, as set
+  std::vector<Plane> world_planes_;   // as set
+  std::vector<glm::vec3> positions_;  // relative to the eye of the frame painted
   std::vector<uint32_t> corners_, offsets_;
   std::vector<int32_t> face_;
-  std::vector<WorldPlane> planes_;
+  std::vector<WorldPlane> planes_;  // relative to the eye of the frame painted
   Rasterizer raster_;
 };
 

@@ -1,6 +1,7 @@
 // The registry: every algorithm vsd has, in a stable order (`vsd algos` lists them so).
 #include <string>
 
+#include "algorithms/depthsort/depthsort.hpp"
 #include "algorithms/raycast/raycast.hpp"
 #include "algorithms/zbuffer/zbuffer.hpp"
 #include "vsd/algorithm.hpp"
@@ -15,7 +16,8 @@ struct Entry {
   std::unique_ptr<Algorithm> (*make)();
 };
 
-constexpr Entry kEntries[] = {{zbuffer_info, make_zbuffer}, {raycast_info, make_raycast}};
+constexpr Entry kEntries[] = {
+    {zbuffer_info, make_zbuffer}, {raycast_info, make_raycast}, {depthsort_info, make_depthsort}};
 
 }  // namespace
 

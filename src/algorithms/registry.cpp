@@ -2,6 +2,7 @@
 #include <string>
 
 #include "algorithms/bsp/bsp.hpp"
+#include "algorithms/depthsort/depthsort.hpp"
 #include "algorithms/raycast/raycast.hpp"
 #include "algorithms/zbuffer/zbuffer.hpp"
 #include "vsd/algorithm.hpp"
@@ -17,7 +18,10 @@ struct Entry {
 };
 
 constexpr Entry kEntries[] = {
-    {zbuffer_info, make_zbuffer}, {raycast_info, make_raycast}, {bsp_info, make_bsp}};
+    {zbuffer_info, make_zbuffer},
+    {raycast_info, make_raycast},
+    {depthsort_info, make_depthsort},
+    {bsp_info, make_bsp}};
 
 }  // namespace
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same mesh and view, in one run, at
 # 1920x1080; then `vsd bench` on the same mesh; then vsd's ray caster against Embree on armadillo
-# and on a 9x9 grid of bunnies (6.1 million triangles). Results go to bench-results/.
+# and on a 9x9 grid of bunnies (6.1 million triangles); then BSP and depth sort against the
+# z-buffer, and their fragment growth over real meshes. Results go to bench-results/.
 set -euo pipefail
 build=${1:-build}
 meshes="${VSD_MESH_DIR:-$HOME/.cache/vsd/cgal/data/meshes}"
@@ -22,3 +23,30 @@ fi
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_armadillo.json
 "$build/bin/vsd_bench_embree" "$meshes/bunny00.off" --grid 9 --width 1920 --height 1080 --frames 10 \
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_bunny00_grid9.json
+# The list-priority algorithms against the z-buffer on the same view (the BSP's target: a frame
+# within 3x of the z-buffer's), then how their fragments grow with the input (the notes warn of
+# n^2 at worst: where do real meshes sit?).
+"$build/bin/vsd" bench "$meshes/armadillo.off" --algo zbuffer,bsp,depthsort --frames 10 \
+  --width 1920 --height 1080 --json bench-results/list_priority_armadillo.json
+python3 - bench-results/list_priority_armadillo.json <<'PY'
+import json, sys
+r = {x["algo"]: x for x in json.load(open(sys.argv[1]))["results"]}
+z = r["zbuffer"]["frame_ms_median"]
+for a in ("bsp", "depthsort"):
+    print(f"{a:10s} frame {r[a]['frame_ms_median']:8.2f} ms = {r[a]['frame_ms_median'] / z:5.2f}x "
+          f"the z-buffer's {z:.2f} ms; build {r[a]['build_ms']:.0f} ms")
+PY
+echo "fragment growth (faces in -> fragments out, build and frame time, 1920x1080):"
+for mesh in sphere966.off bunny00.off ChineseDragon-10kv.off fandisk_large.off armadillo.off \
+            refined_elephant.off; do
+  "$build/bin/vsd" bench "$meshes/$mesh" --algo bsp,depthsort --frames 3 --width 1920 \
+    --height 1080 --json "bench-results/fragments_${mesh%.off}.json" >/dev/null
+  python3 - "bench-results/fragments_${mesh%.off}.json" "$mesh" <<'PY'
+import json, sys
+for x in json.load(open(sys.argv[1]))["results"]:
+    s = x["stats"]
+    print(f"  {sys.argv[2]:24s} {x['algo']:10s} {s['fragments_in']:8.0f} -> "
+          f"{s['fragments_out']:8.0f} ({s['fragments_per_input']:.2f}x)  build "
+          f"{x['build_ms']:7.1f} ms  frame {x['frame_ms_median']:7.1f} ms")
+PY
+done

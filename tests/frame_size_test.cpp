@@ -2,6 +2,7 @@
 // before anything is allocated, with what it would need; and the per-pixel estimates the
 // algorithms declare are what they really allocate.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <cstdint>
 #include <fstream>
@@ -77,6 +78,9 @@ uint64_t resident_bytes() {
 
 // The estimate is honest: rendering and shading a frame grows the process by about that much.
 TEST(FrameSize, EstimatesMatchWhatARenderAllocates) {
+  // A fixed mmap threshold: glibc raises it when a large block is freed, and then one algorithm's
+  // frame, freed, stays resident and is reused by the next, which seems to grow by nothing.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   vsd::Scene scene;
   vsd::test::MeshBuilder b;
   b.face({b.vertex(1, 1), b.vertex(500, 1), b.vertex(1, 500)});

@@ -27,33 +27,16 @@ std::vector<std::string> vector_algorithms() {
   return names;
 }
 
-// Three long quads, each over the next and under the previous (no order of whole polygons
-// exists), and two quads crossing along a line.
+// The cycle and crossing quads, a colour per face.
 Scene cycle_and_crossing() {
-  Scene s;
-  Mesh m;
-  auto quad = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
-    const uint32_t i = uint32_t(m.positions.size());
-    m.positions.insert(m.positions.end(), {a, b, c, d});
-    m.add_face({i, i + 1, i + 2, i + 3});
-  };
-  for (int k = 0; k < 3; ++k) {
-    const glm::mat4 r =
-        glm::rotate(glm::mat4(1.0f), glm::radians(120.0f * float(k)), glm::vec3(0, 0, 1));
-    auto p = [&](float x, float y, float z) { return glm::vec3(r * glm::vec4(x, y, z, 1.0f)); };
-    quad(p(-2, 0.4f, 0.3f), p(2, 0.4f, -0.3f), p(2, 0.9f, -0.3f), p(-2, 0.9f, 0.3f));
-  }
-  quad({-3, -3, -1}, {3, -3, 1}, {3, -2, 1}, {-3, -2, -1});
-  quad({-3, -3, 1}, {3, -3, -1}, {3, -2, -1}, {-3, -2, 1});
+  Scene s = test::cycle_and_crossing_quads();
   for (int f = 0; f < 5; ++f) {
     const float t = 0.15f * float(f);
     Material colour;
     colour.base_color = {0.2f + t, 0.9f - t, 0.5f};
     s.materials.push_back(colour);
   }
-  m.face_material = {1, 2, 3, 4, 5};
-  s.meshes.push_back(m);
-  s.objects.push_back(Object{});
+  s.meshes[0].face_material = {1, 2, 3, 4, 5};
   return s;
 }
 
@@ -90,14 +73,7 @@ class SvgRender : public test::ScratchDirTest, public testing::WithParamInterfac
 
 TEST_P(SvgRender, ACycleAndCrossingPolygonsDrawnAsThePng) {
   const Scene s = cycle_and_crossing();
-  View v;
-  v.width = 640;
-  v.height = 640;
-  v.camera.eye = {0.2, 0.1, 8};
-  v.camera.target = {0, -0.5, 0};
-  v.camera.fovy = 50;
-  v.camera.near = 1;
-  v.camera.far = 20;
+  const View v = test::cycle_and_crossing_view(640, 640);
   size_t paths = 0, polygons = 0;
   const double match = svg_matches_png(s, v, paths, polygons);
   std::printf(

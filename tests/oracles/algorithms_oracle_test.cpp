@@ -128,36 +128,10 @@ TEST(Adversarial, GroundPlaneReachingBehindTheEye) {
   check({"ground behind eye", s, v});
 }
 
-// Three long quads, each over the next and under the previous (no depth order exists), plus two
-// quads crossing along a line, in one close-up view.
+// Three long quads in a cycle and two quads crossing along a line, close up.
 TEST(Adversarial, CyclicOverlapAndCrossingQuads) {
-  Scene s;
-  Mesh m;
-  auto quad = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
-    const uint32_t i = uint32_t(m.positions.size());
-    m.positions.insert(m.positions.end(), {a, b, c, d});
-    m.add_face({i, i + 1, i + 2, i + 3});
-  };
-  for (int k = 0; k < 3; ++k) {
-    const glm::mat4 r =
-        glm::rotate(glm::mat4(1.0f), glm::radians(120.0f * float(k)), glm::vec3(0, 0, 1));
-    auto p = [&](float x, float y, float z) { return glm::vec3(r * glm::vec4(x, y, z, 1.0f)); };
-    // Runs along x from z = +0.3 (over) to z = -0.3 (under), offset from the centre.
-    quad(p(-2, 0.4f, 0.3f), p(2, 0.4f, -0.3f), p(2, 0.9f, -0.3f), p(-2, 0.9f, 0.3f));
-  }
-  quad({-3, -3, -1}, {3, -3, 1}, {3, -2, 1}, {-3, -2, -1});
-  quad({-3, -3, 1}, {3, -3, -1}, {3, -2, -1}, {-3, -2, 1});
-  s.meshes.push_back(m);
-  s.objects.push_back(Object{});
-  View v;
-  v.width = 800;
-  v.height = 800;
-  v.camera.eye = {0.2, 0.1, 8};
-  v.camera.target = {0, -0.5, 0};
-  v.camera.fovy = 50;
-  v.camera.near = 1;
-  v.camera.far = 20;
-  check({"cycle and crossing", s, v});
+  check({"cycle and crossing", test::cycle_and_crossing_quads(),
+         test::cycle_and_crossing_view(800, 800)});
 }
 
 }  // namespace

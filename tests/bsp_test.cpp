@@ -219,10 +219,11 @@ TEST_F(BspExplain, PicturesOfTheTreeItsDepthsAndItsSplits) {
   for (const char* name : {"bsp_depth.png", "bsp_splits.png", "bsp_tree.svg"}) {
     EXPECT_GT(std::filesystem::file_size(dir_ / name), 1000u) << name;
   }
-  std::stringstream svg;
-  svg << std::ifstream(dir_ / "bsp_tree.svg").rdbuf();
-  EXPECT_NE(svg.str().find("BSP tree: "), std::string::npos);
-  EXPECT_GT(std::count(svg.str().begin(), svg.str().end(), '\n'), 60) << "the top levels drawn";
+  std::stringstream in;
+  in << std::ifstream(dir_ / "bsp_tree.svg").rdbuf();
+  const std::string svg = in.str();  // one string: str() returns a new copy at every call
+  EXPECT_NE(svg.find("BSP tree: "), std::string::npos);
+  EXPECT_GT(std::count(svg.begin(), svg.end(), '\n'), 60) << "the top levels drawn";
 }
 
 }  // namespace

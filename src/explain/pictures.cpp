@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <system_error>
 
 #include "explain/legend.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 
@@ -13,6 +16,12 @@ namespace {
 constexpr Rgba8 kGrayBackground{10, 20, 60, 255};
 
 }  // namespace
+
+void make_explain_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+}
 
 Rgba8 heat_color(double t) {
   t = std::clamp(t, 0.0, 1.0);

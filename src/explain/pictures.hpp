@@ -10,6 +10,10 @@
 
 namespace vsd {
 
+// Creates the --explain folder (and its parents) if need be; throws vsd::Error("DIR: cannot create
+// explain folder: <reason>").
+void make_explain_folder(const std::string& dir);
+
 // A perceptual heat-map colour for t in [0, 1] (near-black through violet and red to pale yellow).
 Rgba8 heat_color(double t);
 

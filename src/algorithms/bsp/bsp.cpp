@@ -9,8 +9,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <tbb/task_arena.h>
@@ -19,6 +17,7 @@
 #include "core/threads.hpp"
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
+#include "output/write_file.hpp"
 #include "raster/painter.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -93,9 +92,7 @@ class Bsp final : public Algorithm {
   }
 
   void write_explain(const std::string& dir, const View& view) const {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+    make_explain_folder(dir);
     const std::vector<BspNode>& nodes = tree_.nodes();
     std::vector<uint32_t> depth(winners_.size(), 0);
     uint32_t max_depth = 0;
@@ -204,9 +201,7 @@ class Bsp final : public Algorithm {
       svg += buf;
     }
     svg += "</svg>\n";
-    std::ofstream out(path, std::ios::binary);
-    out << svg;
-    if (!out) throw Error(path + ": cannot write the BSP tree diagram");
+    write_file(path, svg.data(), svg.size());
   }
 
   Fragments input_;

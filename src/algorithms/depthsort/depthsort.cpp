@@ -29,10 +29,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +47,7 @@
 #include "core/polygon2d.hpp"
 #include "core/threads.hpp"
 #include "explain/pictures.hpp"
+#include "output/write_file.hpp"
 #include "raster/painter.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -201,8 +201,7 @@ class Sorter {
   double cell_size() const { return cell_; }
 
   void write_trace(const std::string& path) const {
-    std::ofstream out(path);
-    if (!out) throw Error(path + ": cannot write the depth-sort trace");
+    std::ostringstream out;
     out << "depth sort (Newell, Newell and Sancha 1972): " << in_ << " fragments in, "
         << order_.size() << " drawn, " << counts_.reorders << " reorders, " << counts_.cycles
         << " cycles, " << counts_.splits << " splits, " << counts_.fallbacks << " order fallbacks\n"
@@ -249,6 +248,8 @@ class Sorter {
       out << "(only the first " << events_.size() << " of " << events_total_
           << " events are listed)\n";
     }
+    const std::string text = out.str();
+    write_file(path, text.data(), text.size());
   }
 
  private:
@@ -614,9 +615,7 @@ class DepthSort final : public Algorithm {
   // The trace, and the picture of the drawing order: each pixel coloured by the place of its
   // fragment in the list (painted again with the place as the id).
   void explain(const std::string& dir, const View& view, tbb::task_arena& arena) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+    make_explain_folder(dir);
     sorter_.write_trace(dir + "/depthsort_trace.txt");
     Fragments ranked = sorter_.fragments();
     const std::vector<uint32_t>& order = sorter_.order();

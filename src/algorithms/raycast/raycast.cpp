@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 
 #include <tbb/task_arena.h>
@@ -138,9 +137,7 @@ class RayCast final : public Algorithm {
   }
 
   void explain(const std::string& dir, const View& view, const Frame& frame) const {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+    make_explain_folder(dir);
     const uint32_t max_visited = *std::max_element(visited_.begin(), visited_.end());
     write_png(dir + "/nodes_visited.png",
               heatmap_picture(view.width, view.height, visited_, max_visited,

@@ -13,7 +13,6 @@
 #include "algorithms/zbuffer/zbuffer.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <iterator>
 #include <limits>
 #include <type_traits>
@@ -178,9 +177,7 @@ class ZBuffer final : public Algorithm {
   void explain(const std::string& dir, const View& view, DepthFormat format,
                const std::vector<Stored>& zbuf, const std::vector<uint32_t>& tested,
                uint32_t max_count) const {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir + ": cannot create explain folder: " + ec.message());
+    make_explain_folder(dir);
     std::vector<double> stored(zbuf.size());
     for (size_t i = 0; i < zbuf.size(); ++i) {
       stored[i] = tested[i] ? double(zbuf[i]) : std::numeric_limits<double>::infinity();

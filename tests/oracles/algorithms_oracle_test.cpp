@@ -99,15 +99,7 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealMeshes,
 
 TEST(Adversarial, NearPlaneCuttingARealMesh) {
   const Scene s = load_scene(mesh_path("armadillo.off"));
-  View v = framed(s, 800, 600);
-  // The eye inside the bounds, looking through the mesh: many faces cross the near plane or lie
-  // behind the eye.
-  const Bounds b = s.bounds();
-  v.camera.eye = b.center() + (b.max - b.center()) * glm::dvec3(0.1, 0.3, 0.6);
-  v.camera.target = b.center() - (b.max - b.center()) * glm::dvec3(0.2, 0.0, 0.5);
-  v.camera.near = b.radius() * 0.02;
-  v.camera.far = b.radius() * 4;
-  check({"armadillo near-plane", s, v});
+  check({"armadillo near-plane", s, inside_view(s, 800, 600)});
 }
 
 TEST(Adversarial, DefaultSceneInterpenetrationAndCycle) {

@@ -21,4 +21,16 @@ inline std::string mesh_path(const std::string& name) {
 
 using test::framed;
 
+// A w x h view from inside the mesh's bounds, looking through it: many faces cross the near plane
+// or lie behind the eye.
+inline View inside_view(const Scene& s, int w, int h) {
+  View v = framed(s, w, h);
+  const Bounds b = s.bounds();
+  v.camera.eye = b.center() + (b.max - b.center()) * glm::dvec3(0.1, 0.3, 0.6);
+  v.camera.target = b.center() - (b.max - b.center()) * glm::dvec3(0.2, 0.0, 0.5);
+  v.camera.near = b.radius() * 0.02;
+  v.camera.far = b.radius() * 4;
+  return v;
+}
+
 }  // namespace vsd

@@ -83,12 +83,7 @@ TEST(RayCastOracle, DefaultScene) {
 
 TEST(RayCastOracle, NearPlaneCuttingARealMesh) {
   const Scene s = load_scene(mesh_path("armadillo.off"));
-  View v = framed(s, 1024, 768);
-  const Bounds b = s.bounds();
-  v.camera.eye = b.center() + (b.max - b.center()) * glm::dvec3(0.1, 0.3, 0.6);
-  v.camera.target = b.center() - (b.max - b.center()) * glm::dvec3(0.2, 0.0, 0.5);
-  v.camera.near = b.radius() * 0.02;
-  v.camera.far = b.radius() * 4;
+  const View v = inside_view(s, 1024, 768);
   against_embree("armadillo near-plane", s, v);
   against_zbuffer("armadillo near-plane", s, v);
 }

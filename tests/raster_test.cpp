@@ -57,6 +57,40 @@ TEST(TriangleSetup, DepthPlaneIsAnchoredAtTheTriangle) {
   EXPECT_LT(worst, 1e-14);
 }
 
+// Viewport::depth_key gives, for a view-axis depth, the key a triangle facing the eye at that
+// depth interpolates: in perspective and orthographic, window z and reversed.
+TEST(TriangleSetup, DepthKeyOfADepthIsTheKeyATriangleThereInterpolates) {
+  for (const Projection proj : {Projection::kPerspective, Projection::kOrthographic}) {
+    for (const bool reversed : {false, true}) {
+      View v;
+      v.width = v.height = 16;
+      v.camera.projection = proj;
+      v.camera.eye = {0, 0, 0};
+      v.camera.target = {0, 0, -1};
+      v.camera.near = 0.5, v.camera.far = 40;
+      const glm::dmat4 mvp = projection_matrix(v.camera, 1.0) * view_matrix(v.camera);
+      const Viewport vp(v, reversed);
+      EXPECT_NEAR(vp.depth_key(0.5), reversed ? 1.0 : 0.0, 1e-15);
+      EXPECT_NEAR(vp.depth_key(40), reversed ? 0.0 : 1.0, 1e-15);
+      for (const double d : {0.7, 3.0, 17.0, 39.0}) {
+        const double h = proj == Projection::kPerspective ? d : 1.0;  // covers the picture
+        const glm::dvec3 world[3] = {
+            {-2 * h, -2 * h, -d}, {3 * h, -2 * h, -d}, {-2 * h, 3 * h, -d}};
+        glm::dvec4 clip[3];
+        for (int k = 0; k < 3; ++k) clip[k] = mvp * glm::dvec4(world[k], 1.0);
+        std::vector<RasterTriangle> out;
+        SetupCounts counts;
+        setup_triangle(vp, clip, 0, out, counts);
+        ASSERT_FALSE(out.empty());
+        const RasterTriangle& t = out[0];
+        SCOPED_TRACE(std::to_string(d) + (reversed ? " reversed" : "") +
+                     (proj == Projection::kPerspective ? " perspective" : " ortho"));
+        EXPECT_NEAR(t.z_at(t.xmin, t.ymin), vp.depth_key(d), 1e-12);
+      }
+    }
+  }
+}
+
 // What the shared rasteriser visits: every covered pixel of every primitive, per tile in drawing
 // order; a painter that keeps the last fragment of each pixel.
 struct Painted {

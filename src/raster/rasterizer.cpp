@@ -100,9 +100,12 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-size_t Rasterizer::resolve(const View& view, const RasterInput& input,
-                           std::span<const WorldPlane> planes, const TileRect& r,
-                           Frame& frame) const {
+// The resolve's body: `winner` holds per pixel of the picture a primitive index or -1; pixels with
+// an index get its face id and depth, the others are left to `empty(p)`.
+template <class Empty>
+size_t Rasterizer::resolve_pixels(const View& view, const RasterInput& input,
+                                  std::span<const WorldPlane> planes, const TileRect& r,
+                                  const int32_t* winner, Frame& frame, Empty&& empty) const {
   const RayGenerator rays(view);
   const PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
   const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
@@ -112,9 +115,9 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
     const glm::dvec3 o_row = r00.origin + oy * double(y), d_row = r00.direction + dy * double(y);
     for (int x = r.x0; x < r.x1;) {
       size_t p = frame.pixel(x, y);
-      const int32_t prim = frame.face[p];
+      const int32_t prim = winner[p];
       if (prim < 0) {
-        frame.depth[p] = std::numeric_limits<float>::infinity();
+        empty(p);
         ++x;
         continue;
       }
@@ -128,7 +131,7 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
       // centres only through snapping, and there the ray grazes its plane.
       const glm::vec2 range = range_[size_t(prim)];
       const int32_t face = input.face[size_t(prim)];
-      for (; x < r.x1 && frame.face[p] == prim; ++x, ++p) {
+      for (; x < r.x1 && winner[p] == prim; ++x, ++p) {
         const double depth = (num0 + num_x * x) / (den0 + den_x * x);
         frame.depth[p] =
             std::clamp(std::isfinite(depth) ? float(depth) : range.y, range.x, range.y);
@@ -138,6 +141,19 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
     }
   }
   return covered;
+}
+
+size_t Rasterizer::resolve(const View& view, const RasterInput& input,
+                           std::span<const WorldPlane> planes, const TileRect& r,
+                           Frame& frame) const {
+  return resolve_pixels(view, input, planes, r, frame.face.data(), frame,
+                        [&](size_t p) { frame.depth[p] = std::numeric_limits<float>::infinity(); });
+}
+
+size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
+                                std::span<const WorldPlane> planes, const TileRect& r,
+                                const int32_t* winner, Frame& frame) const {
+  return resolve_pixels(view, input, planes, r, winner, frame, [](size_t) {});
 }
 
 }  // namespace vsd

@@ -69,6 +69,12 @@ class Rasterizer {
     return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
   }
   const SetupCounts& counts() const { return counts_; }
+  // The set-up triangles overlapping tile `t` (a tile with none can be skipped).
+  size_t tile_triangles(int t) const {
+    size_t n = 0;
+    for (const Chunk& c : chunks_) n += c.tile_begin[t + 1] - c.tile_begin[t];
+    return n;
+  }
 
   // Calls fn(triangle) for every set-up triangle overlapping tile `t`, in drawing order
   // (triangle.prim is the primitive's index in the input).
@@ -102,6 +108,12 @@ class Rasterizer {
   // of the last setup().
   size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
                  const TileRect& r, Frame& frame) const;
+  // The same for a pass drawn over a frame another pass resolved: only the pixels where
+  // `winner` (the whole picture's, as frame.face is laid out) holds a primitive index change;
+  // the others keep their face and depth. Returns the pixels changed.
+  size_t resolve_over(const View& view, const RasterInput& input,
+                      std::span<const WorldPlane> planes, const TileRect& r, const int32_t* winner,
+                      Frame& frame) const;
 
  private:
   // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
@@ -110,6 +122,11 @@ class Rasterizer {
     std::vector<uint32_t> tile_begin;  // tiles + 1 offsets into `order`
     std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
   };
+  template <class Empty>
+  size_t resolve_pixels(const View& view, const RasterInput& input,
+                        std::span<const WorldPlane> planes, const TileRect& r,
+                        const int32_t* winner, Frame& frame, Empty&& empty) const;
+
   std::vector<Chunk> chunks_;
   std::vector<glm::dvec4> clip_;  // clip-space positions of the input's vertices
   std::vector<glm::vec2> range_;  // per primitive set up: its view-axis depth range

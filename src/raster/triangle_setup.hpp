@@ -53,6 +53,15 @@ struct Viewport {
   bool reversed = false, perspective = true;
   double near = 0, far = 1;
   Viewport(const View& view, bool reversed_z);
+
+  // The depth key of the view-axis depth d (near <= d <= far): what a triangle at that depth
+  // interpolates, for a pass that depth-tests against depths another pass left.
+  double depth_key(double d) const {
+    const double z = perspective
+                         ? (reversed ? near * (far - d) : far * (d - near)) / ((far - near) * d)
+                         : (d - near) / (far - near);
+    return !reversed || perspective ? z : 1.0 - z;
+  }
 };
 
 struct SetupCounts {

@@ -25,7 +25,9 @@
 #include "core/triangle_scene.hpp"
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
+#include "raster/depth_test.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/triangle_input.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
@@ -37,7 +39,8 @@ namespace {
 constexpr int kBandHeight = 16, kTileSize = 64;
 
 struct TileCounts {
-  uint64_t tested = 0, written = 0, covered = 0;
+  DepthTestCounts depth;
+  uint64_t covered = 0;
   uint32_t max_tested = 0;
 };
 
@@ -49,18 +52,8 @@ class ZBuffer final : public Algorithm {
   void build_scene(const Scene& scene) override {
     scene_ = triangulate(scene);
     faces_ = face_table(scene, scene_.flat);
-    planes_.resize(scene_.triangles.size());
-    tbb::parallel_for(size_t{0}, planes_.size(), [&](size_t t) {
-      const glm::uvec3& tri = scene_.triangles[t];
-      const glm::dvec3 a(scene_.flat.positions[tri.x]), b(scene_.flat.positions[tri.y]),
-          c(scene_.flat.positions[tri.z]);
-      const glm::dvec3 n = glm::cross(b - a, c - a);
-      planes_[t] = {n, glm::dot(n, a)};
-    });
-    static_assert(sizeof(glm::uvec3) == 3 * sizeof(uint32_t));
-    input_.positions = scene_.flat.positions;
-    input_.corners = {&scene_.triangles.data()->x, 3 * scene_.triangles.size()};
-    input_.face = scene_.tri_face;
+    planes_ = triangle_planes(scene_);
+    input_ = triangle_input(scene_);
   }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
@@ -116,25 +109,8 @@ class ZBuffer final : public Algorithm {
           std::fill(tested.begin() + row + r.x0, tested.begin() + row + r.x1, 0u);
         }
         TileCounts& counts = tile_counts[size_t(tile)];
-        raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
-          Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
-            const size_t row = size_t(y) * w;
-            Stored* depth = zbuf.data() + row;
-            int32_t* win = winner + row;
-            uint32_t* count = tested.data() + row;
-            double z = t.z_at(x0, y);
-            for (int x = x0; x <= x1; ++x, z += t.z.a) {
-              const Stored v = Traits::encode(z);
-              ++count[x];
-              if (Traits::closer(v, depth[x])) {
-                depth[x] = v;
-                win[x] = int32_t(t.prim);
-                ++counts.written;
-              }
-            }
-            counts.tested += uint64_t(x1 - x0 + 1);
-          });
-        });
+        depth_test_tile<Traits>(raster, tile, r, w, zbuf.data(), winner, tested.data(),
+                                counts.depth);
         for (int y = r.y0; y < r.y1; ++y) {
           const auto row = tested.begin() + std::ptrdiff_t(size_t(y) * w);
           counts.max_tested =
@@ -146,7 +122,8 @@ class ZBuffer final : public Algorithm {
 
     TileCounts total;
     for (const TileCounts& c : tile_counts) {
-      total.tested += c.tested, total.written += c.written, total.covered += c.covered;
+      total.depth.tested += c.depth.tested, total.depth.written += c.depth.written;
+      total.covered += c.covered;
       total.max_tested = std::max(total.max_tested, c.max_tested);
     }
     // Pixels some fragment was tested in: the same as the covered ones, since a fragment always
@@ -160,11 +137,11 @@ class ZBuffer final : public Algorithm {
     s.set("triangles_rejected", double(setup.rejected));
     s.set("triangles_rasterized", double(setup.rasterized));
     s.set("triangles_degenerate", double(setup.degenerate));
-    s.set("fragments_tested", double(total.tested));
-    s.set("fragments_written", double(total.written));
+    s.set("fragments_tested", double(total.depth.tested));
+    s.set("fragments_written", double(total.depth.written));
     s.set("pixels_covered", double(total.covered));
     s.set("depth_complexity_mean",
-          total.covered ? double(total.tested) / double(total.covered) : 0.0);
+          total.covered ? double(total.depth.tested) / double(total.covered) : 0.0);
     s.set("depth_complexity_max", double(total.max_tested));
     const double resolution = depth_resolution(F, view.camera);
     s.set("depth_resolution", resolution);

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <iterator>
 #include <optional>
 #include <tuple>
 
@@ -334,6 +336,65 @@ TEST_P(Conventions, CoordinatesNearFloatMaxGiveOnePictureOrARefusal) {
     EXPECT_GT(either, 1000u);
     EXPECT_GE(double(same), 0.995 * double(either));
   }
+}
+
+// Marking objects dynamic (Object::dynamic) never changes the picture. Algorithms that prepare the
+// static environment once (the BSP tree) draw the dynamic objects apart, z-buffered into the same
+// frame; where two objects meet, the two ways may round a pixel differently.
+TEST_P(Conventions, DynamicObjectsGiveTheSamePicture) {
+  const Scene base = default_scene();
+  const View v = test::framed(base, 320, 240);
+  const Frame all_static = test::render_with(GetParam(), base, v);
+  for (const int every : {1, 2, 3}) {
+    SCOPED_TRACE("every " + std::to_string(every) + " objects dynamic");
+    Scene s = base;
+    for (size_t o = 0; o < s.objects.size(); o += size_t(every)) s.objects[o].dynamic = true;
+    const Frame f = test::render_with(GetParam(), s, v);
+    const auto [either, same] = agreement(f, all_static);
+    EXPECT_GT(either, 10000u);
+    EXPECT_GE(double(same), 0.999 * double(either)) << same << " of " << either;
+    size_t depth_off = 0;
+    for (size_t p = 0; p < f.face.size(); ++p) {
+      if (f.face[p] >= 0 && f.face[p] == all_static.face[p]) {
+        depth_off += std::abs(f.depth[p] - all_static.depth[p]) > 1e-5f * all_static.depth[p];
+      }
+    }
+    EXPECT_EQ(depth_off, 0u) << "a face's depth is its own, whichever pass drew it";
+  }
+}
+
+// update() gives the frames a fresh build of the edited scene gives: after moving a dynamic
+// object, moving a static one, making an object dynamic, and growing a dynamic object's mesh
+// (which shifts the face ids of the objects after it).
+TEST_P(Conventions, UpdateGivesTheFramesOfAFreshBuild) {
+  Scene s = default_scene();
+  s.objects[1].dynamic = true;
+  const View v = test::framed(s, 240, 180);
+  auto algo = make_algorithm(GetParam());
+  algo->update(s);  // before any build: builds
+  const Frame first = algo->render(v, {});
+  EXPECT_EQ(first.face, test::render_with(GetParam(), s, v).face);
+  const std::function<void(Scene&)> edits[] = {
+      [](Scene& e) { e.objects[1].transform[3] += glm::vec4(0.4f, 0.1f, -0.3f, 0.0f); },
+      [](Scene& e) { e.objects[2].transform[3] += glm::vec4(-0.2f, 0.0f, 0.2f, 0.0f); },
+      [](Scene& e) { e.objects[3].dynamic = true; },
+      [](Scene& e) {
+        Mesh m = test::box_mesh(glm::vec3(-0.5f), glm::vec3(0.5f));
+        m.add_face({0, 1, 2});  // one face more than the cube it replaces
+        e.meshes.push_back(m);
+        e.objects[1].mesh = uint32_t(e.meshes.size() - 1);
+      },
+  };
+  for (size_t k = 0; k < std::size(edits); ++k) {
+    SCOPED_TRACE("edit " + std::to_string(k));
+    edits[k](s);
+    algo->update(s);
+    const Frame updated = algo->render(v, {});
+    const Frame fresh = test::render_with(GetParam(), s, v);
+    EXPECT_EQ(updated.face, fresh.face);
+    EXPECT_EQ(updated.depth, fresh.depth);
+  }
+  EXPECT_NE(algo->render(v, {}).face, first.face) << "the edits moved something in the picture";
 }
 
 std::vector<std::string> algorithm_names() {

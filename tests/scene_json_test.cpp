@@ -245,7 +245,7 @@ TEST_F(SceneJsonTest, UnknownNames) {
                "objects[1].material: unknown material 'gold' (known: default)", false);
   expect_error(scene_with_object(R"({"mesh": "tri", "transfrom": {}})"),
                "objects[0].transfrom: unknown field (expected one of: mesh, sphere, plane, csg, "
-               "transform, material)",
+               "transform, material, dynamic)",
                false);
   expect_error(R"({"objects": [], "lights": {}})", "lights: unknown field");
 }
@@ -299,11 +299,25 @@ TEST_F(SceneJsonTest, MissingRequiredFields) {
                "meshes.q: missing required field 'positions'", false);
 }
 
+TEST_F(SceneJsonTest, DynamicObjects) {
+  const vsd::Scene s = vsd::load_scene(
+      write("scene.json", std::string(R"({"meshes": {)") + kTriangle + R"(}, "objects": [
+        {"mesh": "tri"}, {"mesh": "tri", "dynamic": true}, {"mesh": "tri", "dynamic": false}]})"));
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_FALSE(s.objects[0].dynamic);
+  EXPECT_TRUE(s.objects[1].dynamic);
+  EXPECT_FALSE(s.objects[2].dynamic);
+}
+
 TEST_F(SceneJsonTest, WrongTypesAndValues) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {R"({"objects": {}})", "objects: expected an array of objects, got object"},
       {R"({"objects": [3]})", "objects[0]: expected an object, got number"},
       {scene_with_object(R"({"mesh": 3})"), "objects[0].mesh: expected a string, got number"},
+      {scene_with_object(R"({"mesh": "tri", "dynamic": 1})"),
+       "objects[0].dynamic: expected true or false, got number"},
+      {scene_with_object(R"({"mesh": "tri", "dynamic": "yes"})"),
+       "objects[0].dynamic: expected true or false, got string"},
       {scene_with_object(R"({"sphere": {"center": [0, 0, 0], "radius": "1"}})"),
        "objects[0].sphere.radius: expected a number, got string"},
       {scene_with_object(R"({"sphere": {"center": [0, 0, 0], "radius": -1}})"),

@@ -86,6 +86,11 @@ class VSD_API Algorithm {
   // Prepares the scene (flattening, acceleration structures). Throws vsd::Error for a scene the
   // algorithm cannot take (check_scene).
   void build(const Scene& scene);
+  // Brings the build up to date with `scene`: the built scene, edited (typically its dynamic
+  // objects moved, Object::dynamic). An algorithm that prepares the static environment once (the
+  // BSP tree) redoes only the dynamic objects when nothing static changed; the others, and any
+  // algorithm before its first build, build again. The frames are those build(scene) would give.
+  void update(const Scene& scene);
   // Renders the built scene into `frame`, reusing its storage when the size matches (so a loop of
   // frames allocates nothing). Throws vsd::Error for a frame too large (check_frame_size), a bad
   // view (vsd::validate), options the algorithm does not honour (check_options), or when nothing
@@ -105,6 +110,7 @@ class VSD_API Algorithm {
  private:
   // What an algorithm implements; called only after the checks above passed.
   virtual void build_scene(const Scene& scene) = 0;
+  virtual void update_scene(const Scene& scene) { build_scene(scene); }
   virtual void render_frame(const View& view, const RenderOptions& options, Frame& frame) = 0;
 
   const AlgorithmInfo& info_;

@@ -104,6 +104,10 @@ struct Object {
   CsgTree csg;                       // kCsg
   glm::mat4 transform{1.0f};         // object to world
   std::optional<uint32_t> material;  // overrides the mesh's per-face materials
+  // Moves from frame to frame (scene JSON "dynamic": true). Algorithms that prepare the static
+  // environment once (the BSP tree) draw dynamic objects apart, so moving one costs no rebuild
+  // (Algorithm::update); the others draw them like any object.
+  bool dynamic = false;
 };
 
 struct DirectionalLight {

@@ -152,6 +152,14 @@ void Algorithm::build(const Scene& scene) {
   built_ = true;
 }
 
+void Algorithm::update(const Scene& scene) {
+  if (!built_) return build(scene);
+  check_scene(info_, scene);
+  built_ = false;
+  update_scene(scene);
+  built_ = true;
+}
+
 void Algorithm::render(const View& view, const RenderOptions& options, Frame& frame) {
   if (!built_) throw Error(info_.name + ": render called before build (or after a failed build)");
   // A frame already this size holds its memory: only a new size is checked, before the view's own

@@ -61,13 +61,14 @@ void place_all(FlatScene& flat, std::vector<Placement>& placements) {
 
 }  // namespace
 
-FlatScene flatten(const Scene& scene) {
+FlatScene flatten(const Scene& scene, ObjectSet which) {
   FlatScene flat;
   std::vector<Placement> placements;
   const std::vector<int32_t> first = scene.first_face_ids();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     if (obj.kind != Object::Kind::kMesh) continue;
+    if (which != ObjectSet::kAll && obj.dynamic != (which == ObjectSet::kDynamic)) continue;
     placements.push_back({&scene.meshes[obj.mesh], glm::dmat4(obj.transform), first[o], 0, 0, 0});
   }
   place_all(flat, placements);

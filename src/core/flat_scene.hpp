@@ -30,9 +30,13 @@ struct FlatScene {
   }
 };
 
+// Which mesh objects flatten() takes: all, or only the static or the dynamic ones (Object::dynamic;
+// the face ids stay the whole scene's).
+enum class ObjectSet { kAll, kStatic, kDynamic };
+
 // Every mesh object of the scene (other objects have no polygons), in parallel; the result does
 // not depend on the number of threads.
-FlatScene flatten(const Scene& scene);
+FlatScene flatten(const Scene& scene, ObjectSet which = ObjectSet::kAll);
 
 // Appends one mesh placed by `to_world` whose first face has the id `first_face` (a CSG mesh
 // leaf's, for instance).

@@ -278,7 +278,7 @@ class SceneReader {
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string w = item(where, i);
       const Json& o = j[i];
-      object(o, w, {"mesh", "sphere", "plane", "csg", "transform", "material"});
+      object(o, w, {"mesh", "sphere", "plane", "csg", "transform", "material", "dynamic"});
       Object object;
       const int kinds = int(o.contains("mesh")) + int(o.contains("sphere")) +
                         int(o.contains("plane")) + int(o.contains("csg"));
@@ -303,6 +303,13 @@ class SceneReader {
       }
       if (o.contains("material")) {
         object.material = lookup(material_index_, o["material"], w + ".material", "material");
+      }
+      if (o.contains("dynamic")) {
+        if (!o["dynamic"].is_boolean()) {
+          fail(w + ".dynamic",
+               std::string("expected true or false, got ") + o["dynamic"].type_name());
+        }
+        object.dynamic = o["dynamic"].get<bool>();
       }
       scene_.objects.push_back(object);
     }

@@ -2,7 +2,8 @@
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same mesh and view, in one run, at
 # 1920x1080; then `vsd bench` on the same mesh; then vsd's ray caster against Embree on armadillo
 # and on a 9x9 grid of bunnies (6.1 million triangles); then BSP and depth sort against the
-# z-buffer, and their fragment growth over real meshes. Results go to bench-results/.
+# z-buffer, and their fragment growth over real meshes; then a BSP with a moving object. Results go
+# to bench-results/.
 set -euo pipefail
 build=${1:-build}
 meshes="${VSD_MESH_DIR:-$HOME/.cache/vsd/cgal/data/meshes}"
@@ -50,3 +51,24 @@ for x in json.load(open(sys.argv[1]))["results"]:
           f"{x['build_ms']:7.1f} ms  frame {x['frame_ms_median']:7.1f} ms")
 PY
 done
+# Moving objects (the Quake split): a bunny marked dynamic turns around a static armadillo. The
+# BSP keeps its tree and z-buffers the bunny into the painted frame; update_ms is what moving it
+# costs, against rebuilding the tree (build_ms) and against the z-buffer's frame.
+cat >bench-results/moving_scene.json <<JSON
+{"meshes": {"armadillo": "$meshes/armadillo.off", "bunny": "$meshes/bunny00.off"},
+ "objects": [{"mesh": "armadillo"},
+             {"mesh": "bunny", "dynamic": true, "transform": {"scale": 60, "translate": [110, 0, 0]}}]}
+JSON
+"$build/bin/vsd" bench bench-results/moving_scene.json --allow-path "$meshes" --algo zbuffer,bsp \
+  --move-dynamic --frames 20 --width 1920 --height 1080 --json bench-results/moving_objects.json \
+  >/dev/null
+python3 - bench-results/moving_objects.json <<'PY'
+import json, sys
+r = {x["algo"]: x for x in json.load(open(sys.argv[1]))["results"]}
+z, b = r["zbuffer"], r["bsp"]
+print(f"moving bunny by a static armadillo: bsp update {b['update_ms_median']:.2f} ms "
+      f"(rebuilding the tree: {b['build_ms']:.0f} ms), frame {b['frame_ms_median']:.2f} ms = "
+      f"{b['frame_ms_median'] / z['frame_ms_median']:.2f}x the z-buffer's "
+      f"{z['frame_ms_median']:.2f} ms; tree built {b['stats']['tree_builds']:.0f} time(s) "
+      f"over {b['frames']} moves")
+PY

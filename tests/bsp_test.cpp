@@ -209,6 +209,64 @@ TEST(Bsp, EverySplitterAndTraversalDrawsTheRayCastersPicture) {
   }
 }
 
+// Moving objects (the Quake split): the static environment in the tree, dynamic objects
+// z-buffered into the painted frame. Moving a dynamic object rebuilds no tree; moving a static one
+// does.
+TEST(BspDynamic, MovingADynamicObjectRebuildsNoTree) {
+  Scene s = default_scene();
+  s.objects[1].dynamic = s.objects[4].dynamic = true;  // a box through the other, a stick
+  const View v = test::framed(s, 320, 240);
+  auto bsp = make_algorithm("bsp");
+  bsp->build(s);
+  const Frame before = bsp->render(v, {});
+  EXPECT_EQ(before.stats.get("tree_builds"), 1.0);
+  EXPECT_EQ(before.stats.get("dynamic_triangles"), 24.0);
+  EXPECT_GT(before.stats.get("dynamic_pixels"), 1000.0);
+  EXPECT_GE(agreement(before, test::render_with("raycast", s, v)), 0.999);
+  for (int step = 1; step <= 3; ++step) {
+    s.objects[1].transform[3] += glm::vec4(0.15f, 0.0f, -0.1f, 0.0f);
+    bsp->update(s);
+    const Frame moved = bsp->render(v, {});
+    EXPECT_EQ(moved.stats.get("tree_builds"), 1.0) << "step " << step;
+    EXPECT_GE(agreement(moved, test::render_with("raycast", s, v)), 0.999) << "step " << step;
+  }
+  s.objects[2].transform[3] += glm::vec4(0.0f, 0.2f, 0.0f, 0.0f);  // a static object
+  bsp->update(s);
+  EXPECT_EQ(bsp->render(v, {}).stats.get("tree_builds"), 2.0);
+}
+
+// A dynamic box pierced by a static wall and crossing the near plane: the z-buffer pass decides
+// per pixel against the depth the painter left, so it needs no splitting.
+TEST(BspDynamic, DynamicObjectThroughAWallAndTheNearPlane) {
+  Scene s;
+  test::add_mesh_object(s, test::box_mesh(glm::vec3(-3, -3, -0.05f), glm::vec3(3, 3, 0.05f)));
+  test::add_mesh_object(s, test::box_mesh(glm::vec3(-1, -1, -2), glm::vec3(1, 1, 6)));
+  s.objects[1].dynamic = true;
+  View v;
+  v.width = 200, v.height = 150;
+  v.camera.eye = {0.3, 0.2, 5};
+  v.camera.target = {0, 0, 0};
+  v.camera.near = 0.5;
+  const Frame f = test::render_with("bsp", s, v);
+  const Frame rays = test::render_with("raycast", s, v);
+  EXPECT_GE(agreement(f, rays), 0.999);
+  EXPECT_GT(f.stats.get("dynamic_pixels"), 1000.0);
+  EXPECT_EQ(
+      f.stats.get("pixels_covered"),
+      double(std::count_if(f.face.begin(), f.face.end(), [](int32_t id) { return id >= 0; })));
+}
+
+TEST(BspDynamic, VectorOutputNamesTheDynamicObject) {
+  Scene s = default_scene();
+  s.objects[2].dynamic = true;
+  RenderOptions o;
+  o.vector_output = true;
+  const std::string e =
+      test::error_of([&] { test::render_with("bsp", s, test::framed(s, 64, 48), o); });
+  test::expect_contains(e, "objects[2] is dynamic");
+  test::expect_contains(e, "--algo depthsort");
+}
+
 class BspExplain : public test::ScratchDirTest {};
 
 TEST_F(BspExplain, PicturesOfTheTreeItsDepthsAndItsSplits) {

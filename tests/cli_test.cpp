@@ -128,6 +128,25 @@ TEST(Cli, BenchWritesTheContractJson) {
   }
 }
 
+// --move-dynamic turns the dynamic objects between frames and times the updates: the BSP keeps
+// its one tree; a scene without dynamic objects is refused.
+TEST(Cli, BenchMovesDynamicObjects) {
+  write("moving_cube.off", kCube);
+  const fs::path scene = write("moving.json", R"({"meshes": {"cube": "moving_cube.off"},
+      "objects": [{"mesh": "cube"},
+                  {"mesh": "cube", "dynamic": true, "transform": {"translate": [3, 0, 0]}}]})");
+  const CliRun r = vsd("bench " + scene.string() +
+                       " --algo zbuffer,bsp --move-dynamic --frames 4 --width 64 --height 48 "
+                       "--json m.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("update "), std::string::npos) << r.out;
+  const std::string j = slurp(scratch() / "m.json");
+  EXPECT_NE(j.find("\"update_ms_median\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"tree_builds\": 1"), std::string::npos) << j;
+  expect_error("bench " + write("still.off", kCube).string() + " --move-dynamic --frames 1",
+               {"--move-dynamic", "still.off", "no dynamic objects"});
+}
+
 TEST(Cli, BadInputGivesOneClearLine) {
   const fs::path cube = write("ok.off", kCube);
   const std::string c = cube.string();

@@ -10,7 +10,6 @@
 #include <utility>
 #include <vector>
 
-
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "explain/text.hpp"

@@ -107,6 +107,18 @@ TEST(Adversarial, DefaultSceneInterpenetrationAndCycle) {
   check({"default scene", s, framed(s, 1024, 768)});
 }
 
+// Dynamic objects (Object::dynamic) drawn apart from the static environment (the BSP z-buffers
+// them into its painted frame): the interpenetrating boxes, one stick of the cycle and the
+// armadillo move; the ground, the sheet through the boxes and the other sticks stay.
+TEST(Adversarial, DynamicObjectsInAStaticEnvironment) {
+  Scene s = default_scene();
+  for (const size_t o : {size_t(1), size_t(2), size_t(5), s.objects.size() - 1}) {
+    s.objects[o].dynamic = true;
+  }
+  check({"default scene dynamic", s, framed(s, 1024, 768)});
+  check({"default scene dynamic inside", s, inside_view(s, 800, 600)});
+}
+
 TEST(Adversarial, GroundPlaneReachingBehindTheEye) {
   Scene s = default_scene();  // its ground is a 12 x 12 square
   View v;

@@ -1,6 +1,8 @@
 // BSP trees as a visible-surface algorithm: the tree is built once per scene (bsp_tree.hpp); per
 // view its traversal gives every fragment in back-to-front order for the eye, and the painter
-// (raster/painter) paints them so, with no depth buffer at all.
+// (raster/painter) paints them so, with no depth buffer at all. Objects marked dynamic stay out of
+// the tree: they are z-buffered into the painted frame (raster/object_pass), so moving them
+// (Algorithm::update) rebuilds nothing.
 // This work is based on: H. Fuchs, Z. M. Kedem, B. F. Naylor, "On Visible Surface Generation by
 // A Priori Tree Structures", SIGGRAPH 1980; B. F. Naylor, "Constructing Good Partitioning
 // Trees", Graphics Interface 1993 (the default splitter choice).
@@ -14,10 +16,12 @@
 #include <tbb/task_arena.h>
 
 #include "algorithms/bsp/bsp_tree.hpp"
+#include "core/fingerprint.hpp"
 #include "core/threads.hpp"
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "output/write_file.hpp"
+#include "raster/object_pass.hpp"
 #include "raster/painter.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -35,7 +39,10 @@ class Bsp final : public Algorithm {
 
  private:
   void build_scene(const Scene& scene) override {
-    input_ = convex_fragments(flatten(scene), degenerate_);
+    static_ = static_fingerprint(scene);
+    objects_.set_objects(scene);
+    dynamic_objects_ = first_dynamic(scene);
+    input_ = convex_fragments(flatten(scene, ObjectSet::kStatic), degenerate_);
     // The splitter is a render option, but the tree belongs to the scene: it is built here with
     // the default splitter (so the build step times it) and rebuilt only when a render asks for
     // another.
@@ -43,8 +50,25 @@ class Bsp final : public Algorithm {
     ensure_tree(info().capabilities.options[0].default_value);
   }
 
+  // Only the dynamic objects are redone while the static ones are those the tree was built from.
+  void update_scene(const Scene& scene) override {
+    if (static_fingerprint(scene) != static_) return build_scene(scene);
+    objects_.set_objects(scene);
+    dynamic_objects_ = first_dynamic(scene);
+  }
+
+  // The first dynamic mesh object, for the error the vector output gives; -1: none.
+  static int64_t first_dynamic(const Scene& scene) {
+    for (size_t o = 0; o < scene.objects.size(); ++o) {
+      const Object& obj = scene.objects[o];
+      if (obj.dynamic && obj.kind == Object::Kind::kMesh) return int64_t(o);
+    }
+    return -1;
+  }
+
   void ensure_tree(const std::string& splitter) {
     if (splitter == built_with_) return;
+    ++builds_;
     tree_.build(input_, splitter == "first"    ? Splitter::kFirst
                         : splitter == "random" ? Splitter::kRandom
                                                : Splitter::kHeuristic);
@@ -53,6 +77,11 @@ class Bsp final : public Algorithm {
   }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
+    if (options.vector_output && dynamic_objects_ >= 0) {
+      throw Error("bsp: --svg / --visible-polygons need every polygon in the tree, and objects[" +
+                  std::to_string(dynamic_objects_) +
+                  "] is dynamic (z-buffered apart); drop its \"dynamic\" or use --algo depthsort");
+    }
     tbb::task_arena arena(arena_threads(options.threads));
     arena.execute([&] { ensure_tree(option(options, "splitter")); });
     const bool front_to_back = option(options, "traversal") == "front-to-back";
@@ -67,6 +96,9 @@ class Bsp final : public Algorithm {
     arena.execute([&] {
       painted = painter_.paint(view, order_, frame, front_to_back, explain ? &winners_ : nullptr);
     });
+    ObjectPassCounts objects;
+    arena.execute(
+        [&] { objects = objects_.draw(view, options.cull, frame, explain ? &winners_ : nullptr); });
     if (options.vector_output) {
       // The display list is back to front whatever the traversal.
       if (front_to_back) std::reverse(order_.begin(), order_.end());
@@ -87,7 +119,11 @@ class Bsp final : public Algorithm {
     s.set("fragments_drawn", double(order_.size()));
     s.set("traverse_ms", traverse_ms);
     s.set("pixels_painted", double(painted.painted));
-    s.set("pixels_covered", double(painted.covered));
+    s.set("pixels_covered", double(painted.covered + objects.uncovered));
+    s.set("tree_builds", double(builds_));
+    s.set("dynamic_triangles", double(objects.triangles));
+    s.set("dynamic_faces_culled", double(objects.culled));
+    s.set("dynamic_pixels", double(objects.shown));
     if (explain) write_explain(options.explain_dir, view);
   }
 
@@ -104,15 +140,18 @@ class Bsp final : public Algorithm {
     write_png(dir + "/bsp_depth.png",
               heatmap_picture(view.width, view.height, depth, max_depth,
                               {"BSP: tree depth of the node each visible fragment lies on",
-                               "1 + depth of the fragment's node (1: the root)", "0: background"}));
+                               "1 + depth of the fragment's node (1: the root)",
+                               "0: background or a dynamic object"}));
 
     // Split pieces stand out in a colour per fragment; whole polygons stay grey.
     Frame pic(view.width, view.height);
     pic.color.resize(winners_.size());
-    const Rgba8 background{20, 24, 48, 255}, whole{110, 110, 110, 255};
+    const Rgba8 background{20, 24, 48, 255}, whole{110, 110, 110, 255}, dynamic{70, 150, 230, 255};
     for (size_t i = 0; i < winners_.size(); ++i) {
       const int32_t f = winners_[i];
-      if (f < 0) {
+      if (f == -2) {
+        pic.color[i] = dynamic;
+      } else if (f < 0) {
         pic.color[i] = background;
       } else if (!tree_.split()[size_t(f)]) {
         pic.color[i] = whole;
@@ -126,6 +165,10 @@ class Bsp final : public Algorithm {
                   {{whole, "a whole polygon"},
                    {heat_color(0.8), "a piece of a split (a colour per piece)"},
                    {background, "background"}}};
+    if (!objects_.empty()) {
+      legend.swatches.insert(legend.swatches.end() - 1,
+                             {dynamic, "a dynamic object (z-buffered, not in the tree)"});
+    }
     write_png(dir + "/bsp_splits.png",
               explain_picture(pic,
                               "BSP: " + std::to_string(tree_.stats().splits) + " splits, " +
@@ -204,10 +247,14 @@ class Bsp final : public Algorithm {
     write_file(path, svg.data(), svg.size());
   }
 
+  uint64_t static_ = 0;  // static_fingerprint of the scene the tree was built from
+  ObjectPass objects_;   // the dynamic objects
+  int64_t dynamic_objects_ = -1;
   Fragments input_;
   size_t degenerate_ = 0;
   BspTree tree_;
   std::string built_with_;
+  uint64_t builds_ = 0;  // trees built by this instance (update() with only dynamic changes: none)
   Painter painter_;
   std::vector<uint32_t> order_;
   std::vector<int32_t> winners_;

@@ -40,11 +40,14 @@ struct Capabilities {
   bool ray_tracing = false;     // RenderOptions::max_depth > 0 (reflection, refraction, shadows)
   bool vector_output = false;   // RenderOptions::vector_output: fills Frame::polygons
   bool transparency = false;    // composites materials with opacity < 1 (others draw them opaque)
-  bool streaming_rows = false;  // finishes the picture row by row, top to bottom
+  bool streaming_rows = false;  // RenderOptions::rows: hands each row over, top to bottom
   std::vector<AlgorithmOption> options;
   // Memory a frame takes per pixel: the Frame's face ids, depth and colour (12 bytes) plus the
   // algorithm's own per-pixel buffers (check_frame_size).
   uint64_t bytes_per_pixel = 12;
+  // Streaming: the most rows a streamed frame (RenderOptions::rows) holds at once; its memory is
+  // checked as that many rows of the width.
+  int rows_held = 0;
 };
 
 struct AlgorithmInfo {
@@ -71,8 +74,10 @@ VSD_API uint64_t available_memory();
 // memory than is available (width x height x Capabilities::bytes_per_pixel): "32768×32768 needs
 // 20.0 GiB with zbuffer (20 bytes per pixel); 11.3 GiB is available"; or that has more pixels than
 // int32 indices reach. Algorithm::render calls it; sizes <= 0 are left to vsd::validate.
+// A streamed frame (`streamed`: RenderOptions::rows) is checked as Capabilities::rows_held rows,
+// and has no int32 pixel-index limit.
 VSD_API void check_frame_size(const AlgorithmInfo& info, int width, int height,
-                              uint64_t available = available_memory());
+                              uint64_t available = available_memory(), bool streamed = false);
 
 class VSD_API Algorithm {
  public:

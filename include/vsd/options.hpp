@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 
 namespace vsd {
@@ -21,6 +22,13 @@ enum class DepthFormat { kFloat32, kUnorm24, kUnorm16, kReversedFloat32 };
 inline constexpr DepthFormat kDepthFormats[] = {DepthFormat::kFloat32, DepthFormat::kUnorm24,
                                                 DepthFormat::kUnorm16,
                                                 DepthFormat::kReversedFloat32};
+
+// One finished row of a streamed frame (RenderOptions::rows).
+struct FrameRow {
+  int y = 0;                      // the row, 0 at the top
+  std::span<const int32_t> face;  // width face ids, -1 for background
+  std::span<const float> depth;   // width view-axis depths, +inf for background
+};
 
 struct RenderOptions {
   CullMode cull = CullMode::kNone;
@@ -44,6 +52,11 @@ struct RenderOptions {
   // but never two calls at once, at most every 0.1 s, and always once at the end. Empty: no
   // reports.
   std::function<void(int done, int total)> progress;
+  // Streaming (Capabilities::streaming_rows): each finished row is handed here, top to bottom,
+  // instead of being kept; the frame gets its size and statistics but no pixels, so memory stays
+  // proportional to the width and the scene, not the pixel count. Called in row order, one call
+  // at a time (from any thread); what it throws ends the render and comes out of it.
+  std::function<void(const FrameRow&)> rows;
 };
 
 }  // namespace vsd

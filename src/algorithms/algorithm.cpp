@@ -46,7 +46,9 @@ constexpr Feature kFeatures[] = {
     {&Capabilities::ray_tracing, [](const RenderOptions& o) { return o.max_depth > 0; },
      "--max-depth", "does not trace reflections and refractions", "algorithms that do"},
     {&Capabilities::vector_output, [](const RenderOptions& o) { return o.vector_output; },
-     "--svg/--visible-polygons", "makes no vector output", "algorithms that do"}};
+     "--svg/--visible-polygons", "makes no vector output", "algorithms that do"},
+    {&Capabilities::streaming_rows, [](const RenderOptions& o) { return bool(o.rows); },
+     "streaming (RenderOptions::rows)", "does not stream rows", "algorithms that do"}};
 
 // "20.0 GiB": binary units, one decimal.
 std::string bytes_text(double bytes) {
@@ -60,20 +62,25 @@ std::string bytes_text(double bytes) {
 
 }  // namespace
 
-void check_frame_size(const AlgorithmInfo& info, int width, int height, uint64_t available) {
+void check_frame_size(const AlgorithmInfo& info, int width, int height, uint64_t available,
+                      bool streamed) {
   if (width <= 0 || height <= 0) return;
-  const uint64_t pixels = uint64_t(width) * uint64_t(height);
+  streamed = streamed && info.capabilities.streaming_rows;
+  const uint64_t pixels =
+      uint64_t(width) * uint64_t(streamed ? std::min(height, info.capabilities.rows_held) : height);
   const std::string size = std::to_string(width) + "×" + std::to_string(height);
   const uint64_t per_pixel = info.capabilities.bytes_per_pixel;
   // In double: 10^12 pixels times bytes per pixel stays exact enough and cannot wrap.
   const double needed = double(pixels) * double(per_pixel);
   if (needed > double(available)) {
+    const std::string held =
+        streamed ? ", " + std::to_string(info.capabilities.rows_held) + " rows streamed" : "";
     throw Error(size + " needs " + bytes_text(needed) + " with " + info.name + " (" +
-                std::to_string(per_pixel) + " bytes per pixel); " + bytes_text(double(available)) +
-                " is available");
+                std::to_string(per_pixel) + " bytes per pixel" + held + "); " +
+                bytes_text(double(available)) + " is available");
   }
   constexpr uint64_t kMaxPixels = std::numeric_limits<int32_t>::max();
-  if (pixels > kMaxPixels) {
+  if (!streamed && pixels > kMaxPixels) {
     throw Error(size + " is " + std::to_string(pixels) + " pixels; at most " +
                 std::to_string(kMaxPixels) + ", the most an int32 pixel index reaches");
   }
@@ -164,8 +171,8 @@ void Algorithm::render(const View& view, const RenderOptions& options, Frame& fr
   if (!built_) throw Error(info_.name + ": render called before build (or after a failed build)");
   // A frame already this size holds its memory: only a new size is checked, before the view's own
   // size limit, so a huge request is told what it would need.
-  if (frame.width != view.width || frame.height != view.height) {
-    check_frame_size(info_, view.width, view.height);
+  if (frame.width != view.width || frame.height != view.height || options.rows) {
+    check_frame_size(info_, view.width, view.height, available_memory(), bool(options.rows));
   }
   validate(view);
   check_options(info_, options);

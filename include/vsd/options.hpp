@@ -37,6 +37,7 @@ struct RenderOptions {
   DepthFormat depth_format = DepthFormat::kReversedFloat32;
   int threads = 0;          // 0: every core. Results never depend on it.
   std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
+  int explain_row = -1;     // the row a scan-line explain describes (-1: the middle one)
   // Ray tracing (Capabilities::supersampling and ray_tracing; raycast): samples x samples rays per
   // pixel on a regular grid, box-filtered, and up to max_depth bounces of mirror reflection and
   // refraction. With either above its default the algorithm fills Frame::color itself (with

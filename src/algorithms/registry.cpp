@@ -4,6 +4,7 @@
 #include "algorithms/bsp/bsp.hpp"
 #include "algorithms/depthsort/depthsort.hpp"
 #include "algorithms/raycast/raycast.hpp"
+#include "algorithms/scanline/scanline.hpp"
 #include "algorithms/zbuffer/zbuffer.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
@@ -21,7 +22,8 @@ constexpr Entry kEntries[] = {
     {zbuffer_info, make_zbuffer},
     {raycast_info, make_raycast},
     {depthsort_info, make_depthsort},
-    {bsp_info, make_bsp}};
+    {bsp_info, make_bsp},
+    {scanline_info, make_scanline}};
 
 }  // namespace
 

@@ -100,44 +100,39 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-// The resolve's body: `winner` holds per pixel of the picture a primitive index or -1; pixels with
-// an index get its face id and depth, the others are left to `empty(p)`.
+// One row's resolve: pixels [x0, x1) of row y; winner[x] is a primitive index or -1. Pixels with
+// an index get its face id and depth in face[x] and depth[x] (winner may be face itself), the
+// others are left to empty(x).
 template <class Empty>
-size_t Rasterizer::resolve_pixels(const View& view, const RasterInput& input,
-                                  std::span<const WorldPlane> planes, const TileRect& r,
-                                  const int32_t* winner, Frame& frame, Empty&& empty) const {
-  const RayGenerator rays(view);
-  const PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
+size_t Rasterizer::resolve_span(const RayGenerator& rays, const RasterInput& input,
+                                std::span<const WorldPlane> planes, int y, int x0, int x1,
+                                const int32_t* winner, int32_t* face, float* depth,
+                                Empty&& empty) const {
+  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
   const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
-  const glm::dvec3 oy = r01.origin - r00.origin, dy = r01.direction - r00.direction;
   size_t covered = 0;
-  for (int y = r.y0; y < r.y1; ++y) {
-    const glm::dvec3 o_row = r00.origin + oy * double(y), d_row = r00.direction + dy * double(y);
-    for (int x = r.x0; x < r.x1;) {
-      size_t p = frame.pixel(x, y);
-      const int32_t prim = winner[p];
-      if (prim < 0) {
-        empty(p);
-        ++x;
-        continue;
-      }
-      // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
-      // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
-      // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
-      const WorldPlane& pl = planes[size_t(prim)];
-      const double num0 = pl.d - glm::dot(pl.n, o_row), num_x = -glm::dot(pl.n, ox);
-      const double den0 = glm::dot(pl.n, d_row), den_x = glm::dot(pl.n, dx);
-      // Kept in the primitive's own depth range: a primitive seen nearly edge-on covers pixel
-      // centres only through snapping, and there the ray grazes its plane.
-      const glm::vec2 range = range_[size_t(prim)];
-      const int32_t face = input.face[size_t(prim)];
-      for (; x < r.x1 && winner[p] == prim; ++x, ++p) {
-        const double depth = (num0 + num_x * x) / (den0 + den_x * x);
-        frame.depth[p] =
-            std::clamp(std::isfinite(depth) ? float(depth) : range.y, range.x, range.y);
-        frame.face[p] = face;
-        ++covered;
-      }
+  for (int x = x0; x < x1;) {
+    const int32_t prim = winner[x];
+    if (prim < 0) {
+      empty(x);
+      ++x;
+      continue;
+    }
+    // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
+    // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
+    // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
+    const WorldPlane& pl = planes[size_t(prim)];
+    const double num0 = pl.d - glm::dot(pl.n, r00.origin), num_x = -glm::dot(pl.n, ox);
+    const double den0 = glm::dot(pl.n, r00.direction), den_x = glm::dot(pl.n, dx);
+    // Kept in the primitive's own depth range: a primitive seen nearly edge-on covers pixel
+    // centres only through snapping, and there the ray grazes its plane.
+    const glm::vec2 range = range_[size_t(prim)];
+    const int32_t id = input.face[size_t(prim)];
+    for (; x < x1 && winner[x] == prim; ++x) {
+      const double d = (num0 + num_x * x) / (den0 + den_x * x);
+      depth[x] = std::clamp(std::isfinite(d) ? float(d) : range.y, range.x, range.y);
+      face[x] = id;
+      ++covered;
     }
   }
   return covered;
@@ -146,14 +141,35 @@ size_t Rasterizer::resolve_pixels(const View& view, const RasterInput& input,
 size_t Rasterizer::resolve(const View& view, const RasterInput& input,
                            std::span<const WorldPlane> planes, const TileRect& r,
                            Frame& frame) const {
-  return resolve_pixels(view, input, planes, r, frame.face.data(), frame,
-                        [&](size_t p) { frame.depth[p] = std::numeric_limits<float>::infinity(); });
+  const RayGenerator rays(view);
+  size_t covered = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    int32_t* face = frame.face.data() + frame.pixel(0, y);
+    float* depth = frame.depth.data() + frame.pixel(0, y);
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face, face, depth,
+                            [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+  }
+  return covered;
 }
 
 size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
                                 std::span<const WorldPlane> planes, const TileRect& r,
                                 const int32_t* winner, Frame& frame) const {
-  return resolve_pixels(view, input, planes, r, winner, frame, [](size_t) {});
+  const RayGenerator rays(view);
+  size_t covered = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    const size_t row = frame.pixel(0, y);
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + row,
+                            frame.face.data() + row, frame.depth.data() + row, [](int) {});
+  }
+  return covered;
+}
+
+size_t Rasterizer::resolve_row(const RayGenerator& rays, const RasterInput& input,
+                               std::span<const WorldPlane> planes, int y, int32_t* face,
+                               float* depth) const {
+  return resolve_span(rays, input, planes, y, 0, width_, face, face, depth,
+                      [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
 }
 
 }  // namespace vsd

@@ -19,6 +19,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/ray_generator.hpp"
 #include "raster/scan.hpp"
 #include "raster/triangle_setup.hpp"
 #include "vsd/camera.hpp"
@@ -114,6 +115,11 @@ class Rasterizer {
   size_t resolve_over(const View& view, const RasterInput& input,
                       std::span<const WorldPlane> planes, const TileRect& r, const int32_t* winner,
                       Frame& frame) const;
+  // The resolve of a whole row y held apart from any frame (a streamed row): face[x] holds a
+  // primitive index or -1 and becomes the face id, depth[x] its depth (+inf for none). `rays` is
+  // RayGenerator(view) of the last setup().
+  size_t resolve_row(const RayGenerator& rays, const RasterInput& input,
+                     std::span<const WorldPlane> planes, int y, int32_t* face, float* depth) const;
 
  private:
   // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
@@ -123,9 +129,9 @@ class Rasterizer {
     std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
   };
   template <class Empty>
-  size_t resolve_pixels(const View& view, const RasterInput& input,
-                        std::span<const WorldPlane> planes, const TileRect& r,
-                        const int32_t* winner, Frame& frame, Empty&& empty) const;
+  size_t resolve_span(const RayGenerator& rays, const RasterInput& input,
+                      std::span<const WorldPlane> planes, int y, int x0, int x1,
+                      const int32_t* winner, int32_t* face, float* depth, Empty&& empty) const;
 
   std::vector<Chunk> chunks_;
   std::vector<glm::dvec4> clip_;  // clip-space positions of the input's vertices

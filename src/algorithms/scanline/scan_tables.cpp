@@ -1,0 +1,268 @@
+#include "algorithms/scanline/scan_tables.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace vsd {
+
+void ScanStats::add(const ScanStats& o) {
+  rows += o.rows, spans += o.spans, crossings += o.crossings;
+  depth_comparisons += o.depth_comparisons, penetration_splits += o.penetration_splits;
+  coherent_rows += o.coherent_rows, coherence_reuses += o.coherence_reuses;
+  sort_swaps += o.sort_swaps, active_sum += o.active_sum;
+  active_max = std::max(active_max, o.active_max), in_max = std::max(in_max, o.in_max);
+}
+
+void ScanTables::begin_band(int y0, int y1, int width, std::vector<const RasterTriangle*> triangles,
+                            bool coherence) {
+  y0_ = y0, y1_ = y1, width_ = width, coherence_ = coherence;
+  // The edge table: the band's triangles bucket-sorted by their first row in the band, each
+  // bucket in drawing order.
+  bucket_.assign(size_t(y1 - y0) + 1, 0);
+  for (const RasterTriangle* t : triangles) ++bucket_[size_t(std::max<int>(t->ymin, y0) - y0) + 1];
+  for (size_t r = 1; r < bucket_.size(); ++r) bucket_[r] += bucket_[r - 1];
+  triangles_.resize(triangles.size());
+  std::vector<uint32_t> fill(bucket_.begin(), bucket_.end() - 1);
+  for (const RasterTriangle* t : triangles) {
+    triangles_[fill[size_t(std::max<int>(t->ymin, y0) - y0)]++] = t;
+  }
+  active_.clear();
+  crossings_.clear();
+  span_winner_.assign(1, -1);
+  in_.clear();
+}
+
+// The edges' intercepts at row y, as raster/scan.hpp's for_each_span keeps them: for edge i,
+// E(x) = D x + N with D = 256 ea and N = 128 ea + eb (256 y + 128) + ec.
+void ScanTables::activate(const RasterTriangle* t, int y) {
+  Active a;
+  a.t = t;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t d = t->ea[i] * kSubpixel;
+    const int64_t n =
+        t->ea[i] * (kSubpixel / 2) + t->eb[i] * (int64_t(y) * kSubpixel + kSubpixel / 2) + t->ec[i];
+    a.kind[i] = int8_t(d > 0 ? 1 : (d < 0 ? -1 : 0));
+    a.flat_n[i] = n;
+    if (a.kind[i] != 0) a.edge[i] = detail::FloorStepper(n, d > 0 ? d : -d, t->eb[i] * kSubpixel);
+  }
+  active_.push_back(a);
+}
+
+// This row's covered pixels from the tightest bounds, then every intercept one row on.
+void ScanTables::step(Active& a) {
+  int64_t lo = a.t->xmin, hi = a.t->xmax;
+  for (int i = 0; i < 3; ++i) {
+    if (a.kind[i] > 0) {
+      lo = std::max(lo, -a.edge[i].quotient);
+      a.edge[i].next();
+    } else if (a.kind[i] < 0) {
+      hi = std::min(hi, a.edge[i].quotient);
+      a.edge[i].next();
+    } else {
+      if (a.flat_n[i] < 0) hi = lo - 1;
+      a.flat_n[i] += a.t->eb[i] * kSubpixel;
+    }
+  }
+  a.lo = int32_t(lo), a.hi = int32_t(hi);
+}
+
+bool ScanTables::nearer(uint32_t i, uint32_t j, int x, int y) {
+  ++stats_.depth_comparisons;
+  const RasterTriangle &a = *active_[i].t, &b = *active_[j].t;
+  const double ka = a.z_at(x, y), kb = b.z_at(x, y);
+  return ka > kb || (ka == kb && a.prim < b.prim);
+}
+
+uint32_t ScanTables::nearest(int x, int y) {
+  uint32_t w = in_[0];
+  for (size_t k = 1; k < in_.size(); ++k) {
+    if (nearer(in_[k], w, x, y)) w = in_[k];
+  }
+  return w;
+}
+
+// Pixels [xa, xb) of row y, with the triangles of in_ "in" throughout. `previous` is the winner of
+// the same span on the previous row when the crossings kept their order (-1: none).
+void ScanTables::decide(int xa, int xb, int y, int32_t previous, int32_t* winner, uint8_t* kind,
+                        int32_t& decided) {
+  const auto fill = [&](int from, int to, int32_t value, uint8_t k) {
+    std::fill(winner + from, winner + to, value);
+    if (kind) std::fill(kind + from, kind + to, k);
+  };
+  if (in_.empty()) {
+    fill(xa, xb, -1, 0);
+    decided = -1;
+    return;
+  }
+  ++stats_.spans;
+  if (in_.size() == 1) {
+    fill(xa, xb, int32_t(active_[in_[0]].t->prim), 1);
+    decided = int32_t(in_[0]);
+    return;
+  }
+  // Depths are linear along the row: a triangle nearest at both ends of the span is nearest
+  // throughout, so last row's winner needs checking only there.
+  if (previous >= 0) {
+    const auto w = uint32_t(previous);
+    bool holds = true;
+    for (const uint32_t o : in_) {
+      if (o != w && (nearer(o, w, xa, y) || nearer(o, w, xb - 1, y))) {
+        holds = false;
+        break;
+      }
+    }
+    if (holds) {
+      ++stats_.coherence_reuses;
+      fill(xa, xb, int32_t(active_[w].t->prim), 3);
+      decided = previous;
+      return;
+    }
+  }
+  int x = xa;
+  uint32_t w = nearest(x, y);
+  bool split = false;
+  for (;;) {
+    // The first pixel after x where another triangle comes nearer than w: where their planes
+    // cross (found by bisection, on the same evaluations as every other comparison).
+    int first = xb;
+    for (const uint32_t o : in_) {
+      if (o == w || !nearer(o, w, xb - 1, y)) continue;
+      int a = x, b = xb - 1;  // w nearer at a, o nearer at b
+      while (b - a > 1) {
+        const int m = a + (b - a) / 2;
+        (nearer(o, w, m, y) ? b : a) = m;
+      }
+      first = std::min(first, b);
+    }
+    fill(x, first, int32_t(active_[w].t->prim), split ? 4 : 2);
+    if (first == xb) break;
+    ++stats_.penetration_splits;
+    split = true;
+    x = first;
+    w = nearest(x, y);
+  }
+  decided = split ? -1 : int32_t(w);
+}
+
+void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
+  // Triangles whose last row has passed leave the active table; the survivors are renumbered.
+  bool changed = false;
+  {
+    std::vector<uint32_t>& renumber = in_pos_;
+    renumber.assign(active_.size(), ~0u);
+    size_t kept = 0;
+    for (size_t i = 0; i < active_.size(); ++i) {
+      if (active_[i].t->ymax < y) continue;
+      renumber[i] = uint32_t(kept);
+      active_[kept++] = active_[i];
+    }
+    if (kept != active_.size()) changed = true;
+    active_.resize(kept);
+    for (Crossing& c : crossings_) c.active = renumber[c.active];
+  }
+  // The edge table's triangles that start on this row enter.
+  const size_t listed = active_.size();
+  const size_t r = size_t(y - y0_);
+  for (uint32_t k = bucket_[r]; k < bucket_[r + 1]; ++k) activate(triangles_[k], y);
+  if (active_.size() != listed) changed = true;
+  for (Active& a : active_) step(a), a.alive = false;  // alive: has crossings on this row
+
+  // The crossings keep the previous row's order where they can (edge coherence): refreshed in
+  // place, the gone ones dropped, the new ones appended.
+  next_.clear();
+  for (const Crossing& c : crossings_) {
+    if (c.active == ~0u) continue;
+    Active& a = active_[c.active];
+    if (a.lo > a.hi) {
+      changed = true;
+      continue;
+    }
+    a.alive = true;
+    next_.push_back({c.in ? a.lo : a.hi + 1, c.active, c.in});
+  }
+  const size_t kept = next_.size();
+  for (uint32_t i = 0; i < active_.size(); ++i) {
+    Active& a = active_[i];
+    if (a.alive || a.lo > a.hi) continue;
+    a.alive = true;
+    changed = true;
+    next_.push_back({a.lo, i, true});
+    next_.push_back({a.hi + 1, i, false});
+  }
+  // Re-sorted by insertion, which costs one pass when nothing swapped; the new crossings are
+  // sorted apart and merged in.
+  uint64_t swaps = 0;
+  const auto by_x = [](const Crossing& a, const Crossing& b) { return a.x < b.x; };
+  if (coherence_) {
+    for (size_t i = 1; i < kept; ++i) {
+      const Crossing c = next_[i];
+      size_t j = i;
+      for (; j > 0 && next_[j - 1].x > c.x; --j) next_[j] = next_[j - 1];
+      next_[j] = c;
+      swaps += i - j;
+    }
+    std::sort(next_.begin() + std::ptrdiff_t(kept), next_.end(), by_x);
+    std::inplace_merge(next_.begin(), next_.begin() + std::ptrdiff_t(kept), next_.end(), by_x);
+  } else {
+    std::sort(next_.begin(), next_.end(), by_x);
+  }
+  stats_.sort_swaps += swaps;
+  const bool coherent = coherence_ && !changed && swaps == 0;
+  stats_.coherent_rows += coherent;
+  crossings_.swap(next_);
+
+  // Walk the crossings left to right, toggling in/out flags; each gap between crossings is a span.
+  in_.clear();
+  in_pos_.assign(active_.size(), 0);
+  next_winner_.assign(crossings_.size() + 1, -1);
+  int x = 0;
+  for (size_t j = 0; j <= crossings_.size(); ++j) {
+    const int xj = j < crossings_.size() ? crossings_[j].x : width_;
+    if (xj > x) {
+      const int32_t previous = coherent ? span_winner_[j] : -1;
+      decide(x, xj, y, previous, winner, span_kind, next_winner_[j]);
+      x = xj;
+    }
+    if (j == crossings_.size()) break;
+    const Crossing& c = crossings_[j];
+    if (c.in) {
+      in_pos_[c.active] = uint32_t(in_.size());
+      in_.push_back(c.active);
+      stats_.in_max = std::max<uint64_t>(stats_.in_max, in_.size());
+    } else {
+      const uint32_t at = in_pos_[c.active];
+      in_[at] = in_.back();
+      in_pos_[in_[at]] = at;
+      in_.pop_back();
+    }
+  }
+  span_winner_.swap(next_winner_);
+  ++stats_.rows;
+  stats_.crossings += crossings_.size();
+  stats_.active_sum += active_.size();
+  stats_.active_max = std::max<uint64_t>(stats_.active_max, active_.size());
+}
+
+std::string ScanTables::describe(std::span<const int32_t> face_of_prim) const {
+  std::string out = "active triangles (" + std::to_string(active_.size()) + "):\n";
+  char line[160];
+  for (size_t i = 0; i < active_.size(); ++i) {
+    const Active& a = active_[i];
+    std::snprintf(line, sizeof line, "  #%zu face %d: rows %d..%d, covers x %d..%d%s\n", i,
+                  face_of_prim[a.t->prim], a.t->ymin, a.t->ymax, a.lo, a.hi,
+                  a.lo > a.hi ? " (nothing on this row)" : "");
+    out += line;
+  }
+  out += "crossings in x order (in/out flag toggled; then the triangles in):\n";
+  size_t in = 0;
+  for (const Crossing& c : crossings_) {
+    in += c.in ? 1 : 0;
+    in -= c.in ? 0 : 1;
+    std::snprintf(line, sizeof line, "  x %6d  #%u face %d %s  -> %zu in\n", c.x, c.active,
+                  face_of_prim[active_[c.active].t->prim], c.in ? "IN " : "OUT", in);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace vsd

@@ -212,6 +212,10 @@ TEST(Scanline, CoherenceChangesNothingButTheWork) {
   EXPECT_EQ(a.depth, b.depth);
   EXPECT_GT(a.stats.get("coherent_rows"), 0.0);
   EXPECT_EQ(b.stats.get("coherent_rows"), 0.0);
+  EXPECT_GT(a.stats.get("coherence_reuses"), 0.5 * a.stats.get("coherence_tries"));
+  EXPECT_GT(a.stats.get("coherence_reuses"), 100.0);
+  EXPECT_EQ(b.stats.get("coherence_tries"), 0.0);
+
   EXPECT_GT(a.stats.get("penetration_splits"), 0.0) << "the default scene's boxes interpenetrate";
   EXPECT_GE(agreement(a, test::render_with("raycast", s, v)), 0.999);
 }

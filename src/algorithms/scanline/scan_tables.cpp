@@ -9,6 +9,7 @@ void ScanStats::add(const ScanStats& o) {
   rows += o.rows, spans += o.spans, crossings += o.crossings;
   depth_comparisons += o.depth_comparisons, penetration_splits += o.penetration_splits;
   coherent_rows += o.coherent_rows, coherence_reuses += o.coherence_reuses;
+  coherence_tries += o.coherence_tries;
   sort_swaps += o.sort_swaps, active_sum += o.active_sum;
   active_max = std::max(active_max, o.active_max), in_max = std::max(in_max, o.in_max);
 }
@@ -28,7 +29,6 @@ void ScanTables::begin_band(int y0, int y1, int width, std::vector<const RasterT
   }
   active_.clear();
   crossings_.clear();
-  span_winner_.assign(1, -1);
   in_.clear();
 }
 
@@ -37,6 +37,11 @@ void ScanTables::begin_band(int y0, int y1, int width, std::vector<const RasterT
 void ScanTables::activate(const RasterTriangle* t, int y) {
   Active a;
   a.t = t;
+  // splitmix64 of the address: a triangle keeps it for the whole band.
+  uint64_t h = uint64_t(reinterpret_cast<uintptr_t>(t)) + 0x9e3779b97f4a7c15ull;
+  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+  h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+  a.hash = h ^ (h >> 31);
   for (int i = 0; i < 3; ++i) {
     const int64_t d = t->ea[i] * kSubpixel;
     const int64_t n =
@@ -158,7 +163,11 @@ void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
     }
     if (kept != active_.size()) changed = true;
     active_.resize(kept);
-    for (Crossing& c : crossings_) c.active = renumber[c.active];
+    for (Crossing& c : crossings_) {
+      c.active = renumber[c.active];
+      if (c.winner >= 0) c.winner = int32_t(renumber[size_t(c.winner)]);
+      if (c.winner == int32_t(~0u)) c.winner = -1;
+    }
   }
   // The edge table's triangles that start on this row enter.
   const size_t listed = active_.size();
@@ -178,7 +187,9 @@ void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
       continue;
     }
     a.alive = true;
-    next_.push_back({c.in ? a.lo : a.hi + 1, c.active, c.in});
+    Crossing moved = c;
+    moved.x = c.in ? a.lo : a.hi + 1;
+    next_.push_back(moved);
   }
   const size_t kept = next_.size();
   for (uint32_t i = 0; i < active_.size(); ++i) {
@@ -214,17 +225,31 @@ void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
   // Walk the crossings left to right, toggling in/out flags; each gap between crossings is a span.
   in_.clear();
   in_pos_.assign(active_.size(), 0);
-  next_winner_.assign(crossings_.size() + 1, -1);
+  for (Active& a : active_) a.in = false;
+  uint64_t in_hash = 0;
   int x = 0;
-  for (size_t j = 0; j <= crossings_.size(); ++j) {
-    const int xj = j < crossings_.size() ? crossings_[j].x : width_;
-    if (xj > x) {
-      const int32_t previous = coherent ? span_winner_[j] : -1;
-      decide(x, xj, y, previous, winner, span_kind, next_winner_[j]);
-      x = xj;
+  for (size_t j = 0; j < crossings_.size(); ++j) {
+    Crossing& c = crossings_[j];
+    if (c.x > x) {  // the span before c: pixels [x, c.x)
+      int32_t previous = -1;
+      if (coherence_ && j > 0) {
+        const Crossing& open = crossings_[j - 1];
+        if (open.next == active_[c.active].t && open.next_in == c.in && open.in_hash == in_hash &&
+            open.winner >= 0 && active_[size_t(open.winner)].in) {
+          previous = open.winner;
+          ++stats_.coherence_tries;
+        }
+      }
+      int32_t decided = -1;
+      decide(x, c.x, y, previous, winner, span_kind, decided);
+      if (j > 0) crossings_[j - 1].winner = decided;
+      x = c.x;
+    } else if (j > 0) {
+      crossings_[j - 1].winner = -1;
     }
-    if (j == crossings_.size()) break;
-    const Crossing& c = crossings_[j];
+    Active& a = active_[c.active];
+    a.in = c.in;
+    in_hash ^= a.hash;
     if (c.in) {
       in_pos_[c.active] = uint32_t(in_.size());
       in_.push_back(c.active);
@@ -235,8 +260,13 @@ void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
       in_pos_[in_[at]] = at;
       in_.pop_back();
     }
+    // What the next row needs to know of the span that follows c.
+    c.in_hash = in_hash;
+    c.next = j + 1 < crossings_.size() ? active_[crossings_[j + 1].active].t : nullptr;
+    c.next_in = j + 1 < crossings_.size() && crossings_[j + 1].in;
   }
-  span_winner_.swap(next_winner_);
+  int32_t unused = -1;
+  if (x < width_) decide(x, width_, y, -1, winner, span_kind, unused);
   ++stats_.rows;
   stats_.crossings += crossings_.size();
   stats_.active_sum += active_.size();

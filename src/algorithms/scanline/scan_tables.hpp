@@ -26,14 +26,15 @@
 namespace vsd {
 
 struct ScanStats {
-  uint64_t rows = 0;                        // rows processed
-  uint64_t spans = 0;                       // spans of non-zero width decided (background included)
-  uint64_t crossings = 0;                   // edge crossings on the rows (two per triangle and row)
-  uint64_t depth_comparisons = 0;           // comparisons of two triangles' depths at a pixel
-  uint64_t penetration_splits = 0;          // spans split where two planes cross
-  uint64_t coherent_rows = 0;               // rows whose crossings kept the previous row's order
-  uint64_t coherence_reuses = 0;            // spans decided by the previous row's winner
-  uint64_t sort_swaps = 0;                  // swaps re-sorting the crossings (edge coherence)
+  uint64_t rows = 0;                // rows processed
+  uint64_t spans = 0;               // spans of non-zero width decided (background included)
+  uint64_t crossings = 0;           // edge crossings on the rows (two per triangle and row)
+  uint64_t depth_comparisons = 0;   // comparisons of two triangles' depths at a pixel
+  uint64_t penetration_splits = 0;  // spans split where two planes cross
+  uint64_t coherent_rows = 0;       // rows whose crossings kept the previous row's order
+  uint64_t coherence_tries = 0;     // spans bounded as on the previous row, over the same set
+  uint64_t coherence_reuses = 0;    // of those, spans the previous row's winner still wins
+  uint64_t sort_swaps = 0;          // swaps re-sorting the crossings (edge coherence)
   uint64_t active_sum = 0, active_max = 0;  // active triangles per row
   uint64_t in_max = 0;                      // most triangles "in" at once
 
@@ -41,11 +42,17 @@ struct ScanStats {
 };
 
 // One crossing of the row: where triangle `active` goes in (x = its first covered pixel) or out
-// (x = one past its last).
+// (x = one past its last). It remembers the span that followed it on the previous row — the
+// crossing that closed it, a hash of the triangles "in" there and the winner — so a span bounded
+// by the same two edges over the same triangles can try that winner first.
 struct Crossing {
   int32_t x;
   uint32_t active;  // index into ScanTables' active triangles
   bool in;
+  bool next_in = false;
+  const RasterTriangle* next = nullptr;
+  uint64_t in_hash = 0;
+  int32_t winner = -1;  // an active index, -1: none or split
 };
 
 class ScanTables {
@@ -74,7 +81,9 @@ class ScanTables {
     int64_t flat_n[3];
     int8_t kind[3];           // +1 a lower bound on x, -1 an upper bound, 0 horizontal
     int32_t lo = 0, hi = -1;  // this row's covered pixels
+    uint64_t hash = 0;        // of the triangle, for the hash of a span's set
     bool alive = true;
+    bool in = false;
   };
   void activate(const RasterTriangle* t, int y);
   void step(Active& a);
@@ -89,9 +98,8 @@ class ScanTables {
   std::vector<uint32_t> bucket_;  // bucket_[r - y0 .. r - y0 + 1): triangles starting on row r
   std::vector<Active> active_;
   std::vector<Crossing> crossings_, next_;
-  std::vector<int32_t> span_winner_, next_winner_;  // per gap between crossings: its winner
-  std::vector<uint32_t> in_;                        // active indices "in" now
-  std::vector<uint32_t> in_pos_;                    // per active: its place in in_
+  std::vector<uint32_t> in_;      // active indices "in" now
+  std::vector<uint32_t> in_pos_;  // per active: its place in in_
   ScanStats stats_;
 };
 

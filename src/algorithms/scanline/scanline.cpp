@@ -202,6 +202,7 @@ class ScanLine final : public Algorithm {
     s.set("depth_comparisons", double(total.depth_comparisons));
     s.set("penetration_splits", double(total.penetration_splits));
     s.set("coherent_rows", double(total.coherent_rows));
+    s.set("coherence_tries", double(total.coherence_tries));
     s.set("coherence_reuses", double(total.coherence_reuses));
     s.set("crossing_sort_swaps", double(total.sort_swaps));
     s.set("active_triangles_mean", total.rows ? double(total.active_sum) / double(total.rows) : 0);

@@ -91,7 +91,8 @@ std::vector<int32_t> brute_force(const Soup& s) {
   return win;
 }
 
-std::vector<int32_t> scan(const Soup& s, int band, bool coherence, ScanStats* stats = nullptr) {
+std::vector<int32_t> scan(const Soup& s, int band, bool coherence, ScanStats* stats = nullptr,
+                          std::span<const uint32_t> rank = {}) {
   const int w = s.view.width, h = s.view.height;
   std::vector<int32_t> win(size_t(w) * h, -2);
   ScanTables tables;
@@ -101,7 +102,7 @@ std::vector<int32_t> scan(const Soup& s, int band, bool coherence, ScanStats* st
     for (const RasterTriangle& t : s.tris) {
       if (t.ymin < y1 && t.ymax >= y0) in_band.push_back(&t);
     }
-    tables.begin_band(y0, y1, w, in_band, coherence);
+    tables.begin_band(y0, y1, w, in_band, coherence, rank);
     for (int y = y0; y < y1; ++y) tables.row(y, win.data() + size_t(y) * w);
   }
   if (stats) *stats = tables.stats();
@@ -130,6 +131,16 @@ TEST(ScanTables, VisibleSpansMatchAPerPixelBruteForce) {
     EXPECT_EQ(scan(s, 7, false, &off), expected) << "bands and coherence change nothing";
     EXPECT_GT(on.penetration_splits, 0u) << "random depths penetrate";
     EXPECT_GT(on.depth_comparisons, 0u);
+    // The sorted-span variant, in drawing order and in reverse: the same pixels.
+    for (const bool reverse : {false, true}) {
+      std::vector<uint32_t> rank(s.tris.size() + 60);
+      for (uint32_t i = 0; i < rank.size(); ++i) rank[i] = reverse ? uint32_t(rank.size()) - i : i;
+      ScanStats sorted;
+      EXPECT_EQ(scan(s, 16, true, &sorted, rank), expected) << (reverse ? "reversed" : "in order");
+      EXPECT_EQ(sorted.pixel_writes, uint64_t(std::count_if(expected.begin(), expected.end(),
+                                                            [](int32_t v) { return v >= 0; })))
+          << "each covered pixel written once";
+    }
   }
 }
 
@@ -218,6 +229,21 @@ TEST(Scanline, CoherenceChangesNothingButTheWork) {
 
   EXPECT_GT(a.stats.get("penetration_splits"), 0.0) << "the default scene's boxes interpenetrate";
   EXPECT_GE(agreement(a, test::render_with("raycast", s, v)), 0.999);
+}
+
+TEST(Scanline, SortedSpansDrawTheSameFrame) {
+  const Scene s = default_scene();
+  const View v = test::framed(s, 400, 300);
+  RenderOptions o;
+  o.params["method"] = "sorted-spans";
+  const Frame edges = test::render_with("scanline", s, v),
+              spans = test::render_with("scanline", s, v, o);
+  EXPECT_EQ(spans.face, edges.face);
+  EXPECT_EQ(spans.depth, edges.depth);
+  EXPECT_EQ(spans.stats.get("pixel_writes"), spans.stats.get("pixels_covered"));
+  EXPECT_GT(spans.stats.get("spans_hidden"), 0.2 * spans.stats.get("spans_inserted"))
+      << "nearest first, much of what comes later is hidden at once";
+  EXPECT_GT(spans.stats.get("penetration_splits"), 0.0);
 }
 
 // A tall streamed render: rows arrive once each, in order, never more than the capability's rows

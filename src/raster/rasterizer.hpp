@@ -70,6 +70,8 @@ class Rasterizer {
     return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
   }
   const SetupCounts& counts() const { return counts_; }
+  // A set-up primitive's view-axis depth range within near and far (of the last setup()).
+  glm::vec2 depth_range(uint32_t prim) const { return range_[prim]; }
   // The set-up triangles overlapping tile `t` (a tile with none can be skipped).
   size_t tile_triangles(int t) const {
     size_t n = 0;

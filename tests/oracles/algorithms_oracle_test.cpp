@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,34 +32,46 @@ struct Case {
   Scene scene;
   View view;
   CullMode cull = CullMode::kNone;
+  // Edges and corners exactly on pixel centres: the fill rule decides those pixels, and Embree
+  // (which counts a ray on an edge as a hit for both triangles) has none; llvmpipe has GL's, ours.
+  bool centres_on_edges = false;
 };
 
-// The algorithms to check: every one vsd has but the ray caster, in registry order.
-std::vector<std::string> algorithms_under_test() {
-  std::vector<std::string> names;
+// The algorithms to check: every one vsd has but the ray caster, in registry order, and the
+// variants that decide visibility another way (the scan-line's sorted spans).
+struct UnderTest {
+  std::string label, name;
+  std::map<std::string, std::string> params;
+};
+std::vector<UnderTest> algorithms_under_test() {
+  std::vector<UnderTest> all;
   for (const AlgorithmInfo& a : algorithms()) {
-    if (a.name != "raycast") names.push_back(a.name);
+    if (a.name != "raycast") all.push_back({a.name, a.name, {}});
   }
-  return names;
+  all.push_back({"scan/spans", "scanline", {{"method", "sorted-spans"}}});
+  return all;
 }
 
 void check(const Case& c) {
   SCOPED_TRACE(c.name);
   const TriangleScene ts = triangulate(c.scene);
-  // Embree has no culling: compare with it only where culling is off.
+  // Embree has no culling and no fill rule: compare with it only where neither matters.
+  const bool with_embree = c.cull == CullMode::kNone && !c.centres_on_edges;
   Frame rays;
-  if (c.cull == CullMode::kNone) rays = embree_render(ts, c.view);
+  if (with_embree) rays = embree_render(ts, c.view);
   MesaRenderer mesa(ts, c.view.width, c.view.height);
   const Frame gl = mesa.render(c.view, c.cull);
   const auto ranges = test::face_depth_ranges(c.scene, c.view.camera);
-  for (const std::string& algo : algorithms_under_test()) {
+  for (const UnderTest& u : algorithms_under_test()) {
+    const std::string& algo = u.label;
     SCOPED_TRACE(algo);
-    auto a = make_algorithm(algo);
+    auto a = make_algorithm(u.name);
     a->build(c.scene);
     RenderOptions o;
     o.cull = c.cull;
+    o.params = u.params;
     const Frame ours = a->render(c.view, o);
-    if (c.cull == CullMode::kNone) {
+    if (with_embree) {
       const Agreement e = compare(ours, rays, kDepthTol);
       std::printf(
           "[ oracle ] %-28s %-9s embree   %9.5f%% of %zu covered pixels, %zu depth "
@@ -130,6 +143,40 @@ TEST(Adversarial, GroundPlaneReachingBehindTheEye) {
   v.camera.near = 0.01;
   v.camera.far = 30;
   check({"ground behind eye", s, v});
+}
+
+// What a scan-line's tables find hardest, in a view where world x, y are pixel coordinates:
+// slivers fanned from a corner on a pixel centre, triangles whose horizontal edges lie on rows of
+// centres, corners on centres, tilted quads penetrating each other and a polygon pierced by a
+// thin spike.
+TEST(Adversarial, SliversHorizontalEdgesAndPixelCentres) {
+  test::MeshBuilder b;
+  const uint32_t apex = b.vertex(200.5, 150.5, -2);
+  for (int k = 0; k < 90; ++k) {  // slivers: 4 degrees apart, a quarter-pixel wide at the rim
+    const double a = k * glm::radians(4.0);
+    const double r = 140;
+    const uint32_t p = b.vertex(200.5 + r * std::cos(a), 150.5 + r * std::sin(a), -2 - (k % 7));
+    const uint32_t q =
+        b.vertex(200.5 + r * std::cos(a) + 0.25 * std::sin(a), 150.5 + r * std::sin(a), -3);
+    b.face({apex, p, q});
+  }
+  for (int k = 0; k < 12; ++k) {  // horizontal edges on rows of centres, corners on centres
+    const double x = 20.5 + 30 * k, y = 10.5 + 20 * (k % 5);
+    b.face(
+        {b.vertex(x, y, -1.0 - k), b.vertex(x + 40, y, -1.0 - k), b.vertex(x + 20, y + 37, 2.0)});
+    b.face({b.vertex(x, y + 60, 1.5), b.vertex(x + 20, y + 30, -6), b.vertex(x + 40, y + 60, 1.5)});
+  }
+  // Two tilted quads through each other, and a spike through a quad.
+  b.face({b.vertex(60.5, 180.5, -8), b.vertex(340.5, 180.5, 2), b.vertex(340.5, 290.5, 2),
+          b.vertex(60.5, 290.5, -8)});
+  b.face({b.vertex(60.5, 200.5, 2), b.vertex(340.5, 200.5, -8), b.vertex(340.5, 280.5, -8),
+          b.vertex(60.5, 280.5, 2)});
+  b.face({b.vertex(250, 20, -4), b.vertex(390, 20, -4), b.vertex(390, 120, -4),
+          b.vertex(250, 120, -4)});
+  b.face({b.vertex(260.5, 70.5, -12), b.vertex(380.5, 60.5, 3), b.vertex(380.5, 80.5, 3)});
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  check({"slivers and pixel centres", s, test::pixel_view(400, 300), CullMode::kNone, true});
 }
 
 // Three long quads in a cycle and two quads crossing along a line, close up.

@@ -11,12 +11,14 @@ void ScanStats::add(const ScanStats& o) {
   coherent_rows += o.coherent_rows, coherence_reuses += o.coherence_reuses;
   coherence_tries += o.coherence_tries;
   sort_swaps += o.sort_swaps, active_sum += o.active_sum;
+  spans_inserted += o.spans_inserted, spans_hidden += o.spans_hidden;
+  pixel_writes += o.pixel_writes;
   active_max = std::max(active_max, o.active_max), in_max = std::max(in_max, o.in_max);
 }
 
 void ScanTables::begin_band(int y0, int y1, int width, std::vector<const RasterTriangle*> triangles,
-                            bool coherence) {
-  y0_ = y0, y1_ = y1, width_ = width, coherence_ = coherence;
+                            bool coherence, std::span<const uint32_t> rank) {
+  y0_ = y0, y1_ = y1, width_ = width, coherence_ = coherence, rank_ = rank;
   // The edge table: the band's triangles bucket-sorted by their first row in the band, each
   // bucket in drawing order.
   bucket_.assign(size_t(y1 - y0) + 1, 0);
@@ -149,32 +151,37 @@ void ScanTables::decide(int xa, int xb, int y, int32_t previous, int32_t* winner
   decided = split ? -1 : int32_t(w);
 }
 
-void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
-  // Triangles whose last row has passed leave the active table; the survivors are renumbered.
+// Triangles whose last row has passed leave the active table (the survivors renumbered, in the
+// crossings too); the edge table's triangles that start on row y enter; every active triangle's
+// covered pixels on row y come from its intercepts. Returns whether the active set changed.
+bool ScanTables::advance(int y) {
   bool changed = false;
-  {
-    std::vector<uint32_t>& renumber = in_pos_;
-    renumber.assign(active_.size(), ~0u);
-    size_t kept = 0;
-    for (size_t i = 0; i < active_.size(); ++i) {
-      if (active_[i].t->ymax < y) continue;
-      renumber[i] = uint32_t(kept);
-      active_[kept++] = active_[i];
-    }
-    if (kept != active_.size()) changed = true;
-    active_.resize(kept);
-    for (Crossing& c : crossings_) {
-      c.active = renumber[c.active];
-      if (c.winner >= 0) c.winner = int32_t(renumber[size_t(c.winner)]);
-      if (c.winner == int32_t(~0u)) c.winner = -1;
-    }
+  std::vector<uint32_t>& renumber = in_pos_;
+  renumber.assign(active_.size(), ~0u);
+  size_t kept = 0;
+  for (size_t i = 0; i < active_.size(); ++i) {
+    if (active_[i].t->ymax < y) continue;
+    renumber[i] = uint32_t(kept);
+    active_[kept++] = active_[i];
   }
-  // The edge table's triangles that start on this row enter.
+  if (kept != active_.size()) changed = true;
+  active_.resize(kept);
+  for (Crossing& c : crossings_) {
+    c.active = renumber[c.active];
+    if (c.winner >= 0) c.winner = int32_t(renumber[size_t(c.winner)]);
+    if (c.winner == int32_t(~0u)) c.winner = -1;
+  }
   const size_t listed = active_.size();
   const size_t r = size_t(y - y0_);
   for (uint32_t k = bucket_[r]; k < bucket_[r + 1]; ++k) activate(triangles_[k], y);
   if (active_.size() != listed) changed = true;
   for (Active& a : active_) step(a), a.alive = false;  // alive: has crossings on this row
+  return changed;
+}
+
+void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
+  if (!rank_.empty()) return row_sorted(y, winner, span_kind);
+  bool changed = advance(y);
 
   // The crossings keep the previous row's order where they can (edge coherence): refreshed in
   // place, the gone ones dropped, the new ones appended.
@@ -271,6 +278,93 @@ void ScanTables::row(int y, int32_t* winner, uint8_t* span_kind) {
   stats_.crossings += crossings_.size();
   stats_.active_sum += active_.size();
   stats_.active_max = std::max<uint64_t>(stats_.active_max, active_.size());
+}
+
+// The sorted-span variant: the row's triangle spans inserted nearest first (by each triangle's
+// nearest depth) into a list of disjoint pieces; where a span overlaps a piece the two are compared
+// at the overlap's ends, and split where their planes cross, so what is drawn first mostly hides
+// the rest and each pixel is written once, when the row is done.
+void ScanTables::row_sorted(int y, int32_t* winner, uint8_t* span_kind) {
+  advance(y);
+  order_.clear();
+  for (uint32_t i = 0; i < active_.size(); ++i) {
+    if (active_[i].lo <= active_[i].hi) order_.push_back(i);
+  }
+  std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+    return rank_[active_[a].t->prim] < rank_[active_[b].t->prim];
+  });
+  pieces_.clear();
+  for (const uint32_t i : order_) insert_span(i, y);
+  int x = 0;
+  for (const Piece& p : pieces_) {
+    std::fill(winner + x, winner + p.x0, -1);
+    std::fill(winner + p.x0, winner + p.x1, int32_t(active_[p.active].t->prim));
+    if (span_kind) {
+      std::fill(span_kind + x, span_kind + p.x0, uint8_t(0));
+      std::fill(span_kind + p.x0, span_kind + p.x1, p.kind);
+    }
+    stats_.pixel_writes += uint64_t(p.x1 - p.x0);
+    x = p.x1;
+  }
+  std::fill(winner + x, winner + width_, -1);
+  if (span_kind) std::fill(span_kind + x, span_kind + width_, uint8_t(0));
+  ++stats_.rows;
+  stats_.spans += pieces_.size();
+  stats_.crossings += 2 * order_.size();
+  stats_.active_sum += active_.size();
+  stats_.active_max = std::max<uint64_t>(stats_.active_max, active_.size());
+}
+
+void ScanTables::insert_span(uint32_t i, int y) {
+  ++stats_.spans_inserted;
+  const int lo = active_[i].lo, end = active_[i].hi + 1;
+  // The pieces the span overlaps: [first, last).
+  const auto first = std::partition_point(pieces_.begin(), pieces_.end(),
+                                          [&](const Piece& p) { return p.x1 <= lo; });
+  auto last = first;
+  while (last != pieces_.end() && last->x0 < end) ++last;
+  replacement_.clear();
+  const auto put = [&](int a, int b, uint32_t who, uint8_t kind) {
+    if (a >= b) return;
+    if (!replacement_.empty() && replacement_.back().active == who && replacement_.back().x1 == a) {
+      replacement_.back().x1 = b;
+      return;
+    }
+    replacement_.push_back({a, b, who, kind});
+  };
+  bool shows = false;
+  int x = lo;
+  for (auto q = first; q != last; ++q) {
+    if (q->x0 < lo) put(q->x0, lo, q->active, q->kind);  // q's part left of the span
+    if (x < q->x0) put(x, q->x0, i, 1), shows = true;    // a gap: the span shows
+    const int a = std::max(q->x0, lo), b = std::min(q->x1, end);
+    // The overlap [a, b): the nearer of the two at each pixel, by bisection where they cross.
+    int at = a;
+    uint32_t w = nearer(i, q->active, a, y) ? i : q->active;
+    while (at < b) {
+      const uint32_t o = w == i ? q->active : i;
+      int next = b;
+      if (nearer(o, w, b - 1, y)) {
+        int l = at, r = b - 1;
+        while (r - l > 1) {
+          const int m = l + (r - l) / 2;
+          (nearer(o, w, m, y) ? r : l) = m;
+        }
+        next = r;
+        ++stats_.penetration_splits;
+      }
+      put(at, next, w, w == i ? uint8_t(2) : q->kind);
+      shows = shows || w == i;
+      at = next;
+      w = o;
+    }
+    if (q->x1 > end) put(end, q->x1, q->active, q->kind);  // q's part right of the span
+    x = std::max(x, b);
+  }
+  if (x < end) put(x, end, i, 1), shows = true;
+  if (!shows) ++stats_.spans_hidden;
+  const auto at = pieces_.erase(first, last);
+  pieces_.insert(at, replacement_.begin(), replacement_.end());
 }
 
 std::string ScanTables::describe(std::span<const int32_t> face_of_prim) const {

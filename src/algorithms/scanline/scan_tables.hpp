@@ -37,6 +37,9 @@ struct ScanStats {
   uint64_t sort_swaps = 0;          // swaps re-sorting the crossings (edge coherence)
   uint64_t active_sum = 0, active_max = 0;  // active triangles per row
   uint64_t in_max = 0;                      // most triangles "in" at once
+  // The sorted-span variant: triangle spans inserted, those wholly hidden on insertion, and the
+  // pixels written when each row is done (each once).
+  uint64_t spans_inserted = 0, spans_hidden = 0, pixel_writes = 0;
 
   void add(const ScanStats& o);
 };
@@ -61,8 +64,10 @@ class ScanTables {
   // it, in drawing order (a triangle's `prim` orders ties in depth: the first drawn wins, as in the
   // z-buffer); their depth keys are reversed (larger is nearer). The edge table buckets them by
   // their first row in the band.
+  // With `rank` (per prim: its place front to back), the rows are decided by the sorted-span
+  // variant instead (row()).
   void begin_band(int y0, int y1, int width, std::vector<const RasterTriangle*> triangles,
-                  bool coherence);
+                  bool coherence, std::span<const uint32_t> rank = {});
 
   // Decides row y (rows in order from y0): winner[x] gets the visible triangle's prim, or -1.
   // With `span_kind` (explain pictures) it also gets per pixel 0: background, 1: one triangle in,
@@ -85,6 +90,14 @@ class ScanTables {
     bool alive = true;
     bool in = false;
   };
+  struct Piece {  // the sorted-span variant's row: disjoint pieces [x0, x1) of one triangle
+    int x0, x1;
+    uint32_t active;
+    uint8_t kind;
+  };
+  bool advance(int y);
+  void row_sorted(int y, int32_t* winner, uint8_t* span_kind);
+  void insert_span(uint32_t i, int y);
   void activate(const RasterTriangle* t, int y);
   void step(Active& a);
   bool nearer(uint32_t i, uint32_t j, int x, int y);
@@ -94,6 +107,9 @@ class ScanTables {
 
   int y0_ = 0, y1_ = 0, width_ = 0;
   bool coherence_ = true;
+  std::span<const uint32_t> rank_;
+  std::vector<uint32_t> order_;
+  std::vector<Piece> pieces_, replacement_;
   std::vector<const RasterTriangle*> triangles_;
   std::vector<uint32_t> bucket_;  // bucket_[r - y0 .. r - y0 + 1): triangles starting on row r
   std::vector<Active> active_;

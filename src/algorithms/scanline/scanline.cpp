@@ -75,6 +75,7 @@ class ScanLine final : public Algorithm {
       input.drawn = drawn;
     }
     const bool coherence = option(options, "coherence") == "on";
+    const bool sorted = option(options, "method") == "sorted-spans";
     const bool streamed = bool(options.rows);
     const bool explain = !options.explain_dir.empty();
     explain_row_ = std::clamp(options.explain_row < 0 ? h / 2 : options.explain_row, 0, h - 1);
@@ -98,6 +99,7 @@ class ScanLine final : public Algorithm {
     std::atomic<int> held{0}, held_max{0};
     arena.execute([&] {
       raster_.setup(view, input, w, kBandHeight, true);
+      if (sorted) rank_front_to_back(input);
       const RayGenerator rays(view);
       const int bands = raster_.tiles();
       ProgressReporter progress(options.progress, bands);
@@ -110,7 +112,8 @@ class ScanLine final : public Algorithm {
         raster_.for_each_triangle(b, [&](const RasterTriangle& t) { triangles.push_back(&t); });
         ScanTables& st = tables.local();
         st.clear_stats();
-        st.begin_band(r.y0, r.y1, w, std::move(triangles), coherence);
+        st.begin_band(r.y0, r.y1, w, std::move(triangles), coherence,
+                      sorted ? std::span<const uint32_t>(rank_) : std::span<const uint32_t>());
         uint64_t band_covered = 0;
         for (int y = r.y0; y < r.y1; ++y) {
           int32_t* row = face + size_t(y - r.y0) * w;
@@ -209,8 +212,25 @@ class ScanLine final : public Algorithm {
     s.set("active_triangles_max", double(total.active_max));
     s.set("in_triangles_max", double(total.in_max));
     s.set("pixels_covered", double(covered));
+    if (sorted) {
+      s.set("spans_inserted", double(total.spans_inserted));
+      s.set("spans_hidden", double(total.spans_hidden));
+      s.set("pixel_writes", double(total.pixel_writes));
+    }
     s.set("rows_held_max", streamed ? double(held_max.load() * kBandHeight) : double(h));
     if (explain) write_explain(options.explain_dir, view, frame, streamed);
+  }
+
+  // The sorted-span variant's order: primitives by their nearest depth (ties in drawing order).
+  void rank_front_to_back(const RasterInput& input) {
+    const size_t n = input.primitives();
+    std::vector<uint32_t> order(n);
+    for (uint32_t i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      return raster_.depth_range(a).x < raster_.depth_range(b).x;
+    });
+    rank_.resize(n);
+    for (uint32_t k = 0; k < n; ++k) rank_[order[k]] = k;
   }
 
   void write_explain(const std::string& dir, const View& view, const Frame& frame,
@@ -278,6 +298,7 @@ class ScanLine final : public Algorithm {
   std::vector<WorldPlane> planes_;
   RasterInput input_;
   Rasterizer raster_;
+  std::vector<uint32_t> rank_;  // sorted spans: per primitive, its place front to back
   int explain_row_ = 0;
   std::string explain_text_;
   std::vector<uint8_t> kinds_;
@@ -295,6 +316,12 @@ const AlgorithmInfo& scanline_info() {
     i.capabilities.streaming_rows = true;
     i.capabilities.rows_held = kStreamBands * kBandHeight;
     i.capabilities.options = {
+        {"method",
+         "edges: crossings sorted by x with in/out flags, visibility per span; sorted-spans: the "
+         "Quake renderer's span buffer, each row's spans inserted nearest first into a list of "
+         "disjoint pieces (the same frame)",
+         {"edges", "sorted-spans"},
+         "edges"},
         {"coherence",
          "keep the crossings' order from row to row and reuse the previous row's winner of a span "
          "whose crossings kept it, or decide every row afresh (the same frame)",

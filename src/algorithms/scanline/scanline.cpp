@@ -218,7 +218,7 @@ class ScanLine final : public Algorithm {
       s.set("pixel_writes", double(total.pixel_writes));
     }
     s.set("rows_held_max", streamed ? double(held_max.load() * kBandHeight) : double(h));
-    if (explain) write_explain(options.explain_dir, view, frame, streamed);
+    if (explain) write_explain(options.explain_dir, view, frame, streamed, sorted);
   }
 
   // The sorted-span variant's order: primitives by their nearest depth (ties in drawing order).
@@ -233,8 +233,8 @@ class ScanLine final : public Algorithm {
     for (uint32_t k = 0; k < n; ++k) rank_[order[k]] = k;
   }
 
-  void write_explain(const std::string& dir, const View& view, const Frame& frame,
-                     bool streamed) const {
+  void write_explain(const std::string& dir, const View& view, const Frame& frame, bool streamed,
+                     bool sorted) const {
     make_explain_folder(dir);
     const int w = view.width, h = view.height;
     const std::string row = std::to_string(explain_row_);
@@ -252,7 +252,13 @@ class ScanLine final : public Algorithm {
     pic.color.resize(size_t(w) * h);
     for (size_t i = 0; i < pic.color.size(); ++i) pic.color[i] = colors[kinds_[i]];
     for (int x = 0; x < w; ++x) pic.color[pic.pixel(x, explain_row_)] = Rgba8{255, 255, 255, 255};
-    const Legend legend{std::nullopt,
+    const Legend legend =
+        sorted ? Legend{std::nullopt,
+                        "row " + row + " in white (sorted spans, nearest first)",
+                        {{colors[0], "background"},
+                         {colors[1], "a span inserted where the row was empty"},
+                         {colors[2], "a span that won an overlap by depth"}}}
+               : Legend{std::nullopt,
                         "row " + row + " in white",
                         {{colors[0], "background"},
                          {colors[1], "one triangle in"},

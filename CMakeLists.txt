@@ -63,6 +63,9 @@ endif()
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(hwy REQUIRED)
+# PNG is written row by row (streamed renders of any height); stb_image_write encodes only whole
+# images, in int-sized buffers (docs/architecture.md).
+find_package(PNG REQUIRED)
 
 # The library's code is compiled once, with hidden symbols, into an object library; libvsd.so
 # exports only what include/vsd/ marks VSD_API, and the tests, oracles and benchmarks, which reach
@@ -75,7 +78,7 @@ target_include_directories(vsd_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src /usr/include/stb)
 target_link_libraries(vsd_objects PUBLIC glm::glm
-  PRIVATE vsd_warnings TBB::tbb nlohmann_json::nlohmann_json hwy::hwy)
+  PRIVATE vsd_warnings TBB::tbb nlohmann_json::nlohmann_json hwy::hwy PNG::PNG)
 target_compile_definitions(vsd_objects PRIVATE VSD_DEFAULT_MESH_DIR="${VSD_MESH_DIR}")
 # No fused multiply-adds behind the code's back: in the AVX2/AVX-512 variants of the SIMD code GCC
 # would otherwise contract a * b - c * d, which breaks the antisymmetry the watertight ray/triangle
@@ -84,7 +87,7 @@ target_compile_options(vsd_objects PRIVATE -ffp-contract=off)
 
 add_library(vsd_internal STATIC $<TARGET_OBJECTS:vsd_objects>)
 target_include_directories(vsd_internal PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vsd_internal PUBLIC glm::glm TBB::tbb hwy::hwy)
+target_link_libraries(vsd_internal PUBLIC glm::glm TBB::tbb hwy::hwy PNG::PNG)
 
 if(VSD_FUZZ)
   # Only what the fuzz targets link: no shared library, command line, tests or benchmarks.
@@ -97,7 +100,7 @@ add_library(vsd SHARED $<TARGET_OBJECTS:vsd_objects>)
 add_library(vsd::vsd ALIAS vsd)
 target_include_directories(vsd PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vsd PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy)
+target_link_libraries(vsd PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy PNG::PNG)
 set_target_properties(vsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 file(GLOB VSD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/vsd/*.cpp)

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(cmake ninja-build g++ pkg-config dpkg-dev xz-utils clang-format clang libclang-rt-14-dev
-          libglm-dev libstb-dev nlohmann-json3-dev libcli11-dev libtbb-dev libhwy-dev
+          libglm-dev libstb-dev libpng-dev nlohmann-json3-dev libcli11-dev libtbb-dev libhwy-dev
           libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libosmesa6-dev librsvg2-bin)
 MESH_CACHE="${VSD_CACHE:-$HOME/.cache/vsd}/cgal"
 

@@ -102,16 +102,4 @@ TEST(FrameSize, EstimatesMatchWhatARenderAllocates) {
   }
 }
 
-// stb's PNG encoder keeps its buffers in int: past 2^30 bytes of rows it would overflow.
-TEST(FrameSize, PngsTheEncoderCannotHoldAreRefused) {
-  EXPECT_NO_THROW(vsd::check_png_size("a.png", 16383, 16383));
-  try {
-    vsd::check_png_size("a.png", 32768, 32768);
-    ADD_FAILURE() << "no error";
-  } catch (const vsd::Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("a.png: cannot write a 32768×32768 PNG: ", 0), 0u)
-        << e.what();
-  }
-}
-
 }  // namespace

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,16 +48,58 @@ VSD_API Scene default_scene();
 
 // Writers: PNG (8-bit sRGB), NPY (ids <i4 (H, W); depth <f4 (H, W)), statistics JSON. Every
 // writer replaces the file, or writes to standard output when the path is "-", and checks every
-// write: a full disk is a vsd::Error("<path>: cannot write: No space left on device").
+// write: a full disk is a vsd::Error("<path>: cannot write: No space left on device"). A file left
+// unfinished (an error, or a row writer destroyed before finish()) is removed again, unless it is
+// standard output or a device.
+//
+// RGB unless some pixel is translucent (smaller files, the same picture). Any size PNG holds: up
+// to 2^31 - 1 pixels each way.
 VSD_API void write_png(const std::string& path, const Frame& frame);
-// The PNG encoder indexes its buffers with int: a width x height picture whose raw rows
-// ((4 x width + 1) x height bytes) pass 2^30 cannot be written. Throws vsd::Error naming `path`;
-// write_png calls it, and a caller can before rendering.
-VSD_API void check_png_size(const std::string& path, int width, int height);
+// Any text (JSON a caller made), written and checked as the writers above write theirs.
 // Any text (JSON a caller made), written and checked as the writers above write theirs.
 VSD_API void write_text_file(const std::string& path, std::string_view text);
 VSD_API void write_ids_npy(const std::string& path, const Frame& frame);
 VSD_API void write_depth_npy(const std::string& path, const Frame& frame);
+
+// Row writers: the file is opened (and its header written) when the writer is made, so a bad path
+// fails before a long render, and each row is written as it comes, top to bottom, so a picture of
+// any height takes memory for one row. finish() checks that every row came and closes the file;
+// a writer destroyed before finish() removes its file (see above). Errors are vsd::Error as above.
+
+// An 8-bit sRGB PNG, RGB or (`alpha`) RGBA, encoded by libpng.
+class VSD_API PngWriter {
+ public:
+  PngWriter(const std::string& path, int width, int height, bool alpha = false);
+  ~PngWriter();
+  PngWriter(const PngWriter&) = delete;
+  PngWriter& operator=(const PngWriter&) = delete;
+
+  void write_row(std::span<const Rgba8> row);  // width pixels
+  void finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A NumPy .npy array of shape (height, width): face ids (<i4) or depth (<f4), as write_ids_npy
+// and write_depth_npy write a whole frame.
+class VSD_API NpyWriter {
+ public:
+  enum class Type { kInt32, kFloat32 };
+  NpyWriter(const std::string& path, int width, int height, Type type);
+  ~NpyWriter();
+  NpyWriter(const NpyWriter&) = delete;
+  NpyWriter& operator=(const NpyWriter&) = delete;
+
+  void write_row(std::span<const int32_t> row);  // Type::kInt32: width ids
+  void write_row(std::span<const float> row);    // Type::kFloat32: width depths
+  void finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 VSD_API void write_stats_json(const std::string& path, const Frame& frame,
                               const std::string& algorithm);
 

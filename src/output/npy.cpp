@@ -9,53 +9,107 @@
 #include "vsd/io.hpp"
 
 namespace vsd {
-namespace {
+
+struct NpyWriter::Impl {
+  OutputFile file;
+  int width, height;
+  Type type;
+  int rows = 0;
+  bool finished = false;
+  std::vector<char> swapped;  // a row in little-endian order, on big-endian machines only
+
+  Impl(const std::string& path, int w, int h, Type t) : file(path), width(w), height(h), type(t) {}
+
+  // Values are 4 bytes either type; NPY's are little-endian.
+  void write_row(const void* data, size_t size, Type given) {
+    if (given != type) {
+      throw Error(file.error(std::string("a row of ") + (given == Type::kInt32 ? "ids" : "depths") +
+                             " for an array of " + (type == Type::kInt32 ? "ids" : "depths")));
+    }
+    if (finished || rows == height) throw Error(file.error("more rows than the height"));
+    if (size != static_cast<size_t>(width)) {
+      throw Error(file.error("a row of " + std::to_string(size) + " values, expected " +
+                             std::to_string(width)));
+    }
+    if constexpr (std::endian::native == std::endian::little) {
+      file.write(data, size * 4);
+    } else {
+      swapped.resize(size * 4);
+      const char* in = static_cast<const char*>(data);
+      for (size_t i = 0; i < size * 4; ++i) swapped[i] = in[i / 4 * 4 + 3 - i % 4];
+      file.write(swapped.data(), swapped.size());
+    }
+    ++rows;
+  }
+};
 
 // NPY format 1.0: magic, version, little-endian header length, then a Python dict literal padded
 // with spaces and a newline so that the data starts on a 64-byte boundary.
+NpyWriter::NpyWriter(const std::string& path, int width, int height, Type type)
+    : impl_(std::make_unique<Impl>(path, width, height, type)) {
+  if (width < 0 || height < 0) throw Error(impl_->file.error("a negative shape"));
+  std::string dict = std::string("{'descr': '") + (type == Type::kInt32 ? "<i4" : "<f4") +
+                     "', 'fortran_order': False, 'shape': (" + std::to_string(height) + ", " +
+                     std::to_string(width) + "), }";
+  const size_t prefix = 6 + 2 + 2;
+  const size_t total = (prefix + dict.size() + 1 + 63) / 64 * 64;
+  dict.append(total - prefix - dict.size() - 1, ' ');
+  dict.push_back('\n');
+  std::string header("\x93NUMPY\x01\x00", 8);
+  header.push_back(static_cast<char>(dict.size() & 0xff));
+  header.push_back(static_cast<char>(dict.size() >> 8));
+  header += dict;
+  impl_->file.write(header.data(), header.size());
+}
+
+NpyWriter::~NpyWriter() = default;
+
+void NpyWriter::write_row(std::span<const int32_t> row) {
+  impl_->write_row(row.data(), row.size(), Type::kInt32);
+}
+
+void NpyWriter::write_row(std::span<const float> row) {
+  static_assert(sizeof(float) == 4);
+  impl_->write_row(row.data(), row.size(), Type::kFloat32);
+}
+
+void NpyWriter::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  if (m.rows != m.height) {
+    throw Error(
+        m.file.error(std::to_string(m.rows) + " of " + std::to_string(m.height) + " rows written"));
+  }
+  m.file.close();
+  m.finished = true;
+}
+
+namespace {
+
 template <typename T>
 void write_npy(const std::string& path, const Frame& frame, const std::vector<T>& data,
-               const char* descr, const char* what) {
+               NpyWriter::Type type, const char* what) {
   const size_t pixels = static_cast<size_t>(frame.width) * static_cast<size_t>(frame.height);
   if (data.size() != pixels) {
     throw Error(path + ": cannot write: the frame's " + what + " has " +
                 std::to_string(data.size()) + " pixels, expected " + std::to_string(pixels));
   }
-  std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
-                     std::to_string(frame.height) + ", " + std::to_string(frame.width) + "), }";
-  const size_t prefix = 6 + 2 + 2;
-  const size_t total = (prefix + dict.size() + 1 + 63) / 64 * 64;
-  dict.append(total - prefix - dict.size() - 1, ' ');
-  dict.push_back('\n');
-
-  std::vector<char> out(total + data.size() * sizeof(T));
-  std::memcpy(out.data(), "\x93NUMPY\x01\x00", 8);
-  out[8] = static_cast<char>(dict.size() & 0xff);
-  out[9] = static_cast<char>(dict.size() >> 8);
-  std::memcpy(out.data() + prefix, dict.data(), dict.size());
-  char* body = out.data() + total;
-  if constexpr (std::endian::native == std::endian::little) {
-    if (!data.empty()) std::memcpy(body, data.data(), data.size() * sizeof(T));
-  } else {
-    for (size_t i = 0; i < data.size(); ++i) {
-      char bytes[sizeof(T)];
-      std::memcpy(bytes, &data[i], sizeof(T));
-      for (size_t b = 0; b < sizeof(T); ++b) body[i * sizeof(T) + b] = bytes[sizeof(T) - 1 - b];
-    }
+  NpyWriter npy(path, frame.width, frame.height, type);
+  const size_t width = static_cast<size_t>(frame.width);
+  for (size_t y = 0; y < static_cast<size_t>(frame.height); ++y) {
+    npy.write_row(std::span(data).subspan(y * width, width));
   }
-  write_file(path, out.data(), out.size());
+  npy.finish();
 }
 
 }  // namespace
 
 void write_ids_npy(const std::string& path, const Frame& frame) {
-  static_assert(sizeof(frame.face[0]) == 4);
-  write_npy(path, frame, frame.face, "<i4", "face ids");
+  write_npy(path, frame, frame.face, NpyWriter::Type::kInt32, "face ids");
 }
 
 void write_depth_npy(const std::string& path, const Frame& frame) {
-  static_assert(sizeof(frame.depth[0]) == 4);
-  write_npy(path, frame, frame.depth, "<f4", "depth");
+  write_npy(path, frame, frame.depth, NpyWriter::Type::kFloat32, "depth");
 }
 
 }  // namespace vsd

@@ -1,24 +1,121 @@
-#include <algorithm>
-#include <cstdint>
-#include <vector>
+// PNG through libpng, row by row: stb_image_write (used before) encodes only a whole image held
+// in memory, in int-indexed buffers that overflow past 2^30 bytes of rows.
+#include <png.h>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO  // we write the file ourselves, to report errno
-#include <stb_image_write.h>
-#pragma GCC diagnostic pop
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include "output/write_file.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
 namespace vsd {
+
+struct PngWriter::Impl {
+  OutputFile file;
+  int width, height;
+  bool alpha;
+  int rows = 0;
+  bool finished = false;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  // What went wrong inside libpng, kept by its callbacks (which must not throw): a failed write's
+  // errno, else libpng's own message.
+  int write_errno = 0;
+  char message[256] = "";
+  std::vector<png_byte> row;  // one row as libpng takes it: RGB or RGBA bytes
+
+  Impl(const std::string& path, int w, int h, bool a) : file(path), width(w), height(h), alpha(a) {}
+  ~Impl() { png_destroy_write_struct(&png, &info); }
+
+  // Runs one step of libpng, which reports errors by longjmp to the setjmp below. The step is a
+  // captureless function and the callbacks hold no C++ objects, so the jump skips no destructor
+  // and no exception ever crosses libpng's C frames: the error is thrown here, after the jump.
+  void run(void (*step)(Impl&)) {
+    if (!guarded(*this, step)) {
+      throw Error(file.error(write_errno != 0 ? std::strerror(write_errno) : message));
+    }
+  }
+  static bool guarded(Impl& impl, void (*step)(Impl&)) {
+    if (setjmp(png_jmpbuf(impl.png)) != 0) return false;
+    step(impl);
+    return true;
+  }
+
+  static void on_error(png_structp png, png_const_charp text) {
+    auto* impl = static_cast<Impl*>(png_get_error_ptr(png));
+    std::snprintf(impl->message, sizeof impl->message, "%s", text);
+    png_longjmp(png, 1);
+  }
+  static void on_warning(png_structp, png_const_charp) {}
+  static void on_write(png_structp png, png_bytep data, size_t size) {
+    auto* impl = static_cast<Impl*>(png_get_io_ptr(png));
+    impl->write_errno = impl->file.try_write(data, size);
+    if (impl->write_errno != 0) png_error(png, "write failed");
+  }
+  // libpng's default flush would fflush its io pointer as a FILE*; OutputFile::close flushes.
+  static void on_flush(png_structp) {}
+};
+
+PngWriter::PngWriter(const std::string& path, int width, int height, bool alpha) {
+  if (width <= 0 || height <= 0) {
+    throw Error(path + ": cannot write a " + std::to_string(width) + "×" + std::to_string(height) +
+                " PNG: it needs at least one pixel");
+  }
+  impl_ = std::make_unique<Impl>(path, width, height, alpha);
+  Impl& m = *impl_;
+  m.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &m, Impl::on_error, Impl::on_warning);
+  if (m.png != nullptr) m.info = png_create_info_struct(m.png);
+  if (m.info == nullptr) throw Error(m.file.error("libpng could not start (out of memory)"));
+  m.row.resize(static_cast<size_t>(width) * (alpha ? 4 : 3));
+  m.run([](Impl& i) {
+    png_set_write_fn(i.png, &i, Impl::on_write, Impl::on_flush);
+    // libpng refuses pictures over a million pixels wide or high unless told otherwise; the
+    // format itself holds 2^31 - 1.
+    png_set_user_limits(i.png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
+    png_set_IHDR(i.png, i.info, static_cast<png_uint_32>(i.width),
+                 static_cast<png_uint_32>(i.height), 8,
+                 i.alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB(i.png, i.info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(i.png, i.info);
+  });
+}
+
+PngWriter::~PngWriter() = default;
+
+void PngWriter::write_row(std::span<const Rgba8> row) {
+  Impl& m = *impl_;
+  if (m.finished || m.rows == m.height) throw Error(m.file.error("more rows than the height"));
+  if (row.size() != static_cast<size_t>(m.width)) {
+    throw Error(m.file.error("a row of " + std::to_string(row.size()) + " pixels, expected " +
+                             std::to_string(m.width)));
+  }
+  png_byte* out = m.row.data();
+  for (const Rgba8& c : row) {
+    *out++ = c.r, *out++ = c.g, *out++ = c.b;
+    if (m.alpha) *out++ = c.a;
+  }
+  m.run([](Impl& i) { png_write_row(i.png, i.row.data()); });
+  ++m.rows;
+}
+
+void PngWriter::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  if (m.rows != m.height) {
+    throw Error(
+        m.file.error(std::to_string(m.rows) + " of " + std::to_string(m.height) + " rows written"));
+  }
+  m.run([](Impl& i) { png_write_end(i.png, nullptr); });
+  m.file.close();
+  m.finished = true;
+}
 
 void write_png(const std::string& path, const Frame& frame) {
   const size_t pixels = static_cast<size_t>(frame.width) * static_cast<size_t>(frame.height);
@@ -29,40 +126,14 @@ void write_png(const std::string& path, const Frame& frame) {
     throw Error(path + ": cannot write: the frame's colour has " +
                 std::to_string(frame.color.size()) + " pixels, expected " + std::to_string(pixels));
   }
-  check_png_size(path, frame.width, frame.height);
-  // RGB unless some pixel is translucent: smaller files, same picture.
   const bool alpha = std::any_of(frame.color.begin(), frame.color.end(),
                                  [](const Rgba8& c) { return c.a != 255; });
-  const int channels = alpha ? 4 : 3;
-  std::vector<uint8_t> pixels_out;
-  pixels_out.reserve(pixels * static_cast<size_t>(channels));
-  for (const Rgba8& c : frame.color) {
-    pixels_out.insert(pixels_out.end(), {c.r, c.g, c.b});
-    if (alpha) pixels_out.push_back(c.a);
+  PngWriter png(path, frame.width, frame.height, alpha);
+  const size_t width = static_cast<size_t>(frame.width);
+  for (size_t y = 0; y < static_cast<size_t>(frame.height); ++y) {
+    png.write_row(std::span(frame.color).subspan(y * width, width));
   }
-  std::vector<uint8_t> encoded;
-  auto append = [](void* context, void* data, int size) {
-    auto* out = static_cast<std::vector<uint8_t>*>(context);
-    const auto* bytes = static_cast<const uint8_t*>(data);
-    out->insert(out->end(), bytes, bytes + size);
-  };
-  if (stbi_write_png_to_func(append, &encoded, frame.width, frame.height, channels,
-                             pixels_out.data(), frame.width * channels) == 0) {
-    throw Error(path + ": cannot write: PNG encoding failed");
-  }
-  write_file(path, encoded.data(), encoded.size());
-}
-
-void check_png_size(const std::string& path, int width, int height) {
-  // stb's buffer of filtered rows, and its compressed copy (grown by doubling an int), must stay
-  // within 2^30 bytes; counted with alpha, which is known only once the frame is shaded.
-  constexpr uint64_t kMaxBytes = uint64_t{1} << 30;
-  const uint64_t bytes = (4 * uint64_t(std::max(width, 0)) + 1) * uint64_t(std::max(height, 0));
-  if (bytes > kMaxBytes) {
-    throw Error(path + ": cannot write a " + std::to_string(width) + "×" + std::to_string(height) +
-                " PNG: the encoder handles at most 2^30 bytes of rows ((4 × width + 1) × height; " +
-                "16383×16383 at most when square)");
-  }
+  png.finish();
 }
 
 }  // namespace vsd

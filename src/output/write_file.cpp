@@ -1,7 +1,8 @@
 #include "output/write_file.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 #include "vsd/error.hpp"
@@ -9,22 +10,55 @@
 
 namespace vsd {
 
-void write_file(const std::string& path, const void* data, size_t size) {
-  const bool to_stdout = path == "-";
-  auto fail = [&](int err) {
-    throw Error((to_stdout ? std::string("standard output") : path) +
-                ": cannot write: " + std::strerror(err != 0 ? err : EIO));
-  };
+OutputFile::OutputFile(const std::string& path) : path_(path) {
   errno = 0;
-  std::FILE* f = to_stdout ? stdout : std::fopen(path.c_str(), "wb");
-  if (f == nullptr) fail(errno);
-  const bool written = size == 0 || std::fwrite(data, 1, size, f) == size;
-  const int write_err = errno;
-  // fclose (fflush for standard output, which stays open) flushes, so a full disk may only show
-  // up here.
-  const bool closed = (to_stdout ? std::fflush(f) : std::fclose(f)) == 0;
-  if (!written) fail(write_err);
-  if (!closed) fail(errno);
+  file_ = path == "-" ? stdout : std::fopen(path.c_str(), "wb");
+  if (file_ == nullptr) fail(errno);
+  struct stat st {};
+  remove_on_failure_ = path != "-" && fstat(fileno(file_), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+OutputFile::~OutputFile() {
+  if (file_ == nullptr) return;
+  if (file_ == stdout) {
+    std::fflush(file_);
+    return;
+  }
+  std::fclose(file_);
+  if (remove_on_failure_) std::remove(path_.c_str());
+}
+
+int OutputFile::try_write(const void* data, size_t size) noexcept {
+  errno = 0;
+  if (size == 0 || std::fwrite(data, 1, size, file_) == size) return 0;
+  return errno != 0 ? errno : EIO;
+}
+
+void OutputFile::write(const void* data, size_t size) {
+  if (const int err = try_write(data, size); err != 0) fail(err);
+}
+
+void OutputFile::close() {
+  std::FILE* f = file_;
+  file_ = nullptr;  // closed either way; the destructor must not close it again
+  errno = 0;
+  // Standard output stays open: flushing it is its close.
+  if ((f == stdout ? std::fflush(f) : std::fclose(f)) == 0) return;
+  const int err = errno;
+  if (remove_on_failure_) std::remove(path_.c_str());
+  fail(err);
+}
+
+std::string OutputFile::error(const std::string& reason) const {
+  return (path_ == "-" ? std::string("standard output") : path_) + ": cannot write: " + reason;
+}
+
+void OutputFile::fail(int err) const { throw Error(error(std::strerror(err != 0 ? err : EIO))); }
+
+void write_file(const std::string& path, const void* data, size_t size) {
+  OutputFile file(path);
+  file.write(data, size);
+  file.close();
 }
 
 void write_text_file(const std::string& path, std::string_view text) {

@@ -1,10 +1,38 @@
-// Writing a whole file at once, with the one-line error every writer reports.
+// Writing files with the one-line error every writer reports.
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
 
 namespace vsd {
+
+// A file being written, or standard output when the path is "-". Every write is checked. A file
+// not closed by close() (an error on the way, an exception elsewhere) is removed again when it is
+// a regular file, so a failed or abandoned write leaves no file that looks whole; standard output
+// and devices are left as they are.
+class OutputFile {
+ public:
+  explicit OutputFile(const std::string& path);  // throws vsd::Error when it cannot be opened
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  // Throws vsd::Error("<path>: cannot write: <reason>").
+  void write(const void* data, size_t size);
+  // For C callbacks, which must not throw: the errno of a failed write, else 0.
+  int try_write(const void* data, size_t size) noexcept;
+  // Flushes and closes (a full disk may only show here); throws as write does.
+  void close();
+  // "<path>: cannot write: <strerror(err)>" ("standard output" for "-").
+  std::string error(const std::string& reason) const;
+  [[noreturn]] void fail(int err) const;
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  bool remove_on_failure_ = false;
+};
 
 // Writes `size` bytes to `path` (replacing it), or to standard output when `path` is "-". Throws
 // vsd::Error("<path>: cannot write: <reason>").

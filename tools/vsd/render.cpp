@@ -107,7 +107,6 @@ void run_render(const RenderFlags& f, Progress& progress) {
   options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
   check_options(algo->info(), options);
   check_frame_size(algo->info(), f.view.width, f.view.height);
-  check_png_size(f.out, f.view.width, f.view.height);
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = f.view.load_scene_or_default(f.scene);
   report_degenerate_faces(scene, progress);

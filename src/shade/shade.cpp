@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,12 +51,6 @@ Rgba8 id_color(int32_t id) {
   const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
   return {to_byte(rgb[sector][0]), to_byte(rgb[sector][1]), to_byte(rgb[sector][2])};
-}
-
-void shade_ids(Frame& frame) {
-  for (size_t i = 0; i < frame.face.size(); ++i) {
-    frame.color[i] = frame.face[i] < 0 ? Rgba8{0, 0, 0} : id_color(frame.face[i]);
-  }
 }
 
 void shade_depth(Frame& frame) {
@@ -124,63 +121,99 @@ std::vector<Rgba8> face_colors(const View& view, const FaceTable& table, const L
   return colors;
 }
 
-void shade_lambert(Frame& frame, const Scene& scene, const View& view) {
-  const FaceTable table = face_table(scene, flatten(scene));
-  const size_t faces = table.normal.size();
-  const Lambert lit(scene, table);
-  const std::vector<Rgba8> face_color = face_colors(view, table, lit);
-  std::vector<int32_t> sphere_of(faces, -1);  // index into `spheres`
+}  // namespace
+
+// What kLambert needs beyond the face ids: each face's flat colour and, for spheres (whose normal
+// varies over the face), the sphere each face id belongs to.
+struct RowShader::Impl {
+  ShadeMode mode;
+  View view;
+  FaceTable table;
+  std::optional<Lambert> lit;
+  std::vector<Rgba8> face_color;
+  std::vector<int32_t> sphere_of;  // index into `spheres`, -1 for polygons
   std::vector<SphereFace> spheres;
+  Rgba8 background;
+};
+
+RowShader::RowShader(const Scene& scene, const View& view, ShadeMode mode)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.mode = mode;
+  m.view = view;
+  if (mode == ShadeMode::kDepth) {
+    throw Error("shade: depth colouring needs the whole frame's depth range, not one row");
+  }
+  if (mode != ShadeMode::kLambert) return;
+  m.table = face_table(scene, flatten(scene));
+  const size_t faces = m.table.normal.size();
+  m.lit.emplace(scene, m.table);
+  m.face_color = face_colors(view, m.table, *m.lit);
+  m.sphere_of.assign(faces, -1);
   const std::vector<int32_t> first = scene.first_face_ids();
-  auto add_sphere = [&](size_t face, const glm::dmat4& m, const Sphere& s) {
-    sphere_of[face] = static_cast<int32_t>(spheres.size());
-    spheres.push_back(
-        {glm::inverse(m), glm::inverse(glm::transpose(glm::dmat3(m))), glm::dvec3(s.center)});
+  auto add_sphere = [&](size_t face, const glm::dmat4& t, const Sphere& s) {
+    m.sphere_of[face] = static_cast<int32_t>(m.spheres.size());
+    m.spheres.push_back(
+        {glm::inverse(t), glm::inverse(glm::transpose(glm::dmat3(t))), glm::dvec3(s.center)});
   };
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    const glm::dmat4 m(obj.transform);
-    if (obj.kind == Object::Kind::kSphere) add_sphere(static_cast<size_t>(first[o]), m, obj.sphere);
+    const glm::dmat4 t(obj.transform);
+    if (obj.kind == Object::Kind::kSphere) add_sphere(static_cast<size_t>(first[o]), t, obj.sphere);
     if (obj.kind != Object::Kind::kCsg) continue;
     for (const CsgLeaf& leaf : obj.csg.leaves(scene.meshes)) {
       const CsgNode& n = obj.csg.nodes[leaf.node];
       if (n.op == CsgNode::Op::kSphere) {
-        add_sphere(static_cast<size_t>(first[o]) + leaf.first_face, m * leaf.to_object, n.sphere);
+        add_sphere(static_cast<size_t>(first[o]) + leaf.first_face, t * leaf.to_object, n.sphere);
       }
     }
   }
-
-  const Rgba8 background = encode_srgb(glm::dvec3(scene.background));
-  for (int y = 0; y < frame.height; ++y) {
-    for (int x = 0; x < frame.width; ++x) {
-      const size_t i = frame.pixel(x, y);
-      const int32_t id = frame.face[i];
-      if (id < 0) {
-        frame.color[i] = background;
-        continue;
-      }
-      const size_t f = static_cast<size_t>(id);
-      if (f >= faces) {
-        throw Error("shade: face id " + std::to_string(id) + " at pixel (" + std::to_string(x) +
-                    ", " + std::to_string(y) + ") is not in the scene (" + std::to_string(faces) +
-                    " faces)");
-      }
-      if (sphere_of[f] < 0 || !std::isfinite(frame.depth[i])) {
-        frame.color[i] = face_color[f];
-        continue;
-      }
-      const SphereFace& s = spheres[static_cast<size_t>(sphere_of[f])];
-      const PixelRay ray = pixel_ray(view, x + 0.5, y + 0.5);
-      const glm::dvec3 hit = ray.origin + ray.direction * static_cast<double>(frame.depth[i]);
-      const glm::dvec3 local = glm::dvec3(s.to_object * glm::dvec4(hit, 1.0));
-      const glm::dvec3 n = s.normal_to_world * (local - s.center);
-      const double len = glm::length(n);
-      frame.color[i] = lit(f, len > 0 ? n / len : glm::dvec3(0.0), ray.direction);
-    }
-  }
+  m.background = encode_srgb(glm::dvec3(scene.background));
 }
 
-}  // namespace
+RowShader::~RowShader() = default;
+
+void RowShader::shade(const FrameRow& row, std::span<Rgba8> color) const {
+  const Impl& m = *impl_;
+  const size_t width = color.size();
+  if (row.face.size() != width || row.depth.size() != width) {
+    throw Error("shade: row " + std::to_string(row.y) + " has " + std::to_string(row.face.size()) +
+                " ids and " + std::to_string(row.depth.size()) + " depths for " +
+                std::to_string(width) + " colours");
+  }
+  if (m.mode == ShadeMode::kFaceIds) {
+    for (size_t x = 0; x < width; ++x) {
+      color[x] = row.face[x] < 0 ? Rgba8{0, 0, 0} : id_color(row.face[x]);
+    }
+    return;
+  }
+  const size_t faces = m.face_color.size();
+  for (size_t x = 0; x < width; ++x) {
+    const int32_t id = row.face[x];
+    if (id < 0) {
+      color[x] = m.background;
+      continue;
+    }
+    const size_t f = static_cast<size_t>(id);
+    if (f >= faces) {
+      throw Error("shade: face id " + std::to_string(id) + " at pixel (" + std::to_string(x) +
+                  ", " + std::to_string(row.y) + ") is not in the scene (" + std::to_string(faces) +
+                  " faces)");
+    }
+    const float depth = row.depth[x];
+    if (m.sphere_of[f] < 0 || !std::isfinite(depth)) {
+      color[x] = m.face_color[f];
+      continue;
+    }
+    const SphereFace& s = m.spheres[static_cast<size_t>(m.sphere_of[f])];
+    const PixelRay ray = pixel_ray(m.view, static_cast<double>(x) + 0.5, row.y + 0.5);
+    const glm::dvec3 hit = ray.origin + ray.direction * static_cast<double>(depth);
+    const glm::dvec3 local = glm::dvec3(s.to_object * glm::dvec4(hit, 1.0));
+    const glm::dvec3 n = s.normal_to_world * (local - s.center);
+    const double len = glm::length(n);
+    color[x] = (*m.lit)(f, len > 0 ? n / len : glm::dvec3(0.0), ray.direction);
+  }
+}
 
 FlatColors flat_colors(const Scene& scene, const View& view) {
   const FaceTable table = face_table(scene, flatten(scene));
@@ -201,16 +234,18 @@ void shade(Frame& frame, const Scene& scene, const View& view, ShadeMode mode) {
                 std::to_string(view.height) + " but the frame is " + std::to_string(frame.width) +
                 "x" + std::to_string(frame.height));
   }
-  switch (mode) {
-    case ShadeMode::kLambert:
-      shade_lambert(frame, scene, view);
-      break;
-    case ShadeMode::kFaceIds:
-      shade_ids(frame);
-      break;
-    case ShadeMode::kDepth:
-      shade_depth(frame);
-      break;
+  if (mode == ShadeMode::kDepth) {
+    shade_depth(frame);
+    return;
+  }
+  // Row by row, as a streamed render is shaded, so both give the same colours.
+  const RowShader shader(scene, view, mode);
+  const size_t width = static_cast<size_t>(frame.width);
+  for (int y = 0; y < frame.height; ++y) {
+    const size_t start = static_cast<size_t>(y) * width;
+    shader.shade({y, std::span(frame.face).subspan(start, width),
+                  std::span(frame.depth).subspan(start, width)},
+                 std::span(frame.color).subspan(start, width));
   }
 }
 

@@ -1,7 +1,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "messages.hpp"
@@ -70,11 +73,9 @@ void report_depth_precision(const Frame& frame, const View& view, const RenderOp
 
 // A picture with no face in it is rarely what was meant: say so, and why when the algorithm's
 // statistics tell (the z-buffer's do; others report what they can).
-void report_empty_picture(const Frame& frame, const Scene& scene, const RenderFlags& f,
-                          Progress& progress) {
-  if (std::any_of(frame.face.begin(), frame.face.end(), [](int32_t id) { return id >= 0; })) {
-    return;
-  }
+void report_empty_picture(bool any_face, const Frame& frame, const Scene& scene,
+                          const RenderFlags& f, Progress& progress) {
+  if (any_face) return;
   const Stats& s = frame.stats;
   const double culled = s.get("faces_culled");
   const std::string cull = "culled (--cull " + f.view.cull + ")";
@@ -93,6 +94,46 @@ void report_empty_picture(const Frame& frame, const Scene& scene, const RenderFl
   print_message("warning", "nothing is in view: " + why);
 }
 
+bool any_face(std::span<const int32_t> ids) {
+  return std::any_of(ids.begin(), ids.end(), [](int32_t id) { return id >= 0; });
+}
+
+// The pictures (--out, --ids, --depth), written row by row whether the frame streams or not.
+// Opened before rendering, so a bad path fails before the long work; a render that fails removes
+// them (files, not standard output or devices), so no half-written picture looks whole.
+class RowOutputs {
+ public:
+  RowOutputs(const RenderFlags& f, int width, int height) {
+    for (const std::string* p : {&f.out, &f.ids, &f.depth}) {
+      if (!p->empty()) names_ += (names_.empty() ? "" : ", ") + *p;
+    }
+    // Opaque: shading gives alpha 255, and so does the ray tracer's own colour.
+    if (!f.out.empty()) png_.emplace(f.out, width, height), color_.resize(size_t(width));
+    if (!f.ids.empty()) ids_.emplace(f.ids, width, height, NpyWriter::Type::kInt32);
+    if (!f.depth.empty()) depth_.emplace(f.depth, width, height, NpyWriter::Type::kFloat32);
+  }
+  bool png() const { return png_.has_value(); }
+  const std::string& names() const { return names_; }  // "vsd.png, ids.npy"
+  // A buffer for the row's colour (the PNG's width).
+  std::span<Rgba8> color() { return color_; }
+  void write(const FrameRow& row, std::span<const Rgba8> color) {
+    if (png_) png_->write_row(color);
+    if (ids_) ids_->write_row(row.face);
+    if (depth_) depth_->write_row(row.depth);
+  }
+  void finish() {
+    if (png_) png_->finish();
+    if (ids_) ids_->finish();
+    if (depth_) depth_->finish();
+  }
+
+ private:
+  std::optional<PngWriter> png_;
+  std::optional<NpyWriter> ids_, depth_;
+  std::vector<Rgba8> color_;
+  std::string names_;
+};
+
 void run_render(const RenderFlags& f, Progress& progress) {
   // Everything that can be refused is refused before the (possibly long) load.
   check_outputs({{"--out", f.out, ".png", "PNG"},
@@ -106,7 +147,15 @@ void run_render(const RenderFlags& f, Progress& progress) {
   options.explain_dir = f.explain;
   options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
   check_options(algo->info(), options);
-  check_frame_size(algo->info(), f.view.width, f.view.height);
+  const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
+                         : f.color == "depth" ? ShadeMode::kDepth
+                                              : ShadeMode::kLambert;
+  // Rows go to the files as the algorithm finishes them when each row can be coloured alone
+  // (depth colouring needs the frame's depth range) and nothing needs the whole frame (vector
+  // output; the ray tracer colouring the picture itself).
+  const bool stream = algo->info().capabilities.streaming_rows && mode != ShadeMode::kDepth &&
+                      !options.vector_output && options.samples == 1 && options.max_depth == 0;
+  check_frame_size(algo->info(), f.view.width, f.view.height, available_memory(), stream);
   progress.update(f.scene.empty() ? "building the default scene" : "loading " + f.scene);
   const Scene scene = f.view.load_scene_or_default(f.scene);
   report_degenerate_faces(scene, progress);
@@ -114,29 +163,59 @@ void run_render(const RenderFlags& f, Progress& progress) {
   const View view = f.view.view(scene);
   progress.update("building " + f.algo);
   algo->build(scene);
+  // After the load and build, so a bad scene leaves an earlier picture of the same name alone.
+  RowOutputs outputs(f, view.width, view.height);
   const std::string rendering =
       "rendering " + std::to_string(view.width) + "x" + std::to_string(view.height);
   progress.update(rendering);
   options.progress = [&](int done, int total) {
     progress.update(rendering + ", rows", done, total);
   };
+  std::optional<RowShader> shader;
+  bool seen = false;  // a face id >= 0 anywhere
+  if (stream) {
+    if (outputs.png()) shader.emplace(scene, view, mode);
+    options.rows = [&](const FrameRow& row) {
+      seen = seen || any_face(row.face);
+      if (shader) shader->shade(row, outputs.color());
+      outputs.write(row, outputs.color());
+    };
+  }
   Frame frame = algo->render(view, options);
   report_depth_precision(frame, view, options, algo->info(), progress);
-  report_empty_picture(frame, scene, f, progress);
-  progress.update("shading");
-  const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
-                         : f.color == "depth" ? ShadeMode::kDepth
-                                              : ShadeMode::kLambert;
-  // A ray-traced frame comes with its colour.
-  if (mode != ShadeMode::kLambert || frame.color.empty()) shade(frame, scene, view, mode);
+  if (!stream) seen = any_face(frame.face);
+  report_empty_picture(seen, frame, scene, f, progress);
+  if (!stream) {
+    progress.update("shading");
+    // A ray-traced frame comes with its colour; depth colouring needs the whole frame's range;
+    // the others are coloured a row at a time as they are written.
+    const bool own_color = mode == ShadeMode::kLambert && !frame.color.empty();
+    if (outputs.png() && mode == ShadeMode::kDepth) {
+      shade(frame, scene, view, mode);
+    } else if (outputs.png() && !own_color) {
+      shader.emplace(scene, view, mode);
+    }
+    progress.update("writing " + outputs.names());
+    const size_t width = size_t(frame.width);
+    for (int y = 0; y < frame.height; ++y) {
+      const size_t start = size_t(y) * width;
+      const FrameRow row{y, std::span(frame.face).subspan(start, width),
+                         std::span(frame.depth).subspan(start, width)};
+      std::span<const Rgba8> color = outputs.color();
+      if (shader) {
+        shader->shade(row, outputs.color());
+      } else if (outputs.png()) {
+        color = std::span(frame.color).subspan(start, width);
+      }
+      outputs.write(row, color);
+    }
+  }
+  outputs.finish();
   const auto write = [&](const std::string& path, auto&& writer) {
     if (path.empty()) return;
     progress.update("writing " + path);
     writer(path);
   };
-  write(f.out, [&](const std::string& p) { write_png(p, frame); });
-  write(f.ids, [&](const std::string& p) { write_ids_npy(p, frame); });
-  write(f.depth, [&](const std::string& p) { write_depth_npy(p, frame); });
   write(f.stats, [&](const std::string& p) { write_stats_json(p, frame, f.algo); });
   write(f.svg, [&](const std::string& p) { write_svg(p, frame, flat_colors(scene, view)); });
   write(f.visible_polygons, [&](const std::string& p) { write_visible_polygons_json(p, frame); });

@@ -9,6 +9,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "png_util.hpp"
+#include "vsd/algorithm.hpp"
+#include "vsd/error.hpp"
 
 namespace {
 
@@ -214,16 +219,24 @@ TEST(Cli, RayTracedRenderWritesItsOwnColour) {
   EXPECT_NE(slurp(scratch() / "traced.json").find("trace_rays"), std::string::npos);
 }
 
+// The values of a .npy (<i4 or <f4) after its header, row-major.
+template <typename T>
+std::vector<T> npy_values(const fs::path& npy) {
+  const std::string d = slurp(npy);
+  if (d.size() < 10) return {};
+  const size_t header = 10 + size_t(uint8_t(d[8])) + 256 * size_t(uint8_t(d[9]));
+  std::vector<T> v(d.size() > header ? (d.size() - header) / sizeof(T) : 0);
+  if (!v.empty()) std::memcpy(v.data(), d.data() + header, v.size() * sizeof(T));
+  return v;
+}
+
 // The covered pixels' bounding box in an ids .npy (<i4, shape (H, W)): x0, y0, x1, y1 inclusive.
 std::array<int, 4> covered_box(const fs::path& npy, int w, int h) {
-  const std::string d = slurp(npy);
-  const size_t header = 10 + size_t(uint8_t(d[8])) + 256 * size_t(uint8_t(d[9]));
+  const std::vector<int32_t> ids = npy_values<int32_t>(npy);
   std::array<int, 4> box{w, h, -1, -1};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      int32_t id;
-      std::memcpy(&id, d.data() + header + 4 * (size_t(y) * size_t(w) + size_t(x)), 4);
-      if (id < 0) continue;
+      if (ids.at(size_t(y) * size_t(w) + size_t(x)) < 0) continue;
       box = {std::min(box[0], x), std::min(box[1], y), std::max(box[2], x), std::max(box[3], y)};
     }
   }
@@ -447,6 +460,85 @@ TEST(Cli, DashWritesToStandardOutput) {
   EXPECT_EQ(a.out.rfind("{\n  \"algorithms\"", 0), 0u) << a.out;
   EXPECT_FALSE(fs::exists(scratch() / "-"));
   expect_error("render " + c + " --stats - --out -", {"only one output can go to standard output"});
+}
+
+// Streaming (--algo scanline, which hands each row to the writers as it finishes): the same files
+// as the z-buffer's whole frame. Skipped until the scanline algorithm is registered.
+bool have_scanline() {
+  try {
+    return vsd::algorithm_info("scanline").capabilities.streaming_rows;
+  } catch (const vsd::Error&) {
+    return false;
+  }
+}
+
+TEST(CliStreaming, StreamedPicturesMatchTheZBuffers) {
+  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
+  const int w = 320, h = 240;
+  for (const std::string color : {"lambert", "ids"}) {
+    SCOPED_TRACE(color);
+    for (const std::string algo : {"zbuffer", "scanline"}) {
+      const CliRun r = vsd("render --algo " + algo + " --color " + color + " --width 320" +
+                           " --height 240 --out s_" + algo + ".png --ids s_" + algo +
+                           ".npy --depth s_" + algo + "_depth.npy --stats s_" + algo + ".json");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_TRUE(r.err.empty()) << r.err;
+      EXPECT_NE(slurp(scratch() / ("s_" + algo + ".json")).find("\"algorithm\": \"" + algo),
+                std::string::npos);
+    }
+    const vsd::test::Png zp = vsd::test::read_png(scratch() / "s_zbuffer.png");
+    const vsd::test::Png sp = vsd::test::read_png(scratch() / "s_scanline.png");
+    ASSERT_EQ(sp.width, w);
+    ASSERT_EQ(sp.height, h);
+    const auto zi = npy_values<int32_t>(scratch() / "s_zbuffer.npy");
+    const auto si = npy_values<int32_t>(scratch() / "s_scanline.npy");
+    const auto zd = npy_values<float>(scratch() / "s_zbuffer_depth.npy");
+    const auto sd = npy_values<float>(scratch() / "s_scanline_depth.npy");
+    ASSERT_EQ(si.size(), size_t(w * h));
+    ASSERT_EQ(sd.size(), size_t(w * h));
+    // The headers (format, shape) are the same bytes.
+    EXPECT_EQ(slurp(scratch() / "s_scanline.npy").substr(0, 128),
+              slurp(scratch() / "s_zbuffer.npy").substr(0, 128));
+    size_t both = 0, agree = 0;
+    for (size_t i = 0; i < si.size(); ++i) {
+      if (si[i] < 0 || zi[i] < 0) continue;
+      ++both;
+      if (si[i] != zi[i]) continue;
+      ++agree;
+      // The same face: the same flat colour, and the same depth up to rounding.
+      EXPECT_EQ(std::memcmp(&sp.color[i], &zp.color[i], 4), 0) << i;
+      EXPECT_NEAR(sd[i], zd[i], 1e-4 * std::abs(zd[i])) << i;
+    }
+    ASSERT_GT(both, size_t(w * h) / 10);
+    EXPECT_GE(double(agree), 0.999 * double(both));
+  }
+}
+
+// Depth colouring needs the whole frame's depth range: the scanline renders the whole frame then.
+TEST(CliStreaming, DepthColourRendersTheWholeFrame) {
+  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
+  const CliRun r = vsd("render --algo scanline --color depth --width 96 --height 64 --out sd.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const vsd::test::Png p = vsd::test::read_png(scratch() / "sd.png");
+  EXPECT_EQ(p.width, 96);
+  EXPECT_EQ(p.height, 64);
+}
+
+TEST(CliStreaming, WritesAreCheckedAndEmptyPicturesWarned) {
+  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
+  const std::string c = write("stream_cube.off", kCube).string();
+  const std::string args = "render " + c + " --algo scanline --width 2000 --height 1500";
+  expect_error(args + " --out /dev/full", {"/dev/full: cannot write: No space left on device"});
+  expect_error(args + " --ids /dev/full", {"/dev/full: cannot write: No space left on device"});
+  // A failed render leaves no half-written picture.
+  fs::remove(scratch() / "half.png");
+  expect_error(args + " --out half.png --depth /dev/full", {"/dev/full: cannot write"});
+  EXPECT_FALSE(fs::exists(scratch() / "half.png"));
+  const CliRun r = vsd("render " + c +
+                       " --algo scanline --width 64 --height 48 --eye 0,0,5 --target 0,0,10"
+                       " --far 100 --out away.png");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("vsd: warning: nothing is in view", 0), 0u) << r.err;
 }
 
 }  // namespace

@@ -11,24 +11,16 @@
 #include <string>
 #include <vector>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb/stb_image_write.h>
-#pragma GCC diagnostic pop
-
 #include "png_util.hpp"
+#include "test_util.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using vsd::test::error_of;
+using vsd::test::expect_contains;
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("vsd_writers_test_" + std::to_string(::getpid()));
@@ -41,17 +33,6 @@ std::string slurp(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// The error `f` throws, or "" when it throws none.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vsd::Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 bool same(const std::vector<vsd::Rgba8>& a, const std::vector<vsd::Rgba8>& b) {
@@ -102,15 +83,7 @@ TEST(Writers, WritePngDecodesAsTheStbEncoderDid) {
     const vsd::Frame f = pattern(64, 40, translucent);
     const fs::path ours = scratch("ours.png"), stb = scratch("stb.png");
     vsd::write_png(ours.string(), f);
-    const int channels = translucent ? 4 : 3;
-    std::vector<uint8_t> raw;
-    for (const vsd::Rgba8& c : f.color) {
-      raw.insert(raw.end(), {c.r, c.g, c.b, c.a});
-      if (!translucent) raw.pop_back();
-    }
-    ASSERT_NE(
-        stbi_write_png(stb.c_str(), f.width, f.height, channels, raw.data(), f.width * channels),
-        0);
+    ASSERT_TRUE(vsd::test::write_png_with_stb(stb, f.width, f.height, f.color));
     EXPECT_EQ(color_type(ours), color_type(stb));
     const vsd::test::Png a = vsd::test::read_png(ours), b = vsd::test::read_png(stb);
     ASSERT_EQ(a.width, f.width);
@@ -143,8 +116,7 @@ TEST(Writers, PngHasNoWidthLimitButThePngFormats) {
     png.finish();
     EXPECT_EQ(vsd::test::read_png(p).width, 70000);
   }
-  EXPECT_NE(error_of([] { vsd::PngWriter("a.png", 0, 5); }).find("a.png: cannot write a 0×5 PNG"),
-            std::string::npos);
+  expect_contains(error_of([] { vsd::PngWriter("a.png", 0, 5); }), "a.png: cannot write a 0×5 PNG");
 }
 
 TEST(Writers, NpyIsTheWholeFrameFormatByteForByte) {
@@ -156,7 +128,8 @@ TEST(Writers, NpyIsTheWholeFrameFormatByteForByte) {
     for (int y = 0; y < f.height; ++y) npy.write_row(std::span(f.face).subspan(size_t(y) * 5, 5));
     npy.finish();
   }
-  // NPY 1.0: magic, version, header length, the dict padded so the data starts at a multiple of 64, the data.
+  // NPY 1.0: magic, version, header length, the dict padded so the data starts at a multiple of 64,
+  // the data.
   std::string dict = "{'descr': '<i4', 'fortran_order': False, 'shape': (3, 5), }";
   dict.append(128 - 10 - dict.size() - 1, ' ');
   dict.push_back('\n');
@@ -209,17 +182,14 @@ TEST(Writers, UnfinishedOrWrongRowsLeaveNoFile) {
     png.write_row(row);
     EXPECT_TRUE(fs::exists(p));
     EXPECT_EQ(error_of([&] { png.finish(); }), p.string() + ": cannot write: 1 of 4 rows written");
-    EXPECT_NE(error_of([&] { png.write_row(std::span(row).first(7)); }).find("expected 8"),
-              std::string::npos);
+    expect_contains(error_of([&] { png.write_row(std::span(row).first(7)); }), "expected 8");
   }
   EXPECT_FALSE(fs::exists(p));
   {
     vsd::NpyWriter npy(q.string(), 8, 1, vsd::NpyWriter::Type::kInt32);
-    EXPECT_NE(error_of([&] { npy.write_row(std::vector<float>(8)); }).find("a row of depths"),
-              std::string::npos);
+    expect_contains(error_of([&] { npy.write_row(std::vector<float>(8)); }), "a row of depths");
     npy.write_row(std::vector<int32_t>(8));
-    EXPECT_NE(error_of([&] { npy.write_row(std::vector<int32_t>(8)); }).find("more rows"),
-              std::string::npos);
+    expect_contains(error_of([&] { npy.write_row(std::vector<int32_t>(8)); }), "more rows");
   }
   EXPECT_FALSE(fs::exists(q));
   EXPECT_EQ(error_of([] { vsd::PngWriter("/nonexistent/x.png", 4, 4); }),

@@ -11,35 +11,28 @@
 namespace vsd {
 
 struct NpyWriter::Impl {
-  OutputFile file;
-  int width, height;
+  RowFile out;
   Type type;
-  int rows = 0;
-  bool finished = false;
   std::vector<char> swapped;  // a row in little-endian order, on big-endian machines only
 
-  Impl(const std::string& path, int w, int h, Type t) : file(path), width(w), height(h), type(t) {}
+  Impl(const std::string& path, int w, int h, Type t) : out(path, w, h), type(t) {}
 
   // Values are 4 bytes either type; NPY's are little-endian.
   void write_row(const void* data, size_t size, Type given) {
     if (given != type) {
-      throw Error(file.error(std::string("a row of ") + (given == Type::kInt32 ? "ids" : "depths") +
-                             " for an array of " + (type == Type::kInt32 ? "ids" : "depths")));
+      throw Error(out.file.error(std::string("a row of ") +
+                                 (given == Type::kInt32 ? "ids" : "depths") + " for an array of " +
+                                 (type == Type::kInt32 ? "ids" : "depths")));
     }
-    if (finished || rows == height) throw Error(file.error("more rows than the height"));
-    if (size != static_cast<size_t>(width)) {
-      throw Error(file.error("a row of " + std::to_string(size) + " values, expected " +
-                             std::to_string(width)));
-    }
+    out.add_row(size);
     if constexpr (std::endian::native == std::endian::little) {
-      file.write(data, size * 4);
+      out.file.write(data, size * 4);
     } else {
       swapped.resize(size * 4);
       const char* in = static_cast<const char*>(data);
       for (size_t i = 0; i < size * 4; ++i) swapped[i] = in[i / 4 * 4 + 3 - i % 4];
-      file.write(swapped.data(), swapped.size());
+      out.file.write(swapped.data(), swapped.size());
     }
-    ++rows;
   }
 };
 
@@ -47,7 +40,7 @@ struct NpyWriter::Impl {
 // with spaces and a newline so that the data starts on a 64-byte boundary.
 NpyWriter::NpyWriter(const std::string& path, int width, int height, Type type)
     : impl_(std::make_unique<Impl>(path, width, height, type)) {
-  if (width < 0 || height < 0) throw Error(impl_->file.error("a negative shape"));
+  if (width < 0 || height < 0) throw Error(impl_->out.file.error("a negative shape"));
   std::string dict = std::string("{'descr': '") + (type == Type::kInt32 ? "<i4" : "<f4") +
                      "', 'fortran_order': False, 'shape': (" + std::to_string(height) + ", " +
                      std::to_string(width) + "), }";
@@ -59,7 +52,7 @@ NpyWriter::NpyWriter(const std::string& path, int width, int height, Type type)
   header.push_back(static_cast<char>(dict.size() & 0xff));
   header.push_back(static_cast<char>(dict.size() >> 8));
   header += dict;
-  impl_->file.write(header.data(), header.size());
+  impl_->out.file.write(header.data(), header.size());
 }
 
 NpyWriter::~NpyWriter() = default;
@@ -74,14 +67,7 @@ void NpyWriter::write_row(std::span<const float> row) {
 }
 
 void NpyWriter::finish() {
-  Impl& m = *impl_;
-  if (m.finished) return;
-  if (m.rows != m.height) {
-    throw Error(
-        m.file.error(std::to_string(m.rows) + " of " + std::to_string(m.height) + " rows written"));
-  }
-  m.file.close();
-  m.finished = true;
+  if (impl_->out.complete()) impl_->out.close();
 }
 
 namespace {

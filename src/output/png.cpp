@@ -17,28 +17,29 @@
 namespace vsd {
 
 struct PngWriter::Impl {
-  OutputFile file;
-  int width, height;
+  RowFile out;
   bool alpha;
-  int rows = 0;
-  bool finished = false;
   png_structp png = nullptr;
   png_infop info = nullptr;
   // What went wrong inside libpng, kept by its callbacks (which must not throw): a failed write's
   // errno, else libpng's own message.
   int write_errno = 0;
   char message[256] = "";
+  bool failed = false;
   std::vector<png_byte> row;  // one row as libpng takes it: RGB or RGBA bytes
 
-  Impl(const std::string& path, int w, int h, bool a) : file(path), width(w), height(h), alpha(a) {}
+  Impl(const std::string& path, int w, int h, bool a) : out(path, w, h), alpha(a) {}
   ~Impl() { png_destroy_write_struct(&png, &info); }
 
   // Runs one step of libpng, which reports errors by longjmp to the setjmp below. The step is a
   // captureless function and the callbacks hold no C++ objects, so the jump skips no destructor
   // and no exception ever crosses libpng's C frames: the error is thrown here, after the jump.
   void run(void (*step)(Impl&)) {
+    // After an error libpng's state is undefined: it is not called again.
+    if (failed) throw Error(out.file.error("an earlier write failed"));
     if (!guarded(*this, step)) {
-      throw Error(file.error(write_errno != 0 ? std::strerror(write_errno) : message));
+      failed = true;
+      throw Error(out.file.error(write_errno != 0 ? std::strerror(write_errno) : message));
     }
   }
   static bool guarded(Impl& impl, void (*step)(Impl&)) {
@@ -55,7 +56,7 @@ struct PngWriter::Impl {
   static void on_warning(png_structp, png_const_charp) {}
   static void on_write(png_structp png, png_bytep data, size_t size) {
     auto* impl = static_cast<Impl*>(png_get_io_ptr(png));
-    impl->write_errno = impl->file.try_write(data, size);
+    impl->write_errno = impl->out.file.try_write(data, size);
     if (impl->write_errno != 0) png_error(png, "write failed");
   }
   // libpng's default flush would fflush its io pointer as a FILE*; OutputFile::close flushes.
@@ -71,15 +72,15 @@ PngWriter::PngWriter(const std::string& path, int width, int height, bool alpha)
   Impl& m = *impl_;
   m.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &m, Impl::on_error, Impl::on_warning);
   if (m.png != nullptr) m.info = png_create_info_struct(m.png);
-  if (m.info == nullptr) throw Error(m.file.error("libpng could not start (out of memory)"));
+  if (m.info == nullptr) throw Error(m.out.file.error("libpng could not start (out of memory)"));
   m.row.resize(static_cast<size_t>(width) * (alpha ? 4 : 3));
   m.run([](Impl& i) {
     png_set_write_fn(i.png, &i, Impl::on_write, Impl::on_flush);
     // libpng refuses pictures over a million pixels wide or high unless told otherwise; the
     // format itself holds 2^31 - 1.
     png_set_user_limits(i.png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
-    png_set_IHDR(i.png, i.info, static_cast<png_uint_32>(i.width),
-                 static_cast<png_uint_32>(i.height), 8,
+    png_set_IHDR(i.png, i.info, static_cast<png_uint_32>(i.out.width),
+                 static_cast<png_uint_32>(i.out.height), 8,
                  i.alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB(i.png, i.info, PNG_sRGB_INTENT_PERCEPTUAL);
@@ -91,30 +92,20 @@ PngWriter::~PngWriter() = default;
 
 void PngWriter::write_row(std::span<const Rgba8> row) {
   Impl& m = *impl_;
-  if (m.finished || m.rows == m.height) throw Error(m.file.error("more rows than the height"));
-  if (row.size() != static_cast<size_t>(m.width)) {
-    throw Error(m.file.error("a row of " + std::to_string(row.size()) + " pixels, expected " +
-                             std::to_string(m.width)));
-  }
-  png_byte* out = m.row.data();
+  m.out.add_row(row.size());
+  png_byte* dst = m.row.data();
   for (const Rgba8& c : row) {
-    *out++ = c.r, *out++ = c.g, *out++ = c.b;
-    if (m.alpha) *out++ = c.a;
+    *dst++ = c.r, *dst++ = c.g, *dst++ = c.b;
+    if (m.alpha) *dst++ = c.a;
   }
   m.run([](Impl& i) { png_write_row(i.png, i.row.data()); });
-  ++m.rows;
 }
 
 void PngWriter::finish() {
   Impl& m = *impl_;
-  if (m.finished) return;
-  if (m.rows != m.height) {
-    throw Error(
-        m.file.error(std::to_string(m.rows) + " of " + std::to_string(m.height) + " rows written"));
-  }
+  if (!m.out.complete()) return;
   m.run([](Impl& i) { png_write_end(i.png, nullptr); });
-  m.file.close();
-  m.finished = true;
+  m.out.close();
 }
 
 void write_png(const std::string& path, const Frame& frame) {

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <string>
 
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -54,6 +55,24 @@ std::string OutputFile::error(const std::string& reason) const {
 }
 
 void OutputFile::fail(int err) const { throw Error(error(std::strerror(err != 0 ? err : EIO))); }
+
+void RowFile::add_row(size_t size) {
+  if (finished || rows == height) throw Error(file.error("more rows than the height"));
+  if (size != static_cast<size_t>(width)) {
+    throw Error(file.error("a row of " + std::to_string(size) + " values, expected " +
+                           std::to_string(width)));
+  }
+  ++rows;
+}
+
+bool RowFile::complete() const {
+  if (finished) return false;
+  if (rows != height) {
+    throw Error(
+        file.error(std::to_string(rows) + " of " + std::to_string(height) + " rows written"));
+  }
+  return true;
+}
 
 void write_file(const std::string& path, const void* data, size_t size) {
   OutputFile file(path);

@@ -34,6 +34,22 @@ class OutputFile {
   bool remove_on_failure_ = false;
 };
 
+// What a row writer (vsd::PngWriter, vsd::NpyWriter) keeps: the file, the picture's shape and the
+// rows written so far.
+struct RowFile {
+  OutputFile file;
+  int width, height;
+  int rows = 0;
+  bool finished = false;
+
+  RowFile(const std::string& path, int w, int h) : file(path), width(w), height(h) {}
+  // Throws vsd::Error unless a row of `size` values may come next; then counts it.
+  void add_row(size_t size);
+  // Throws vsd::Error unless every row came; false when finished already.
+  bool complete() const;
+  void close() { file.close(), finished = true; }
+};
+
 // Writes `size` bytes to `path` (replacing it), or to standard output when `path` is "-". Throws
 // vsd::Error("<path>: cannot write: <reason>").
 void write_file(const std::string& path, const void* data, size_t size);

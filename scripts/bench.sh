@@ -2,8 +2,9 @@
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same mesh and view, in one run, at
 # 1920x1080; then `vsd bench` on the same mesh; then vsd's ray caster against Embree on armadillo
 # and on a 9x9 grid of bunnies (6.1 million triangles); then BSP and depth sort against the
-# z-buffer, and their fragment growth over real meshes; then a BSP with a moving object. Results go
-# to bench-results/.
+# z-buffer, and their fragment growth over real meshes; then a BSP with a moving object; then the
+# peak memory of 8192^2 and 16384^2 renders, whole (zbuffer) and streamed (scanline). Results go to
+# bench-results/.
 set -euo pipefail
 build=${1:-build}
 meshes="${VSD_MESH_DIR:-$HOME/.cache/vsd/cgal/data/meshes}"
@@ -72,3 +73,32 @@ print(f"moving bunny by a static armadillo: bsp update {b['update_ms_median']:.2
       f"{z['frame_ms_median']:.2f} ms; tree built {b['stats']['tree_builds']:.0f} time(s) "
       f"over {b['frames']} moves")
 PY
+# Memory of a large picture: peak resident memory of a whole `vsd render` of armadillo, the
+# z-buffer (the whole frame: it declares 20 bytes a pixel, so 16384 x 16384 needs about 5.4 GB by
+# check_frame_size; 4.1 GiB peak measured with the row writers, on a 24 GiB machine) against the
+# scanline, which streams rows to the PNG as it finishes them (target: at most a quarter of the
+# z-buffer's). Each run is measured in a fresh python3, as ru_maxrss of its one child.
+peak_rss() {  # prints the peak resident memory of "$@" in MiB
+  python3 - "$@" <<'PY'
+import resource, subprocess, sys
+subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
+print(f"{resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024:.0f}")
+PY
+}
+have_scanline=1
+if ! grep -q '^scanline ' <<<"$("$build/bin/vsd" algos)"; then
+  echo "bench.sh: vsd has no scanline algorithm yet; the streamed render's memory is not measured" >&2
+  have_scanline=0
+fi
+for size in 8192 16384; do
+  z=$(peak_rss "$build/bin/vsd" render "$meshes/armadillo.off" --algo zbuffer --width "$size" \
+    --height "$size" --out "bench-results/memory_zbuffer_$size.png")
+  line="memory at ${size}x${size} (armadillo, --out PNG): zbuffer peak ${z} MiB"
+  if [ "$have_scanline" = 1 ]; then
+    s=$(peak_rss "$build/bin/vsd" render "$meshes/armadillo.off" --algo scanline --width "$size" \
+      --height "$size" --out "bench-results/memory_scanline_$size.png")
+    line+=", scanline (streamed) ${s} MiB = $(python3 -c "print(f'{$s / $z:.3f}')")x the zbuffer's"
+  fi
+  echo "$line"
+  rm -f bench-results/memory_*_"$size".png
+done

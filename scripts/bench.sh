@@ -85,20 +85,33 @@ subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
 print(f"{resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024:.0f}")
 PY
 }
-have_scanline=1
-if ! grep -q '^scanline ' <<<"$("$build/bin/vsd" algos)"; then
-  echo "bench.sh: vsd has no scanline algorithm yet; the streamed render's memory is not measured" >&2
-  have_scanline=0
-fi
 for size in 8192 16384; do
   z=$(peak_rss "$build/bin/vsd" render "$meshes/armadillo.off" --algo zbuffer --width "$size" \
     --height "$size" --out "bench-results/memory_zbuffer_$size.png")
-  line="memory at ${size}x${size} (armadillo, --out PNG): zbuffer peak ${z} MiB"
-  if [ "$have_scanline" = 1 ]; then
-    s=$(peak_rss "$build/bin/vsd" render "$meshes/armadillo.off" --algo scanline --width "$size" \
-      --height "$size" --out "bench-results/memory_scanline_$size.png")
-    line+=", scanline (streamed) ${s} MiB = $(python3 -c "print(f'{$s / $z:.3f}')")x the zbuffer's"
-  fi
-  echo "$line"
+  s=$(peak_rss "$build/bin/vsd" render "$meshes/armadillo.off" --algo scanline --width "$size" \
+    --height "$size" --out "bench-results/memory_scanline_$size.png")
+  echo "memory at ${size}x${size} (armadillo, --out PNG): zbuffer peak ${z} MiB, scanline" \
+    "(streamed) ${s} MiB = $(python3 -c "print(f'{$s / $z:.3f}')")x the zbuffer's"
   rm -f bench-results/memory_*_"$size".png
+done
+# The scan-line against the z-buffer on the same view, frame time at 1920x1080 on real meshes: the
+# edges method and the sorted spans, with the ratio to the z-buffer of the same run.
+echo "scan-line vs z-buffer, 1920x1080 (frame ms; ratio to the z-buffer):"
+for mesh in armadillo.off bunny00.off ChineseDragon-10kv.off fandisk.off elephant.off; do
+  "$build/bin/vsd" bench "$meshes/$mesh" --algo zbuffer,scanline --frames 10 --width 1920 \
+    --height 1080 --json "bench-results/scanline_${mesh%.off}.json" >/dev/null
+  "$build/bin/vsd" bench "$meshes/$mesh" --algo scanline --option method=sorted-spans --frames 10 \
+    --width 1920 --height 1080 --json "bench-results/scanline_spans_${mesh%.off}.json" >/dev/null
+  python3 - "bench-results/scanline_${mesh%.off}.json" \
+    "bench-results/scanline_spans_${mesh%.off}.json" "$mesh" <<'PY'
+import json, sys
+r = {x["algo"]: x for x in json.load(open(sys.argv[1]))["results"]}
+spans = json.load(open(sys.argv[2]))["results"][0]
+z, s = r["zbuffer"]["frame_ms_median"], r["scanline"]["frame_ms_median"]
+t = spans["frame_ms_median"]
+st = r["scanline"]["stats"]
+print(f"  {sys.argv[3]:24s} zbuffer {z:7.2f}  scanline {s:7.2f} ({s / z:4.2f}x)  sorted spans "
+      f"{t:7.2f} ({t / z:4.2f}x)  spans {st['spans']:.0f}, coherence reuses "
+      f"{st['coherence_reuses']:.0f} of {st['coherence_tries']:.0f} tries")
+PY
 done

@@ -463,17 +463,8 @@ TEST(Cli, DashWritesToStandardOutput) {
 }
 
 // Streaming (--algo scanline, which hands each row to the writers as it finishes): the same files
-// as the z-buffer's whole frame. Skipped until the scanline algorithm is registered.
-bool have_scanline() {
-  try {
-    return vsd::algorithm_info("scanline").capabilities.streaming_rows;
-  } catch (const vsd::Error&) {
-    return false;
-  }
-}
-
+// as the z-buffer's whole frame.
 TEST(CliStreaming, StreamedPicturesMatchTheZBuffers) {
-  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
   const int w = 320, h = 240;
   for (const std::string color : {"lambert", "ids"}) {
     SCOPED_TRACE(color);
@@ -512,11 +503,29 @@ TEST(CliStreaming, StreamedPicturesMatchTheZBuffers) {
     ASSERT_GT(both, size_t(w * h) / 10);
     EXPECT_GE(double(agree), 0.999 * double(both));
   }
+  // Streamed: no more rows in flight than the pipeline's buffers, however tall the picture.
+  const CliRun tall =
+      vsd("render --algo scanline --width 64 --height 3000 --out tall.png --stats tall.json");
+  ASSERT_EQ(tall.exit_code, 0) << tall.err;
+  const std::string stats = slurp(scratch() / "tall.json");
+  const size_t at = stats.find("\"rows_held_max\": ");
+  ASSERT_NE(at, std::string::npos) << stats;
+  EXPECT_LE(std::stoi(stats.substr(at + 17)), 256) << stats;
+}
+
+TEST(CliStreaming, ExplainRowPicksTheRow) {
+  const CliRun r = vsd(
+      "render --algo scanline --width 80 --height 60 --out e.png --explain ex_row --explain-row 7");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(slurp(scratch() / "ex_row" / "scanline_row.txt").find("scan line 7 of 60"),
+            std::string::npos);
+  expect_error("render --algo scanline --width 80 --height 60 --explain-row 60",
+               {"--explain-row 60", "0..59"});
+  expect_error("render --algo scanline --explain-row -1", {"--explain-row"});
 }
 
 // Depth colouring needs the whole frame's depth range: the scanline renders the whole frame then.
 TEST(CliStreaming, DepthColourRendersTheWholeFrame) {
-  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
   const CliRun r = vsd("render --algo scanline --color depth --width 96 --height 64 --out sd.png");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const vsd::test::Png p = vsd::test::read_png(scratch() / "sd.png");
@@ -525,7 +534,6 @@ TEST(CliStreaming, DepthColourRendersTheWholeFrame) {
 }
 
 TEST(CliStreaming, WritesAreCheckedAndEmptyPicturesWarned) {
-  if (!have_scanline()) GTEST_SKIP() << "no streaming scanline algorithm yet";
   const std::string c = write("stream_cube.off", kCube).string();
   const std::string args = "render " + c + " --algo scanline --width 2000 --height 1500";
   expect_error(args + " --out /dev/full", {"/dev/full: cannot write: No space left on device"});

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -21,6 +22,7 @@ struct RenderFlags {
   std::string scene, algo = "zbuffer", out = "vsd.png", ids, depth, svg, visible_polygons, stats,
                      explain;
   std::string color = "lambert";
+  int explain_row = -1;
   ViewFlags view;
 };
 
@@ -145,6 +147,11 @@ void run_render(const RenderFlags& f, Progress& progress) {
   std::unique_ptr<Algorithm> algo = make_algorithm(f.algo);
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;
+  options.explain_row = f.explain_row;
+  if (f.explain_row >= f.view.height) {
+    throw Error("--explain-row " + std::to_string(f.explain_row) + ": the picture has rows 0.." +
+                std::to_string(f.view.height - 1));
+  }
   options.vector_output = !f.svg.empty() || !f.visible_polygons.empty();
   check_options(algo->info(), options);
   const ShadeMode mode = f.color == "ids"     ? ShadeMode::kFaceIds
@@ -243,6 +250,9 @@ void add_render(CLI::App& app) {
                   "JSON: each face's exactly visible region as polygons, and its visible share");
   cmd->add_option("--stats", flags->stats, "statistics as JSON");
   cmd->add_option("--explain", flags->explain, "folder for pictures of the algorithm's inside");
+  cmd->add_option("--explain-row", flags->explain_row,
+                  "the row a scan-line explain describes (default: the middle one)")
+      ->check(whole_number(0, std::numeric_limits<int>::max()));
   flags->view.add_to(*cmd);
   cmd->callback([flags] {
     Progress progress;

@@ -175,16 +175,6 @@ TEST(BspTree, NodeCullingDropsWhatFacesAway) {
   EXPECT_EQ(front.face, test::render_with("zbuffer", s, v, o).face);
 }
 
-double agreement(const Frame& a, const Frame& b) {
-  size_t either = 0, same = 0;
-  for (size_t p = 0; p < a.face.size(); ++p) {
-    if (a.face[p] < 0 && b.face[p] < 0) continue;
-    ++either;
-    same += a.face[p] == b.face[p];
-  }
-  return either ? double(same) / double(either) : 1.0;
-}
-
 TEST(Bsp, EverySplitterAndTraversalDrawsTheRayCastersPicture) {
   const Scene s = default_scene();  // interpenetrating boxes and a cycle of three bars
   const View v = test::framed(s, 480, 360);
@@ -196,7 +186,7 @@ TEST(Bsp, EverySplitterAndTraversalDrawsTheRayCastersPicture) {
     RenderOptions o;
     o.params["splitter"] = splitter;
     const Frame back = bsp->render(v, o);
-    EXPECT_GE(agreement(back, rays), 0.999);
+    EXPECT_GE(test::face_agreement(back, rays), 0.999);
     EXPECT_GT(back.stats.get("splits"), 0.0);
     EXPECT_GE(back.stats.get("fragments_out"), back.stats.get("fragments_in"));
     o.params["traversal"] = "front-to-back";
@@ -222,13 +212,14 @@ TEST(BspDynamic, MovingADynamicObjectRebuildsNoTree) {
   EXPECT_EQ(before.stats.get("tree_builds"), 1.0);
   EXPECT_EQ(before.stats.get("dynamic_triangles"), 24.0);
   EXPECT_GT(before.stats.get("dynamic_pixels"), 1000.0);
-  EXPECT_GE(agreement(before, test::render_with("raycast", s, v)), 0.999);
+  EXPECT_GE(test::face_agreement(before, test::render_with("raycast", s, v)), 0.999);
   for (int step = 1; step <= 3; ++step) {
     s.objects[1].transform[3] += glm::vec4(0.15f, 0.0f, -0.1f, 0.0f);
     bsp->update(s);
     const Frame moved = bsp->render(v, {});
     EXPECT_EQ(moved.stats.get("tree_builds"), 1.0) << "step " << step;
-    EXPECT_GE(agreement(moved, test::render_with("raycast", s, v)), 0.999) << "step " << step;
+    EXPECT_GE(test::face_agreement(moved, test::render_with("raycast", s, v)), 0.999)
+        << "step " << step;
   }
   s.objects[2].transform[3] += glm::vec4(0.0f, 0.2f, 0.0f, 0.0f);  // a static object
   bsp->update(s);
@@ -249,7 +240,7 @@ TEST(BspDynamic, DynamicObjectThroughAWallAndTheNearPlane) {
   v.camera.near = 0.5;
   const Frame f = test::render_with("bsp", s, v);
   const Frame rays = test::render_with("raycast", s, v);
-  EXPECT_GE(agreement(f, rays), 0.999);
+  EXPECT_GE(test::face_agreement(f, rays), 0.999);
   EXPECT_GT(f.stats.get("dynamic_pixels"), 1000.0);
   EXPECT_EQ(
       f.stats.get("pixels_covered"),

@@ -203,16 +203,6 @@ TEST(ScanTables, DescribeListsCrossingsInOrder) {
   EXPECT_LT(in, out) << "the first crossing goes in";
 }
 
-double agreement(const Frame& a, const Frame& b) {
-  size_t either = 0, same = 0;
-  for (size_t p = 0; p < a.face.size(); ++p) {
-    if (a.face[p] < 0 && b.face[p] < 0) continue;
-    ++either;
-    same += a.face[p] == b.face[p];
-  }
-  return either ? double(same) / double(either) : 1.0;
-}
-
 TEST(Scanline, CoherenceChangesNothingButTheWork) {
   const Scene s = default_scene();
   const View v = test::framed(s, 400, 300);
@@ -228,7 +218,7 @@ TEST(Scanline, CoherenceChangesNothingButTheWork) {
   EXPECT_EQ(b.stats.get("coherence_tries"), 0.0);
 
   EXPECT_GT(a.stats.get("penetration_splits"), 0.0) << "the default scene's boxes interpenetrate";
-  EXPECT_GE(agreement(a, test::render_with("raycast", s, v)), 0.999);
+  EXPECT_GE(test::face_agreement(a, test::render_with("raycast", s, v)), 0.999);
 }
 
 TEST(Scanline, SortedSpansDrawTheSameFrame) {

@@ -114,6 +114,17 @@ inline Mesh box_mesh(glm::vec3 lo = glm::vec3(-1), glm::vec3 hi = glm::vec3(1)) 
 }
 
 // A w x h view whose camera frames the scene's bounds.
+// Of the pixels covered in either frame, the share with the same face id in both.
+inline double face_agreement(const Frame& a, const Frame& b) {
+  size_t either = 0, same = 0;
+  for (size_t p = 0; p < a.face.size(); ++p) {
+    if (a.face[p] < 0 && b.face[p] < 0) continue;
+    ++either;
+    same += a.face[p] == b.face[p];
+  }
+  return either ? double(same) / double(either) : 1.0;
+}
+
 inline View framed(const Scene& s, int w, int h) {
   View v;
   v.width = w;

@@ -4,7 +4,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/backface.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
 #include "raster/triangle_input.hpp"
@@ -20,24 +19,18 @@ using Key = DepthTraits<DepthFormat::kReversedFloat32>;
 }  // namespace
 
 void ObjectPass::set_objects(const Scene& scene) {
-  scene_ = triangulate(flatten(scene, ObjectSet::kDynamic));
-  faces_ = face_table(scene, scene_.flat);
-  planes_ = triangle_planes(scene_);
+  scene_.build(scene, flatten(scene, ObjectSet::kDynamic));
 }
 
 ObjectPassCounts ObjectPass::draw(const View& view, CullMode cull, Frame& frame,
                                   std::vector<int32_t>* shown) {
   ObjectPassCounts counts;
-  counts.triangles = scene_.triangles.size();
+  counts.triangles = scene_.triangles.triangles.size();
   if (empty()) return counts;
-  RasterInput input = triangle_input(scene_);
   std::vector<uint8_t> drawn;
-  if (cull != CullMode::kNone) {
-    size_t culled = 0;
-    drawn = cull_faces(faces_, view.camera, cull, culled);
-    input.drawn = drawn;
-    counts.culled = culled;
-  }
+  size_t culled = 0;
+  const RasterInput input = scene_.culled_input(view.camera, cull, drawn, culled);
+  counts.culled = culled;
   const int w = view.width;
   depth_.resize(frame.face.size());
   winner_.resize(frame.face.size());
@@ -63,7 +56,7 @@ ObjectPassCounts ObjectPass::draw(const View& view, CullMode cull, Frame& frame,
         if (shown) (*shown)[p] = -2;
       }
     }
-    c.shown = raster_.resolve_over(view, input, planes_, r, winner_.data(), frame);
+    c.shown = raster_.resolve_over(view, input, scene_.planes, r, winner_.data(), frame);
   });
   for (const ObjectPassCounts& c : tile_counts)
     counts.shown += c.shown, counts.uncovered += c.uncovered;

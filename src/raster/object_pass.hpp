@@ -13,9 +13,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/face_table.hpp"
-#include "core/triangle_scene.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/triangle_input.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/options.hpp"
@@ -35,7 +34,7 @@ class ObjectPass {
   // Takes the scene's dynamic mesh objects (Object::dynamic), in world space, keeping the scene's
   // face ids.
   void set_objects(const Scene& scene);
-  bool empty() const { return scene_.triangles.empty(); }
+  bool empty() const { return scene_.triangles.triangles.empty(); }
 
   // Draws the objects into `frame` (already resolved for `view`), in the caller's task arena.
   // With `shown`, pixels where an object wins are set to -2 there (for pictures).
@@ -43,9 +42,7 @@ class ObjectPass {
                         std::vector<int32_t>* shown = nullptr);
 
  private:
-  TriangleScene scene_;
-  FaceTable faces_;
-  std::vector<WorldPlane> planes_;  // per triangle
+  RasterScene scene_;
   Rasterizer raster_;
   std::vector<float> depth_;     // reversed float32 depth keys
   std::vector<int32_t> winner_;  // per pixel: the winning triangle, -1 none

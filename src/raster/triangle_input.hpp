@@ -1,18 +1,37 @@
-// A triangulated scene (core/triangle_scene) as the rasteriser's input: its triangles in scene
-// order, and their world planes for the exact-depth resolve.
+// A scene's triangles ready for the shared rasteriser: triangulated (core/triangle_scene), with the
+// face table culling needs, each triangle's world plane for the exact-depth resolve and the
+// rasteriser's input over them — what the z-buffer, the scan-line and the BSP's dynamic objects
+// all prepare once per scene.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
+#include "core/face_table.hpp"
 #include "core/triangle_scene.hpp"
 #include "raster/rasterizer.hpp"
+#include "vsd/camera.hpp"
+#include "vsd/options.hpp"
 
 namespace vsd {
 
-// Views `scene`'s arrays (which must outlive the input).
-RasterInput triangle_input(const TriangleScene& scene);
+struct RasterScene {
+  TriangleScene triangles;
+  FaceTable faces;
+  std::vector<WorldPlane> planes;  // per triangle: the cross product of two edges
+  RasterInput input;               // views `triangles`: scene order, nothing culled
 
-// Per triangle, its plane (unnormalised cross product of two edges), in parallel.
-std::vector<WorldPlane> triangle_planes(const TriangleScene& scene);
+  RasterScene() = default;
+  RasterScene(const RasterScene&) = delete;  // `input` points into `triangles`
+  RasterScene& operator=(const RasterScene&) = delete;
+
+  // The mesh objects of `flat` (flatten(scene, ...)), in parallel.
+  void build(const Scene& scene, FlatScene flat);
+
+  // The input for a view: with back- or front-face culling, the faces culled are marked in
+  // `drawn` (kept by the caller while the input is used) and counted in `culled`.
+  RasterInput culled_input(const Camera& camera, CullMode mode, std::vector<uint8_t>& drawn,
+                           size_t& culled) const;
+};
 
 }  // namespace vsd

@@ -24,11 +24,9 @@
 #include <tbb/task_arena.h>
 
 #include "algorithms/scanline/scan_tables.hpp"
-#include "core/backface.hpp"
 #include "core/progress.hpp"
 #include "core/ray_generator.hpp"
 #include "core/threads.hpp"
-#include "core/triangle_scene.hpp"
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
 #include "output/write_file.hpp"
@@ -58,22 +56,13 @@ class ScanLine final : public Algorithm {
   ScanLine() : Algorithm(scanline_info()) {}
 
  private:
-  void build_scene(const Scene& scene) override {
-    scene_ = triangulate(scene);
-    faces_ = face_table(scene, scene_.flat);
-    planes_ = triangle_planes(scene_);
-    input_ = triangle_input(scene_);
-  }
+  void build_scene(const Scene& scene) override { scene_.build(scene, flatten(scene)); }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
     const int w = view.width, h = view.height;
-    RasterInput input = input_;
     std::vector<uint8_t> drawn;
     size_t culled = 0;
-    if (options.cull != CullMode::kNone) {
-      drawn = cull_faces(faces_, view.camera, options.cull, culled);
-      input.drawn = drawn;
-    }
+    const RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
     const bool coherence = option(options, "coherence") == "on";
     const bool sorted = option(options, "method") == "sorted-spans";
     const bool streamed = bool(options.rows);
@@ -121,10 +110,10 @@ class ScanLine final : public Algorithm {
           st.row(y, row, kind);
           if (explain && y == explain_row_) {
             std::copy(row, row + w, explain_winners_.begin());
-            explain_text_ = st.describe(scene_.tri_face);
+            explain_text_ = st.describe(scene_.triangles.tri_face);
           }
           band_covered +=
-              raster_.resolve_row(rays, input, planes_, y, row, depth + size_t(y - r.y0) * w);
+              raster_.resolve_row(rays, input, scene_.planes, y, row, depth + size_t(y - r.y0) * w);
         }
         const std::lock_guard lock(stats_mutex);
         total.add(st.stats());
@@ -192,8 +181,8 @@ class ScanLine final : public Algorithm {
 
     const SetupCounts& setup = raster_.counts();
     Stats& s = frame.stats;
-    s.set("triangles", double(scene_.triangles.size()));
-    s.set("faces_degenerate", double(faces_.degenerate));
+    s.set("triangles", double(scene_.triangles.triangles.size()));
+    s.set("faces_degenerate", double(scene_.faces.degenerate));
     s.set("faces_culled", double(culled));
     s.set("triangles_clipped", double(setup.clipped));
     s.set("triangles_rejected", double(setup.rejected));
@@ -285,7 +274,7 @@ class ScanLine final : public Algorithm {
       const bool edge = x > 0 && explain_winners_[size_t(x - 1)] != prim;
       Rgba8 c{20, 24, 48, 255};
       if (prim >= 0) {
-        const uint32_t hash = uint32_t(scene_.tri_face[size_t(prim)]) * 2654435761u;
+        const uint32_t hash = uint32_t(scene_.triangles.tri_face[size_t(prim)]) * 2654435761u;
         c = heat_color(0.2 + 0.8 * double(hash >> 8) / double(1u << 24));
       }
       for (int y = h; y < h + strip; ++y) {
@@ -299,10 +288,7 @@ class ScanLine final : public Algorithm {
                   Legend{std::nullopt, "white ticks: span ends", {}}));
   }
 
-  TriangleScene scene_;
-  FaceTable faces_;
-  std::vector<WorldPlane> planes_;
-  RasterInput input_;
+  RasterScene scene_;
   Rasterizer raster_;
   std::vector<uint32_t> rank_;  // sorted spans: per primitive, its place front to back
   int explain_row_ = 0;

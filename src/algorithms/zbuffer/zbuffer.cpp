@@ -20,9 +20,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "core/backface.hpp"
 #include "core/threads.hpp"
-#include "core/triangle_scene.hpp"
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
@@ -49,12 +47,7 @@ class ZBuffer final : public Algorithm {
   ZBuffer() : Algorithm(zbuffer_info()) {}
 
  private:
-  void build_scene(const Scene& scene) override {
-    scene_ = triangulate(scene);
-    faces_ = face_table(scene, scene_.flat);
-    planes_ = triangle_planes(scene_);
-    input_ = triangle_input(scene_);
-  }
+  void build_scene(const Scene& scene) override { scene_.build(scene, flatten(scene)); }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
     switch (options.depth_format) {
@@ -86,11 +79,7 @@ class ZBuffer final : public Algorithm {
     int32_t* winner = frame.face.data();
     size_t culled = 0;
     std::vector<uint8_t> drawn;
-    RasterInput input = input_;
-    if (options.cull != CullMode::kNone) {
-      drawn = cull_faces(faces_, view.camera, options.cull, culled);
-      input.drawn = drawn;
-    }
+    const RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
     const bool bands = option(options, "bins") == "bands";
 
     tbb::task_arena arena(arena_threads(options.threads));
@@ -116,7 +105,7 @@ class ZBuffer final : public Algorithm {
           counts.max_tested =
               std::max(counts.max_tested, *std::max_element(row + r.x0, row + r.x1));
         }
-        counts.covered = raster.resolve(view, input, planes_, r, frame);
+        counts.covered = raster.resolve(view, input, scene_.planes, r, frame);
       });
     });
 
@@ -130,8 +119,8 @@ class ZBuffer final : public Algorithm {
     // beats the clear; depth complexity is averaged over them.
     const SetupCounts& setup = raster.counts();
     Stats& s = frame.stats;
-    s.set("triangles", double(scene_.triangles.size()));
-    s.set("faces_degenerate", double(faces_.degenerate));
+    s.set("triangles", double(scene_.triangles.triangles.size()));
+    s.set("faces_degenerate", double(scene_.faces.degenerate));
     s.set("faces_culled", double(culled));
     s.set("triangles_clipped", double(setup.clipped));
     s.set("triangles_rejected", double(setup.rejected));
@@ -175,10 +164,7 @@ class ZBuffer final : public Algorithm {
                                "fragments tested per pixel", "0: no fragment (background)"}));
   }
 
-  TriangleScene scene_;
-  FaceTable faces_;
-  std::vector<WorldPlane> planes_;  // per triangle
-  RasterInput input_;               // the scene's triangles in scene order
+  RasterScene scene_;  // the scene's triangles in scene order
   Rasterizer raster_;
   std::vector<float> zbuf32_;      // float32 and reversed-Z
   std::vector<uint32_t> zbuf32u_;  // 24- and 16-bit fixed point

@@ -183,6 +183,28 @@ TEST(ScanTables, PenetratingPlanesSplitTheSpan) {
   }
 }
 
+// The edge table hands triangles over by first row, each row's in drawing order: the active table
+// lists them in the order they entered.
+TEST(ScanTables, TrianglesEnterByFirstRowThenDrawingOrder) {
+  const Soup s = make_soup(32, 16, {{glm::dvec3(2, 5.2, 0), {20, 5.2, 0}, {4, 14, 0}},
+                                    {glm::dvec3(10, 2.2, 1), {30, 2.2, 1}, {12, 15, 1}},
+                                    {glm::dvec3(1, 2.7, 2), {9, 3, 2}, {2, 12, 2}}});
+  ASSERT_EQ(s.tris.size(), 3u);
+  ScanTables tables;
+  std::vector<const RasterTriangle*> all;
+  for (const RasterTriangle& t : s.tris) all.push_back(&t);
+  tables.begin_band(0, 16, 32, all, true);
+  std::vector<int32_t> row(32);
+  for (int y = 0; y <= 6; ++y) tables.row(y, row.data());
+  const std::vector<int32_t> face{10, 11, 12};
+  const std::string text = tables.describe(face);
+  const size_t first = text.find("#0 face 11"), second = text.find("#1 face 12"),
+               third = text.find("#2 face 10");
+  EXPECT_NE(first, std::string::npos) << text;
+  EXPECT_NE(second, std::string::npos) << text;
+  EXPECT_NE(third, std::string::npos) << text;
+}
+
 TEST(ScanTables, DescribeListsCrossingsInOrder) {
   const Soup s = make_soup(32, 16,
                            {{glm::dvec3(2, 2, 0), {20, 3, 0}, {4, 14, 0}},

@@ -36,4 +36,14 @@ RasterInput RasterScene::culled_input(const Camera& camera, CullMode mode,
   return in;
 }
 
+void RasterScene::set_stats(Stats& s, size_t culled, const SetupCounts& setup) const {
+  s.set("triangles", double(triangles.triangles.size()));
+  s.set("faces_degenerate", double(faces.degenerate));
+  s.set("faces_culled", double(culled));
+  s.set("triangles_clipped", double(setup.clipped));
+  s.set("triangles_rejected", double(setup.rejected));
+  s.set("triangles_rasterized", double(setup.rasterized));
+  s.set("triangles_degenerate", double(setup.degenerate));
+}
+
 }  // namespace vsd

@@ -11,6 +11,7 @@
 #include "core/triangle_scene.hpp"
 #include "raster/rasterizer.hpp"
 #include "vsd/camera.hpp"
+#include "vsd/frame.hpp"
 #include "vsd/options.hpp"
 
 namespace vsd {
@@ -32,6 +33,11 @@ struct RasterScene {
   // `drawn` (kept by the caller while the input is used) and counted in `culled`.
   RasterInput culled_input(const Camera& camera, CullMode mode, std::vector<uint8_t>& drawn,
                            size_t& culled) const;
+
+  // The statistics every rasterising algorithm reports of its triangles: triangles,
+  // faces_degenerate, faces_culled and the set-up counts (clipped, rejected, rasterized,
+  // degenerate).
+  void set_stats(Stats& stats, size_t culled, const SetupCounts& setup) const;
 };
 
 }  // namespace vsd

@@ -181,13 +181,7 @@ class ScanLine final : public Algorithm {
 
     const SetupCounts& setup = raster_.counts();
     Stats& s = frame.stats;
-    s.set("triangles", double(scene_.triangles.triangles.size()));
-    s.set("faces_degenerate", double(scene_.faces.degenerate));
-    s.set("faces_culled", double(culled));
-    s.set("triangles_clipped", double(setup.clipped));
-    s.set("triangles_rejected", double(setup.rejected));
-    s.set("triangles_rasterized", double(setup.rasterized));
-    s.set("triangles_degenerate", double(setup.degenerate));
+    scene_.set_stats(s, culled, setup);
     s.set("rows", double(total.rows));
     s.set("spans", double(total.spans));
     s.set("crossings", double(total.crossings));

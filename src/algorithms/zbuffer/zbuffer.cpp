@@ -119,13 +119,7 @@ class ZBuffer final : public Algorithm {
     // beats the clear; depth complexity is averaged over them.
     const SetupCounts& setup = raster.counts();
     Stats& s = frame.stats;
-    s.set("triangles", double(scene_.triangles.triangles.size()));
-    s.set("faces_degenerate", double(scene_.faces.degenerate));
-    s.set("faces_culled", double(culled));
-    s.set("triangles_clipped", double(setup.clipped));
-    s.set("triangles_rejected", double(setup.rejected));
-    s.set("triangles_rasterized", double(setup.rasterized));
-    s.set("triangles_degenerate", double(setup.degenerate));
+    scene_.set_stats(s, culled, setup);
     s.set("fragments_tested", double(total.depth.tested));
     s.set("fragments_written", double(total.depth.written));
     s.set("pixels_covered", double(total.covered));

@@ -231,7 +231,7 @@ TEST_P(Conventions, OptionsTheAlgorithmDoesNotHonourAreRefused) {
 // one at the origin, up to the float rounding of the corners, and every algorithm agrees with the
 // ray caster on it.
 TEST_P(Conventions, LargeCoordinatesGiveTheSamePicture) {
-  const Scene base = default_scene();
+  const Scene base = test::small_default_scene();
   const View base_view = test::framed(base, 320, 240);
   const size_t base_covered = covered(test::render_with(GetParam(), base, base_view));
   const std::pair<double, double> cases[] = {{1e6, 1}, {0, 1e5}, {1e6, 1e5}, {-1e6, 1e5}};
@@ -280,7 +280,7 @@ std::pair<size_t, size_t> agreement(const Frame& a, const Frame& b) {
 // with the camera framed automatically and given explicitly (the unit scene's, scaled), every
 // algorithm draws its own picture of the unit scene and agrees with the ray caster.
 TEST_P(Conventions, ExtremeScalesGiveTheSamePicture) {
-  const Scene base = default_scene();
+  const Scene base = test::small_default_scene();
   const View base_view = test::framed(base, 160, 120);
   const Frame base_ours = test::render_with(GetParam(), base, base_view);
   const double scales[] = {1e-30, 1e-20, 1e-10, 1e-5, 1e5, 1e10, 1e13, 1e17, 1e20, 1e30};
@@ -342,7 +342,7 @@ TEST_P(Conventions, CoordinatesNearFloatMaxGiveOnePictureOrARefusal) {
 // static environment once (the BSP tree) draw the dynamic objects apart, z-buffered into the same
 // frame; where two objects meet, the two ways may round a pixel differently.
 TEST_P(Conventions, DynamicObjectsGiveTheSamePicture) {
-  const Scene base = default_scene();
+  const Scene base = test::small_default_scene();
   const View v = test::framed(base, 320, 240);
   const Frame all_static = test::render_with(GetParam(), base, v);
   for (const int every : {1, 2, 3}) {
@@ -367,7 +367,7 @@ TEST_P(Conventions, DynamicObjectsGiveTheSamePicture) {
 // object, moving a static one, making an object dynamic, and growing a dynamic object's mesh
 // (which shifts the face ids of the objects after it).
 TEST_P(Conventions, UpdateGivesTheFramesOfAFreshBuild) {
-  Scene s = default_scene();
+  Scene s = test::small_default_scene();
   s.objects[1].dynamic = true;
   const View v = test::framed(s, 240, 180);
   auto algo = make_algorithm(GetParam());

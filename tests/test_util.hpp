@@ -17,6 +17,7 @@
 
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
+#include "vsd/io.hpp"
 #include "vsd/scene.hpp"
 
 namespace vsd::test {
@@ -114,6 +115,15 @@ inline Mesh box_mesh(glm::vec3 lo = glm::vec3(-1), glm::vec3 hi = glm::vec3(1)) 
 }
 
 // A w x h view whose camera frames the scene's bounds.
+// The default scene without the real mesh it gains when CGAL's meshes are there (its first seven
+// objects: the ground, the interpenetrating boxes and sheet, the cycle of sticks): the same
+// adversarial cases at a small fraction of the faces, for tests that render it many times.
+inline Scene small_default_scene() {
+  Scene s = default_scene();
+  if (s.objects.size() > 7) s.objects.resize(7);
+  return s;
+}
+
 // Of the pixels covered in either frame, the share with the same face id in both.
 inline double face_agreement(const Frame& a, const Frame& b) {
   size_t either = 0, same = 0;

@@ -20,7 +20,9 @@ void RasterScene::build(const Scene& scene, FlatScene flat) {
   static_assert(sizeof(glm::uvec3) == 3 * sizeof(uint32_t));
   input = {};
   input.positions = triangles.flat.positions;
-  input.corners = {&triangles.triangles.data()->x, 3 * triangles.triangles.size()};
+  // Not &data()->x: with no triangles data() is null, and a member access through it undefined.
+  input.corners = {reinterpret_cast<const uint32_t*>(triangles.triangles.data()),
+                   3 * triangles.triangles.size()};
   input.face = triangles.tri_face;
 }
 

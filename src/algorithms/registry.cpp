@@ -5,6 +5,7 @@
 #include "algorithms/depthsort/depthsort.hpp"
 #include "algorithms/raycast/raycast.hpp"
 #include "algorithms/scanline/scanline.hpp"
+#include "algorithms/warnock/warnock.hpp"
 #include "algorithms/zbuffer/zbuffer.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
@@ -23,7 +24,8 @@ constexpr Entry kEntries[] = {
     {raycast_info, make_raycast},
     {depthsort_info, make_depthsort},
     {bsp_info, make_bsp},
-    {scanline_info, make_scanline}};
+    {scanline_info, make_scanline},
+    {warnock_info, make_warnock}};
 
 }  // namespace
 

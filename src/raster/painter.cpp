@@ -85,7 +85,8 @@ PaintCounts Painter::paint(const View& world_view, std::span<const uint32_t> ord
 }
 
 void project_fragments(const View& view, const Fragments& fragments,
-                       std::span<const uint32_t> order, PolygonList& out) {
+                       std::span<const uint32_t> order, PolygonList& out,
+                       std::vector<uint32_t>* source) {
   const Camera& cam = view.camera;
   const glm::dmat4 mvp =
       projection_matrix(cam, double(view.width) / view.height) * view_matrix(cam);
@@ -120,6 +121,7 @@ void project_fragments(const View& view, const Fragments& fragments,
           float(perspective ? c.w : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near))));
     }
     out.add(fragments.face[f], pixels, depth);
+    if (source) source->push_back(f);
   }
 }
 

@@ -55,8 +55,10 @@ class Painter {
 // Appends fragments `order` of `fragments`, clipped to the view volume and projected to pixel
 // coordinates with their view-axis depths, to `out` in that order (what is wholly outside is left
 // out). The clip is Sutherland-Hodgman in clip space, each edge cut from its inside corner, so
-// fragments that share an edge keep sharing it.
+// fragments that share an edge keep sharing it. With `source`, each polygon appended gets there
+// the index of the fragment it came from.
 void project_fragments(const View& view, const Fragments& fragments,
-                       std::span<const uint32_t> order, PolygonList& out);
+                       std::span<const uint32_t> order, PolygonList& out,
+                       std::vector<uint32_t>* source = nullptr);
 
 }  // namespace vsd

@@ -100,42 +100,13 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-// One row's resolve: pixels [x0, x1) of row y; winner[x] is a primitive index or -1. Pixels with
-// an index get its face id and depth in face[x] and depth[x] (winner may be face itself), the
-// others are left to empty(x).
 template <class Empty>
 size_t Rasterizer::resolve_span(const RayGenerator& rays, const RasterInput& input,
                                 std::span<const WorldPlane> planes, int y, int x0, int x1,
                                 const int32_t* winner, int32_t* face, float* depth,
                                 Empty&& empty) const {
-  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
-  const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
-  size_t covered = 0;
-  for (int x = x0; x < x1;) {
-    const int32_t prim = winner[x];
-    if (prim < 0) {
-      empty(x);
-      ++x;
-      continue;
-    }
-    // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
-    // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
-    // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
-    const WorldPlane& pl = planes[size_t(prim)];
-    const double num0 = pl.d - glm::dot(pl.n, r00.origin), num_x = -glm::dot(pl.n, ox);
-    const double den0 = glm::dot(pl.n, r00.direction), den_x = glm::dot(pl.n, dx);
-    // Kept in the primitive's own depth range: a primitive seen nearly edge-on covers pixel
-    // centres only through snapping, and there the ray grazes its plane.
-    const glm::vec2 range = range_[size_t(prim)];
-    const int32_t id = input.face[size_t(prim)];
-    for (; x < x1 && winner[x] == prim; ++x) {
-      const double d = (num0 + num_x * x) / (den0 + den_x * x);
-      depth[x] = std::clamp(std::isfinite(d) ? float(d) : range.y, range.x, range.y);
-      face[x] = id;
-      ++covered;
-    }
-  }
-  return covered;
+  return resolve_pixels(rays, planes, range_, input.face, y, x0, x1, winner, face, depth,
+                        std::forward<Empty>(empty));
 }
 
 size_t Rasterizer::resolve(const View& view, const RasterInput& input,

@@ -12,6 +12,8 @@
 // depth range.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -49,6 +51,45 @@ struct WorldPlane {
   glm::dvec3 n{0.0};
   double d = 0;
 };
+
+// The exact-depth resolve of row y's pixels [x0, x1) (DESIGN.md's depth convention): where
+// winner[x] is a primitive index (>= 0), face[x] becomes face_of[primitive] and depth[x] the
+// view-axis depth at which the pixel-centre ray meets planes[primitive], clamped to
+// range[primitive] (a primitive seen nearly edge-on covers pixel centres only through snapping,
+// and there the ray grazes its plane); the other pixels are left to empty(x). `winner` may be
+// `face` itself. Returns the pixels resolved. `rays` is RayGenerator(view).
+template <class Empty>
+size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> planes,
+                      std::span<const glm::vec2> range, std::span<const int32_t> face_of, int y,
+                      int x0, int x1, const int32_t* winner, int32_t* face, float* depth,
+                      Empty&& empty) {
+  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
+  const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
+  size_t covered = 0;
+  for (int x = x0; x < x1;) {
+    const int32_t prim = winner[x];
+    if (prim < 0) {
+      empty(x);
+      ++x;
+      continue;
+    }
+    // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
+    // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
+    // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
+    const WorldPlane& pl = planes[size_t(prim)];
+    const double num0 = pl.d - glm::dot(pl.n, r00.origin), num_x = -glm::dot(pl.n, ox);
+    const double den0 = glm::dot(pl.n, r00.direction), den_x = glm::dot(pl.n, dx);
+    const glm::vec2 r = range[size_t(prim)];
+    const int32_t id = face_of[size_t(prim)];
+    for (; x < x1 && winner[x] == prim; ++x) {
+      const double d = (num0 + num_x * x) / (den0 + den_x * x);
+      depth[x] = std::clamp(std::isfinite(d) ? float(d) : r.y, r.x, r.y);
+      face[x] = id;
+      ++covered;
+    }
+  }
+  return covered;
+}
 
 // A tile: pixels [x0, x1) x [y0, y1).
 struct TileRect {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "vsd/export.hpp"
 #include "vsd/frame.hpp"
 #include "vsd/options.hpp"
@@ -48,5 +50,17 @@ struct FlatColors {
   Rgba8 background;
 };
 VSD_API FlatColors flat_colors(const Scene& scene, const View& view);
+
+// The same colours in linear RGB, before encoding: for algorithms that average colours over a
+// pixel (Warnock's sub-pixel areas), as a supersampling ray caster averages radiance.
+struct LinearFlatColors {
+  std::vector<glm::dvec3> face;
+  glm::dvec3 background{0.0};
+};
+VSD_API LinearFlatColors linear_flat_colors(const Scene& scene, const View& view);
+
+// Linear RGB in [0, 1] (clamped) to 8-bit sRGB (IEC 61966-2-1), opaque.
+VSD_API uint8_t encode_srgb(double linear);
+VSD_API Rgba8 encode_srgb(const glm::dvec3& linear);
 
 }  // namespace vsd

@@ -20,17 +20,6 @@ uint8_t to_byte(double v) {
   return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
 }
 
-// IEC 61966-2-1 transfer function.
-uint8_t encode_srgb(double linear) {
-  linear = std::clamp(linear, 0.0, 1.0);
-  return to_byte(linear <= 0.0031308 ? 12.92 * linear
-                                     : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
-}
-
-Rgba8 encode_srgb(const glm::dvec3& c) {
-  return {encode_srgb(c.r), encode_srgb(c.g), encode_srgb(c.b)};
-}
-
 // A finaliser (splitmix64) so neighbouring ids get unrelated bits.
 uint64_t mix(uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -92,13 +81,16 @@ class Lambert {
     to_light_ = len > 0 ? -glm::dvec3(light.direction) / len : glm::dvec3(0.0);
     ambient_ = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
   }
-  Rgba8 operator()(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
+  glm::dvec3 linear(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
     if (glm::dot(n, to_face) > 0) n = -n;  // the side the viewer sees
     const uint32_t m = table_.material[face];
     const glm::vec3 c =
         m < scene_.materials.size() ? scene_.materials[m].base_color : Material{}.base_color;
-    return encode_srgb(glm::dvec3(c) * glm::dvec3(scene_.light.color) *
-                       (ambient_ + (1.0 - ambient_) * std::max(0.0, glm::dot(n, to_light_))));
+    return glm::dvec3(c) * glm::dvec3(scene_.light.color) *
+           (ambient_ + (1.0 - ambient_) * std::max(0.0, glm::dot(n, to_light_)));
+  }
+  Rgba8 operator()(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
+    return encode_srgb(linear(face, n, to_face));
   }
 
  private:
@@ -109,15 +101,23 @@ class Lambert {
 };
 
 // Polygons are flat: one colour per face (a sphere's, from its zero normal, is the ambient
-// fallback for a pixel without a finite depth).
-std::vector<Rgba8> face_colors(const View& view, const FaceTable& table, const Lambert& lit) {
+// fallback for a pixel without a finite depth), linear.
+std::vector<glm::dvec3> face_linear_colors(const View& view, const FaceTable& table,
+                                           const Lambert& lit) {
   const bool perspective = view.camera.projection == Projection::kPerspective;
   const glm::dvec3 forward = camera_basis(view.camera).forward;
-  std::vector<Rgba8> colors(table.normal.size());
+  std::vector<glm::dvec3> colors(table.normal.size());
   for (size_t f = 0; f < colors.size(); ++f) {
     const glm::dvec3 to_face = perspective ? glm::dvec3(table.point[f]) - view.camera.eye : forward;
-    colors[f] = lit(f, glm::dvec3(table.normal[f]), to_face);
+    colors[f] = lit.linear(f, glm::dvec3(table.normal[f]), to_face);
   }
+  return colors;
+}
+
+std::vector<Rgba8> face_colors(const View& view, const FaceTable& table, const Lambert& lit) {
+  const std::vector<glm::dvec3> linear = face_linear_colors(view, table, lit);
+  std::vector<Rgba8> colors(linear.size());
+  for (size_t f = 0; f < colors.size(); ++f) colors[f] = encode_srgb(linear[f]);
   return colors;
 }
 
@@ -213,6 +213,21 @@ void RowShader::shade(const FrameRow& row, std::span<Rgba8> color) const {
     const double len = glm::length(n);
     color[x] = (*m.lit)(f, len > 0 ? n / len : glm::dvec3(0.0), ray.direction);
   }
+}
+
+uint8_t encode_srgb(double linear) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  return to_byte(linear <= 0.0031308 ? 12.92 * linear
+                                     : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
+}
+
+Rgba8 encode_srgb(const glm::dvec3& c) {
+  return {encode_srgb(c.r), encode_srgb(c.g), encode_srgb(c.b)};
+}
+
+LinearFlatColors linear_flat_colors(const Scene& scene, const View& view) {
+  const FaceTable table = face_table(scene, flatten(scene));
+  return {face_linear_colors(view, table, Lambert(scene, table)), glm::dvec3(scene.background)};
 }
 
 FlatColors flat_colors(const Scene& scene, const View& view) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,39 @@ TEST(Adversarial, SliversHorizontalEdgesAndPixelCentres) {
   Scene s;
   test::add_mesh_object(s, b.mesh);
   check({"slivers and pixel centres", s, test::pixel_view(400, 300), CullMode::kNone, true});
+}
+
+// A wall surrounding the whole view, a thousand triangles smaller than a pixel scattered in
+// front of it, two quads piercing each other and a floor running behind the eye through the near
+// plane: what an area subdivision finds easiest (the wall) and hardest (the specks), seen in
+// perspective.
+TEST(Adversarial, SurroundingWallSubPixelSpecksAndNearPlane) {
+  Mesh m;
+  const auto quad = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
+    const auto i = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {a, b, c, d});
+    m.add_face({i, i + 1, i + 2, i + 3});
+  };
+  quad({-100, -100, -20}, {100, -100, -20}, {100, 100, -20}, {-100, 100, -20});  // the wall
+  quad({-3, -1, -8}, {3, -1, -4}, {3, 2, -4}, {-3, 2, -8});                      // two piercing
+  quad({-3, -1, -4}, {3, -1, -8}, {3, 2, -8}, {-3, 2, -4});
+  quad({-6, -2, 4}, {6, -2, 4}, {6, -2, -19}, {-6, -2, -19});  // the floor, behind the eye too
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4, 4), du(-0.0015, 0.0015);
+  for (int k = 0; k < 1000; ++k) {
+    const glm::dvec3 p(u(rng), u(rng) * 0.6, -3 - 0.3 * std::abs(u(rng)));
+    const auto i = uint32_t(m.positions.size());
+    for (int c = 0; c < 3; ++c) m.positions.emplace_back(p + glm::dvec3(du(rng), du(rng), 0));
+    m.add_face({i, i + 1, i + 2});
+  }
+  Scene s;
+  test::add_mesh_object(s, m);
+  View v;
+  v.width = 800, v.height = 600;
+  v.camera.eye = {0, 0, 0};
+  v.camera.target = {0, 0, -1};
+  v.camera.near = 0.05, v.camera.far = 50;
+  check({"wall, specks, near plane", s, v});
 }
 
 // Three long quads in a cycle and two quads crossing along a line, close up.

@@ -35,18 +35,11 @@
 #include "core/progress.hpp"
 #include "core/threads.hpp"
 #include "vsd/error.hpp"
+#include "vsd/shade.hpp"
 
 namespace vsd::raycast {
 
 namespace {
-
-// IEC 61966-2-1 transfer function, as vsd::shade encodes.
-uint8_t encode_srgb(double linear) {
-  linear = std::clamp(linear, 0.0, 1.0);
-  const double v =
-      linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-  return static_cast<uint8_t>(std::lround(v * 255.0));
-}
 
 // The ray parameter of a secondary ray is world distance; this is its upper bound.
 constexpr float kFar = std::numeric_limits<float>::infinity();
@@ -251,8 +244,7 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
           }
         }
         sum /= double(n * n);
-        frame.color[frame.pixel(x, y)] = {encode_srgb(sum.r), encode_srgb(sum.g),
-                                          encode_srgb(sum.b), 255};
+        frame.color[frame.pixel(x, y)] = encode_srgb(sum);
       }
       progress.step();
     });

@@ -40,6 +40,7 @@
 #include "raster/rasterizer.hpp"
 #include "raster/triangle_setup.hpp"
 #include "vsd/io.hpp"
+#include "vsd/shade.hpp"
 
 namespace vsd {
 
@@ -239,6 +240,7 @@ class Warnock final : public Algorithm {
 
  private:
   void build_scene(const Scene& scene) override {
+    scene_ = scene;  // for the anti-aliased colour (the shading's per-face colours)
     const FlatScene flat = flatten(scene);
     faces_ = face_table(scene, flat);
     fragments_ = convex_fragments(flat, degenerate_);
@@ -278,18 +280,52 @@ class Warnock final : public Algorithm {
     if (explain) rules_.assign(size_t(w) * h, 0), leaves_.assign(size_t(w) * h, 0);
     Counts total;
     tbb::task_arena arena(arena_threads(options.threads));
-    arena.execute([&] {
-      std::vector<uint32_t> idx(list_.size());
-      for (uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
-      Subdivision sub(list_, polys_, w, frame.face.data(), explain ? rules_.data() : nullptr,
-                      explain ? leaves_.data() : nullptr);
-      tbb::task_group tasks;
-      std::mutex merge;
-      Counts root;
-      sub.area(idx, 0, 0, w, h, 0, uint32_t(idx.size()), 0, root, tasks, merge, total);
-      tasks.wait();
-      total.add(root);
-    });
+    const auto subdivide = [&](const PolygonList& list, const std::vector<Polygon>& polys, int sw,
+                               int sh, int32_t* winner, bool pictures, Counts& into) {
+      arena.execute([&] {
+        std::vector<uint32_t> idx(list.size());
+        for (uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
+        Subdivision sub(list, polys, sw, winner, pictures ? rules_.data() : nullptr,
+                        pictures ? leaves_.data() : nullptr);
+        tbb::task_group tasks;
+        std::mutex merge;
+        Counts root;
+        sub.area(idx, 0, 0, sw, sh, 0, uint32_t(idx.size()), 0, root, tasks, merge, into);
+        tasks.wait();
+        into.add(root);
+      });
+    };
+    subdivide(list_, polys_, w, h, frame.face.data(), explain, total);
+    const int n = options.samples;
+    Counts sub_pixel;
+    if (n > 1) {
+      // Anti-aliasing: the same subdivision on a grid n times finer, whose "pixel" centres are the
+      // n x n samples of each pixel; a pixel's colour is the mean of its samples' linear colours.
+      // Corners scaled by the integer n stay on the 1/256 grid, so the fill rule is exact there
+      // too; the key planes scale with them.
+      PolygonList fine = list_;
+      for (glm::dvec2& c : fine.points) c *= double(n);
+      std::vector<Polygon> fine_polys = polys_;
+      for (Polygon& p : fine_polys) p.a /= n, p.b /= n;
+      std::vector<int32_t> samples(size_t(w) * n * size_t(h) * n);
+      subdivide(fine, fine_polys, w * n, h * n, samples.data(), false, sub_pixel);
+      const LinearFlatColors colors = linear_flat_colors(scene_, view);
+      frame.color.resize(size_t(w) * h);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          glm::dvec3 sum(0.0);
+          for (int j = 0; j < n; ++j) {
+            const int32_t* row =
+                samples.data() + (size_t(y) * n + j) * size_t(w) * n + size_t(x) * n;
+            for (int i = 0; i < n; ++i) {
+              sum +=
+                  row[i] < 0 ? colors.background : colors.face[size_t(list_.face[size_t(row[i])])];
+            }
+          }
+          frame.color[frame.pixel(x, y)] = encode_srgb(sum / double(n * n));
+        }
+      }
+    }
     // The exact-depth resolve, from each polygon's fragment's world plane.
     std::vector<WorldPlane> planes(list_.size());
     for (size_t i = 0; i < list_.size(); ++i) planes[i] = planes_[source_[i]];
@@ -324,6 +360,12 @@ class Warnock final : public Algorithm {
     s.set("polygons_reclassified", double(total.reclassified));
     s.set("depth_comparisons", double(total.depth_comparisons));
     s.set("pixels_covered", double(covered));
+    if (n > 1) {
+      uint64_t fine_areas = 0;
+      for (int l = 0; l < kMaxLevels; ++l) fine_areas += sub_pixel.areas[size_t(l)];
+      s.set("subpixel_areas", double(fine_areas));
+      s.set("subpixel_samples", double(uint64_t(w) * h * uint64_t(n) * n));
+    }
     if (explain) write_explain(options.explain_dir, view, frame);
   }
 
@@ -404,6 +446,7 @@ class Warnock final : public Algorithm {
               explain_picture(pic, "Warnock: the final areas and their rules", legend));
   }
 
+  Scene scene_;
   FaceTable faces_;
   Fragments fragments_;
   size_t degenerate_ = 0;
@@ -424,6 +467,7 @@ const AlgorithmInfo& warnock_info() {
                     "Warnock area subdivision: quadrants until each area is simple, Blinn's "
                     "triage table (Warnock 1969)",
                     {}};
+    i.capabilities.supersampling = true;
     return i;
   }();
   return info;

@@ -111,6 +111,8 @@ bool meets_open_rect(const glm::dvec2& a, const glm::dvec2& b, const Rect& r) {
   return hi > 0 && lo < 0;
 }
 
+}  // namespace
+
 bool has_area(std::span<const glm::dvec2> p) {
   size_t k = 1;
   while (k < p.size() && p[k] == p[0]) ++k;
@@ -120,10 +122,12 @@ bool has_area(std::span<const glm::dvec2> p) {
   return false;
 }
 
-}  // namespace
-
 RectRelation classify_rect(std::span<const glm::dvec2> polygon, const Rect& r) {
   if (!has_area(polygon)) return RectRelation::kDisjoint;
+  return classify_rect_with_area(polygon, r);
+}
+
+RectRelation classify_rect_with_area(std::span<const glm::dvec2> polygon, const Rect& r) {
   bool contained = true, crosses = false;
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i) {

@@ -44,5 +44,10 @@ enum class RectRelation : uint8_t {
                   // equal to the rectangle is surrounding, not contained
 };
 RectRelation classify_rect(std::span<const glm::dvec2> polygon, const Rect& r);
+// Whether the polygon has area: some three corners not collinear (exact).
+bool has_area(std::span<const glm::dvec2> polygon);
+// The same classification for a polygon known to have area (a caller classifying it against many
+// rectangles tests that once).
+RectRelation classify_rect_with_area(std::span<const glm::dvec2> polygon, const Rect& r);
 
 }  // namespace vsd

@@ -60,6 +60,8 @@ struct Polygon {
   uint32_t first = 0, count = 0;
   double a = 0, b = 0, c = 0;
   bool reversed = false;  // its corners run the other way from the rasteriser's winding
+  bool flat = false;      // no area on the screen
+  Rect bounds;            // of its corners
 };
 
 struct Counts {
@@ -98,7 +100,7 @@ class Subdivision {
     for (uint32_t k = s; k < j;) {
       const Polygon& p = polys_[idx[k]];
       ++counts.reclassified;
-      switch (classify_rect({list_.points.data() + p.first, p.count}, rect)) {
+      switch (classify(p, rect)) {
         case RectRelation::kSurrounding:
           std::swap(idx[k], idx[i]), ++i, ++k;
           break;
@@ -155,6 +157,21 @@ class Subdivision {
   }
 
  private:
+  // The exact classification, after the two cases the bounds decide alone: bounds outside the
+  // open rectangle (disjoint: touching counts as outside) and bounds inside the closed one.
+  RectRelation classify(const Polygon& p, const Rect& r) const {
+    const Rect& b = p.bounds;
+    if (b.max.x <= r.min.x || b.min.x >= r.max.x || b.max.y <= r.min.y || b.min.y >= r.max.y) {
+      return RectRelation::kDisjoint;
+    }
+    if (b.min.x >= r.min.x && b.max.x <= r.max.x && b.min.y >= r.min.y && b.max.y <= r.max.y) {
+      const bool equal = b.min == r.min && b.max == r.max;  // could be the rectangle itself
+      if (!equal) return p.flat ? RectRelation::kDisjoint : RectRelation::kContained;
+    }
+    if (p.flat) return RectRelation::kDisjoint;
+    return classify_rect_with_area({list_.points.data() + p.first, p.count}, r);
+  }
+
   double key(uint32_t p, double x, double y) const {
     const Polygon& q = polys_[p];
     return q.a * x + q.b * y + q.c;
@@ -306,7 +323,10 @@ class Warnock final : public Algorithm {
       PolygonList fine = list_;
       for (glm::dvec2& c : fine.points) c *= double(n);
       std::vector<Polygon> fine_polys = polys_;
-      for (Polygon& p : fine_polys) p.a /= n, p.b /= n;
+      for (Polygon& p : fine_polys) {
+        p.a /= n, p.b /= n;
+        p.bounds.min *= double(n), p.bounds.max *= double(n);
+      }
       std::vector<int32_t> samples(size_t(w) * n * size_t(h) * n);
       subdivide(fine, fine_polys, w * n, h * n, samples.data(), false, sub_pixel);
       const LinearFlatColors colors = linear_flat_colors(scene_, view);
@@ -394,8 +414,10 @@ class Warnock final : public Algorithm {
       if (a > best) best = a, third = k;
     }
     p.reversed = area < 0;
+    p.bounds = bounds_of({c, p.count});
+    p.flat = !has_area({c, p.count});
     ranges_[i] = {lo * (1 - 0x1p-22f), hi * (1 + 0x1p-22f)};
-    if (best == 0) {  // no area on the screen: a constant key (it covers no pixel centre)
+    if (p.flat || best == 0) {  // no area on the screen: a constant key (it covers no centre)
       p.c = vp.depth_key(d[0]);
       return p;
     }

@@ -115,3 +115,32 @@ print(f"  {sys.argv[3]:24s} zbuffer {z:7.2f}  scanline {s:7.2f} ({s / z:4.2f}x) 
       f"{st['coherence_reuses']:.0f} of {st['coherence_tries']:.0f} tries")
 PY
 done
+# Warnock against the z-buffer: on real meshes (many small polygons, its worst case) and on a few
+# large polygons (its best), then how the count of areas grows with polygons and with resolution.
+echo "warnock vs z-buffer, 1920x1080 (frame ms; ratio to the z-buffer; areas visited):"
+for scene in scenes/two_boxes.json "$meshes/bunny00.off" "$meshes/armadillo.off" \
+             "$meshes/ChineseDragon-10kv.off"; do
+  name=$(basename "$scene")
+  "$build/bin/vsd" bench "$scene" --algo zbuffer,warnock --frames 5 --width 1920 --height 1080 \
+    --json "bench-results/warnock_${name%.*}.json" >/dev/null
+  python3 - "bench-results/warnock_${name%.*}.json" "$name" <<'PY'
+import json, sys
+r = {x["algo"]: x for x in json.load(open(sys.argv[1]))["results"]}
+z, w = r["zbuffer"]["frame_ms_median"], r["warnock"]["frame_ms_median"]
+s = r["warnock"]["stats"]
+print(f"  {sys.argv[2]:24s} {r['warnock']['faces']:7d} faces  zbuffer {z:7.2f}  warnock {w:7.2f} "
+      f"({w / z:5.2f}x)  areas {s['areas']:9.0f}  pixel-level {s['decided_pixel']:8.0f}")
+PY
+done
+echo "warnock areas against resolution (armadillo):"
+for size in 480x270 960x540 1920x1080 3840x2160; do
+  "$build/bin/vsd" bench "$meshes/armadillo.off" --algo warnock --frames 1 --warmup 0 \
+    --width "${size%x*}" --height "${size#*x}" --json bench-results/warnock_res.json >/dev/null
+  python3 - bench-results/warnock_res.json "$size" <<'PY'
+import json, sys
+x = json.load(open(sys.argv[1]))["results"][0]
+s = x["stats"]
+print(f"  {sys.argv[2]:10s} areas {s['areas']:9.0f}  levels {s['levels']:3.0f}  frame "
+      f"{x['frame_ms_median']:8.1f} ms")
+PY
+done

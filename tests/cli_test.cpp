@@ -191,7 +191,7 @@ TEST(Cli, BadInputGivesOneClearLine) {
   expect_error("render " + c + " --width abc", {"width"});
   expect_error("bench " + c + " --algo zbuffer,nope --frames 1", {"nope"});
   expect_error("render " + c + " --samples 2",
-               {"--samples: zbuffer does not supersample (algorithms that do: raycast)"});
+               {"--samples: zbuffer does not supersample (algorithms that do: raycast, warnock)"});
   expect_error("render " + c + " --max-depth 3", {"--max-depth", "zbuffer", "raycast"});
   expect_error("render " + c + " --svg x.svg", {"--svg", "zbuffer makes no vector output"});
   expect_error("render " + c + " --visible-polygons v.json", {"--visible-polygons", "zbuffer"});

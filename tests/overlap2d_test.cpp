@@ -298,6 +298,10 @@ TEST(RectRelation, RandomPolygonsAgainstCoveredArea) {
       expected = RectRelation::kContained;
     }
     ASSERT_EQ(classify_rect(p, r), expected) << k;
+    ASSERT_EQ(has_area(p), signed_area(p) != 0) << k;  // simple polygons: area is |signed area|
+    if (has_area(p)) {
+      ASSERT_EQ(classify_rect_with_area(p, r), expected) << k;
+    }
     ++counts[int(expected)];
   }
   for (int n : counts) EXPECT_GT(n, 200);  // every case well represented

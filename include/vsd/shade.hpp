@@ -51,14 +51,6 @@ struct FlatColors {
 };
 VSD_API FlatColors flat_colors(const Scene& scene, const View& view);
 
-// The same colours in linear RGB, before encoding: for algorithms that average colours over a
-// pixel (Warnock's sub-pixel areas), as a supersampling ray caster averages radiance.
-struct LinearFlatColors {
-  std::vector<glm::dvec3> face;
-  glm::dvec3 background{0.0};
-};
-VSD_API LinearFlatColors linear_flat_colors(const Scene& scene, const View& view);
-
 // Linear RGB in [0, 1] (clamped) to 8-bit sRGB (IEC 61966-2-1), opaque.
 VSD_API uint8_t encode_srgb(double linear);
 VSD_API Rgba8 encode_srgb(const glm::dvec3& linear);

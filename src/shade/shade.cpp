@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/face_table.hpp"
+#include "shade/flat.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd {
@@ -75,8 +76,9 @@ struct SphereFace {
 // scene's directional light.
 class Lambert {
  public:
-  Lambert(const Scene& scene, const FaceTable& table) : scene_(scene), table_(table) {
-    const DirectionalLight& light = scene.light;
+  Lambert(const std::vector<Material>& materials, const DirectionalLight& light,
+          const FaceTable& table)
+      : materials_(materials), light_(light), table_(table) {
     const double len = glm::length(glm::dvec3(light.direction));
     to_light_ = len > 0 ? -glm::dvec3(light.direction) / len : glm::dvec3(0.0);
     ambient_ = std::clamp(static_cast<double>(light.ambient), 0.0, 1.0);
@@ -84,9 +86,8 @@ class Lambert {
   glm::dvec3 linear(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
     if (glm::dot(n, to_face) > 0) n = -n;  // the side the viewer sees
     const uint32_t m = table_.material[face];
-    const glm::vec3 c =
-        m < scene_.materials.size() ? scene_.materials[m].base_color : Material{}.base_color;
-    return glm::dvec3(c) * glm::dvec3(scene_.light.color) *
+    const glm::vec3 c = m < materials_.size() ? materials_[m].base_color : Material{}.base_color;
+    return glm::dvec3(c) * glm::dvec3(light_.color) *
            (ambient_ + (1.0 - ambient_) * std::max(0.0, glm::dot(n, to_light_)));
   }
   Rgba8 operator()(size_t face, glm::dvec3 n, const glm::dvec3& to_face) const {
@@ -94,7 +95,8 @@ class Lambert {
   }
 
  private:
-  const Scene& scene_;
+  const std::vector<Material>& materials_;
+  const DirectionalLight& light_;
   const FaceTable& table_;
   glm::dvec3 to_light_;
   double ambient_;
@@ -123,6 +125,12 @@ std::vector<Rgba8> face_colors(const View& view, const FaceTable& table, const L
 
 }  // namespace
 
+std::vector<glm::dvec3> face_linear_colors(const FaceTable& table,
+                                           const std::vector<Material>& materials,
+                                           const DirectionalLight& light, const View& view) {
+  return face_linear_colors(view, table, Lambert(materials, light, table));
+}
+
 // What kLambert needs beyond the face ids: each face's flat colour and, for spheres (whose normal
 // varies over the face), the sphere each face id belongs to.
 struct RowShader::Impl {
@@ -147,7 +155,7 @@ RowShader::RowShader(const Scene& scene, const View& view, ShadeMode mode)
   if (mode != ShadeMode::kLambert) return;
   m.table = face_table(scene, flatten(scene));
   const size_t faces = m.table.normal.size();
-  m.lit.emplace(scene, m.table);
+  m.lit.emplace(scene.materials, scene.light, m.table);
   m.face_color = face_colors(view, m.table, *m.lit);
   m.sphere_of.assign(faces, -1);
   const std::vector<int32_t> first = scene.first_face_ids();
@@ -225,14 +233,9 @@ Rgba8 encode_srgb(const glm::dvec3& c) {
   return {encode_srgb(c.r), encode_srgb(c.g), encode_srgb(c.b)};
 }
 
-LinearFlatColors linear_flat_colors(const Scene& scene, const View& view) {
-  const FaceTable table = face_table(scene, flatten(scene));
-  return {face_linear_colors(view, table, Lambert(scene, table)), glm::dvec3(scene.background)};
-}
-
 FlatColors flat_colors(const Scene& scene, const View& view) {
   const FaceTable table = face_table(scene, flatten(scene));
-  return {face_colors(view, table, Lambert(scene, table)),
+  return {face_colors(view, table, Lambert(scene.materials, scene.light, table)),
           encode_srgb(glm::dvec3(scene.background))};
 }
 

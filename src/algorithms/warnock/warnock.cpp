@@ -39,6 +39,7 @@
 #include "raster/painter.hpp"
 #include "raster/rasterizer.hpp"
 #include "raster/triangle_setup.hpp"
+#include "shade/flat.hpp"
 #include "vsd/io.hpp"
 #include "vsd/shade.hpp"
 
@@ -257,7 +258,8 @@ class Warnock final : public Algorithm {
 
  private:
   void build_scene(const Scene& scene) override {
-    scene_ = scene;  // for the anti-aliased colour (the shading's per-face colours)
+    // For the anti-aliased colour: what flat shading needs besides the face table.
+    materials_ = scene.materials, light_ = scene.light, background_ = scene.background;
     const FlatScene flat = flatten(scene);
     faces_ = face_table(scene, flat);
     fragments_ = convex_fragments(flat, degenerate_);
@@ -329,7 +331,9 @@ class Warnock final : public Algorithm {
       }
       std::vector<int32_t> samples(size_t(w) * n * size_t(h) * n);
       subdivide(fine, fine_polys, w * n, h * n, samples.data(), false, sub_pixel);
-      const LinearFlatColors colors = linear_flat_colors(scene_, view);
+      const std::vector<glm::dvec3> face_color =
+          face_linear_colors(faces_, materials_, light_, view);
+      const glm::dvec3 background(background_);
       frame.color.resize(size_t(w) * h);
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -338,8 +342,7 @@ class Warnock final : public Algorithm {
             const int32_t* row =
                 samples.data() + (size_t(y) * n + j) * size_t(w) * n + size_t(x) * n;
             for (int i = 0; i < n; ++i) {
-              sum +=
-                  row[i] < 0 ? colors.background : colors.face[size_t(list_.face[size_t(row[i])])];
+              sum += row[i] < 0 ? background : face_color[size_t(list_.face[size_t(row[i])])];
             }
           }
           frame.color[frame.pixel(x, y)] = encode_srgb(sum / double(n * n));
@@ -468,7 +471,9 @@ class Warnock final : public Algorithm {
               explain_picture(pic, "Warnock: the final areas and their rules", legend));
   }
 
-  Scene scene_;
+  std::vector<Material> materials_;
+  DirectionalLight light_;
+  glm::vec3 background_{0.0f};
   FaceTable faces_;
   Fragments fragments_;
   size_t degenerate_ = 0;

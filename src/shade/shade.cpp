@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/face_table.hpp"
+#include "core/hash.hpp"
 #include "shade/flat.hpp"
 #include "vsd/error.hpp"
 
@@ -21,18 +22,10 @@ uint8_t to_byte(double v) {
   return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
 }
 
-// A finaliser (splitmix64) so neighbouring ids get unrelated bits.
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // Hue steps by the golden ratio, which keeps consecutive ids (neighbours in a mesh) far apart on
 // the colour wheel; saturation and value vary with a hash so ids a hue-cycle apart still differ.
 Rgba8 id_color(int32_t id) {
-  const uint64_t h = mix(static_cast<uint64_t>(static_cast<uint32_t>(id)));
+  const uint64_t h = splitmix64(static_cast<uint64_t>(static_cast<uint32_t>(id)));
   const double hue = std::fmod(static_cast<double>(id) * 0.6180339887498949, 1.0) * 6.0;
   const double s = 0.55 + 0.4 * static_cast<double>(h & 0xff) / 255.0;
   const double v = 0.7 + 0.3 * static_cast<double>((h >> 8) & 0xff) / 255.0;

@@ -4,17 +4,11 @@
 #include <cstdlib>
 #include <utility>
 
+#include "core/hash.hpp"
+
 namespace vsd {
 
 namespace {
-
-// SplitMix64: a small, fast, well-mixed generator, so random choices are the same on every build.
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // Naylor's weighing: a split costs more than an uneven division, since every split adds a
 // fragment to draw at every view, while imbalance only deepens the traversal's stack. Candidates
@@ -70,14 +64,14 @@ void BspTree::build(const Fragments& input, Splitter splitter) {
 
     // The splitter.
     size_t chosen = 0;
-    uint64_t rng = mix(uint64_t(node_index) + 1);
+    uint64_t rng = splitmix64(uint64_t(node_index) + 1);
     if (splitter == Splitter::kRandom) {
       chosen = size_t(rng % n);
     } else if (splitter == Splitter::kHeuristic && n > 1) {
       const size_t stride = n > kSample ? n / kSample : 1;
       double best = -1;
       for (int c = 0; c < kCandidates && c < int(n); ++c) {
-        rng = mix(rng);
+        rng = splitmix64(rng);
         const size_t candidate = c == 0 ? 0 : size_t(rng % n);
         const Plane& plane = pool.plane[items[candidate]];
         const double tol = split_tolerance(plane, magnitude);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "core/hash.hpp"
+
 namespace vsd {
 
 void ScanStats::add(const ScanStats& o) {
@@ -39,11 +41,7 @@ void ScanTables::begin_band(int y0, int y1, int width, std::vector<const RasterT
 void ScanTables::activate(const RasterTriangle* t, int y) {
   Active a;
   a.t = t;
-  // splitmix64 of the address: a triangle keeps it for the whole band.
-  uint64_t h = uint64_t(reinterpret_cast<uintptr_t>(t)) + 0x9e3779b97f4a7c15ull;
-  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
-  h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-  a.hash = h ^ (h >> 31);
+  a.hash = splitmix64(uint64_t(reinterpret_cast<uintptr_t>(t)));  // kept for the whole band
   for (int i = 0; i < 3; ++i) {
     const int64_t d = t->ea[i] * kSubpixel;
     const int64_t n =
@@ -78,6 +76,16 @@ bool ScanTables::nearer(uint32_t i, uint32_t j, int x, int y) {
   const RasterTriangle &a = *active_[i].t, &b = *active_[j].t;
   const double ka = a.z_at(x, y), kb = b.z_at(x, y);
   return ka > kb || (ka == kb && a.prim < b.prim);
+}
+
+// Where two planes cross along row y: the first pixel in (a, b] where o is nearer than w, given
+// w nearer at a and o nearer at b (by bisection, on the same evaluations as every comparison).
+int ScanTables::first_nearer(uint32_t o, uint32_t w, int a, int b, int y) {
+  while (b - a > 1) {
+    const int m = a + (b - a) / 2;
+    (nearer(o, w, m, y) ? b : a) = m;
+  }
+  return b;
 }
 
 uint32_t ScanTables::nearest(int x, int y) {
@@ -129,17 +137,11 @@ void ScanTables::decide(int xa, int xb, int y, int32_t previous, int32_t* winner
   uint32_t w = nearest(x, y);
   bool split = false;
   for (;;) {
-    // The first pixel after x where another triangle comes nearer than w: where their planes
-    // cross (found by bisection, on the same evaluations as every other comparison).
+    // The first pixel after x where another triangle comes nearer than w.
     int first = xb;
     for (const uint32_t o : in_) {
-      if (o == w || !nearer(o, w, xb - 1, y)) continue;
-      int a = x, b = xb - 1;  // w nearer at a, o nearer at b
-      while (b - a > 1) {
-        const int m = a + (b - a) / 2;
-        (nearer(o, w, m, y) ? b : a) = m;
-      }
-      first = std::min(first, b);
+      if (o != w && nearer(o, w, xb - 1, y))
+        first = std::min(first, first_nearer(o, w, x, xb - 1, y));
     }
     fill(x, first, int32_t(active_[w].t->prim), split ? 4 : 2);
     if (first == xb) break;
@@ -345,12 +347,7 @@ void ScanTables::insert_span(uint32_t i, int y) {
       const uint32_t o = w == i ? q->active : i;
       int next = b;
       if (nearer(o, w, b - 1, y)) {
-        int l = at, r = b - 1;
-        while (r - l > 1) {
-          const int m = l + (r - l) / 2;
-          (nearer(o, w, m, y) ? r : l) = m;
-        }
-        next = r;
+        next = first_nearer(o, w, at, b - 1, y);
         ++stats_.penetration_splits;
       }
       put(at, next, w, w == i ? uint8_t(2) : q->kind);

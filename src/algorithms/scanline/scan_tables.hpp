@@ -102,6 +102,7 @@ class ScanTables {
   void step(Active& a);
   bool nearer(uint32_t i, uint32_t j, int x, int y);
   uint32_t nearest(int x, int y);
+  int first_nearer(uint32_t o, uint32_t w, int a, int b, int y);
   void decide(int xa, int xb, int y, int32_t previous, int32_t* winner, uint8_t* kind,
               int32_t& decided);
 

@@ -18,13 +18,13 @@ constexpr size_t kVertexBlock = 16384;
 }  // namespace
 
 void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
-                       bool reversed_z) {
+                       bool reversed_z, bool area_bounds, int bin_margin) {
   counts_ = SetupCounts{};
   width_ = view.width, height_ = view.height;
   tile_w_ = std::clamp(tile_width, 1, width_), tile_h_ = std::clamp(tile_height, 1, height_);
   tiles_x_ = (width_ + tile_w_ - 1) / tile_w_, tiles_y_ = (height_ + tile_h_ - 1) / tile_h_;
   const int tiles = tiles_x_ * tiles_y_;
-  const Viewport vp(view, reversed_z);
+  const Viewport vp(view, reversed_z, area_bounds);
   const glm::dmat4 mvp =
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
   const Camera& cam = view.camera;
@@ -75,8 +75,12 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     }
     // Counting sort by tile keeps the drawing order within each tile.
     const auto tiles_of = [&](const RasterTriangle& r, auto&& fn) {
-      for (int ty = r.ymin / tile_h_; ty <= r.ymax / tile_h_; ++ty) {
-        for (int tx = r.xmin / tile_w_; tx <= r.xmax / tile_w_; ++tx) fn(ty * tiles_x_ + tx);
+      const int ty0 = std::max(0, r.ymin - bin_margin) / tile_h_,
+                ty1 = std::min(height_ - 1, r.ymax + bin_margin) / tile_h_;
+      const int tx0 = std::max(0, r.xmin - bin_margin) / tile_w_,
+                tx1 = std::min(width_ - 1, r.xmax + bin_margin) / tile_w_;
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) fn(ty * tiles_x_ + tx);
       }
     };
     chunk.tile_begin.assign(size_t(tiles) + 1, 0);

@@ -1,5 +1,5 @@
-// The rasteriser every scan-converting algorithm shares (the z-buffer today; the hierarchical
-// z-buffer, the A-buffer, painter's algorithms and hidden-line elimination next). It takes
+// The rasteriser every scan-converting algorithm shares (the z-buffer, the scan-line, the
+// A-buffer, the painter of the list-priority algorithms, the BSP's dynamic objects). It takes
 // primitives — triangles, or convex planar polygons fanned from their first corner — in the
 // caller's drawing order, clips them in homogeneous space, sets them up with exact edge functions
 // and the top-left rule (raster/triangle_setup) and bins them into tiles: bands of whole scan lines
@@ -101,9 +101,12 @@ class Rasterizer {
   // Clips, sets up and bins `input` for `view` into tiles of tile_width x tile_height pixels (a
   // tile_width of at least the image width makes bands of scan lines), in parallel in the
   // caller's task arena. Storage is kept from frame to frame. With `reversed_z` the triangles'
-  // depth key is 1 - window z (Viewport::reversed).
+  // depth key is 1 - window z (Viewport::reversed); with `area_bounds` triangles are bounded and
+  // binned by every pixel their area touches, for sub-pixel coverage (Viewport::area_bounds); a
+  // `bin_margin` also bins each triangle into the tiles within that many pixels of it (a caller
+  // whose pixels depend on their neighbours', as a filter wider than the pixel).
   void setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
-             bool reversed_z = false);
+             bool reversed_z = false, bool area_bounds = false, int bin_margin = 0);
 
   int tiles() const { return tiles_x_ * tiles_y_; }
   TileRect tile(int t) const {

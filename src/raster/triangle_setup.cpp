@@ -5,13 +5,14 @@
 
 namespace vsd {
 
-Viewport::Viewport(const View& view, bool reversed_z)
+Viewport::Viewport(const View& view, bool reversed_z, bool area)
     : width(view.width),
       height(view.height),
       planes(view_volume_planes(1.0 + 2.0 * kGuardBandPixels / view.width,
                                 1.0 + 2.0 * kGuardBandPixels / view.height)),
       reversed(reversed_z),
       perspective(view.camera.projection == Projection::kPerspective),
+      area_bounds(area),
       near(view.camera.near),
       far(view.camera.far) {}
 
@@ -65,10 +66,18 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
   const int64_t min_y = std::min({s[0].y, s[1].y, s[2].y}),
                 max_y = std::max({s[0].y, s[1].y, s[2].y});
   const int64_t half = kSubpixel / 2;
-  t.xmin = int32_t(std::max<int64_t>(0, ceil_div(min_x - half, kSubpixel)));
-  t.xmax = int32_t(std::min<int64_t>(vp.width - 1, floor_div(max_x - half, kSubpixel)));
-  t.ymin = int32_t(std::max<int64_t>(0, ceil_div(min_y - half, kSubpixel)));
-  t.ymax = int32_t(std::min<int64_t>(vp.height - 1, floor_div(max_y - half, kSubpixel)));
+  int64_t x0, x1, y0, y1;  // the pixels whose centre lies in the bounding box
+  if (vp.area_bounds) {    // or whose square meets its inside
+    x0 = floor_div(min_x, kSubpixel), x1 = floor_div(max_x - 1, kSubpixel);
+    y0 = floor_div(min_y, kSubpixel), y1 = floor_div(max_y - 1, kSubpixel);
+  } else {
+    x0 = ceil_div(min_x - half, kSubpixel), x1 = floor_div(max_x - half, kSubpixel);
+    y0 = ceil_div(min_y - half, kSubpixel), y1 = floor_div(max_y - half, kSubpixel);
+  }
+  t.xmin = int32_t(std::max<int64_t>(0, x0));
+  t.xmax = int32_t(std::min<int64_t>(vp.width - 1, x1));
+  t.ymin = int32_t(std::max<int64_t>(0, y0));
+  t.ymax = int32_t(std::min<int64_t>(vp.height - 1, y1));
   if (t.xmin > t.xmax || t.ymin > t.ymax) {
     ++counts.degenerate;
     return;

@@ -34,9 +34,11 @@ struct RasterTriangle {
   // Edge i: E(px, py) = ea*px + eb*py + ec in 1/256-pixel units; the pixel centre is inside edge i
   // when E >= 0 (the top-left bias is folded into ec).
   int64_t ea[3], eb[3], ec[3];
-  int32_t xmin, xmax, ymin, ymax;  // covered-pixel bounds, clamped to the image
-  PixelPlane z;                    // the depth key: window z, or 1 - window z (Viewport::reversed)
-  uint32_t prim;                   // the primitive it belongs to (raster/rasterizer's input)
+  // Covered-pixel bounds, clamped to the image: the pixels whose centre the triangle may cover,
+  // or with Viewport::area_bounds every pixel its area touches.
+  int32_t xmin, xmax, ymin, ymax;
+  PixelPlane z;   // the depth key: window z, or 1 - window z (Viewport::reversed)
+  uint32_t prim;  // the primitive it belongs to (raster/rasterizer's input)
 
   // Window z at the centre of pixel (x, y).
   double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }
@@ -51,8 +53,11 @@ struct Viewport {
   // so its relative precision holds at any near / far (1 minus a window z that rounds to 1 in
   // double loses it all beyond far / near = 1e12).
   bool reversed = false, perspective = true;
+  // Bounds for sub-pixel coverage (the A-buffer's masks): every pixel the triangle's area touches,
+  // so a triangle that covers samples but no pixel centre is kept.
+  bool area_bounds = false;
   double near = 0, far = 1;
-  Viewport(const View& view, bool reversed_z);
+  Viewport(const View& view, bool reversed_z, bool area = false);
 
   // The depth key of the view-axis depth d (near <= d <= far): what a triangle at that depth
   // interpolates, for a pass that depth-tests against depths another pass left.

@@ -1,7 +1,10 @@
 // vsd::RowShader colours a streamed row exactly as vsd::shade colours the whole frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -54,3 +57,32 @@ TEST(RowShader, DepthNeedsTheWholeFrame) {
 }
 
 }  // namespace
+
+// encode_srgb searches a table of the values where the 8-bit code steps: it gives exactly the
+// formula's code (IEC 61966-2-1, rounded to the nearest code) everywhere, at the steps too.
+TEST(EncodeSrgb, EqualsTheFormula) {
+  const auto formula = [](double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    v = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+    return int(std::lround(v * 255.0));
+  };
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.1, 1.1);
+  for (int i = 0; i < 200000; ++i) {
+    const double v = i % 2 ? u(rng) : std::pow(u(rng), 4);
+    ASSERT_EQ(int(vsd::encode_srgb(v)), formula(v)) << v;
+  }
+  // Around every step, to the last bit.
+  for (int k = 1; k <= 255; ++k) {
+    double lo = 0, hi = 1;
+    for (int n = 0; n < 80; ++n) {
+      const double mid = 0.5 * (lo + hi);
+      (formula(mid) >= k ? hi : lo) = mid;
+    }
+    for (double v : {std::nextafter(hi, 0.0), hi, std::nextafter(hi, 1.0)}) {
+      ASSERT_EQ(int(vsd::encode_srgb(v)), formula(v)) << k << " " << v;
+    }
+  }
+  EXPECT_EQ(vsd::encode_srgb(std::nan("")), 0);
+  EXPECT_EQ(vsd::encode_srgb(1e9), 255);
+}

@@ -1,6 +1,7 @@
 #include "vsd/shade.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -216,10 +217,44 @@ void RowShader::shade(const FrameRow& row, std::span<Rgba8> color) const {
   }
 }
 
-uint8_t encode_srgb(double linear) {
+namespace {
+
+uint8_t encode_srgb_exactly(double linear) {
   linear = std::clamp(linear, 0.0, 1.0);
   return to_byte(linear <= 0.0031308 ? 12.92 * linear
                                      : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
+}
+
+// threshold[k - 1]: the least linear value that encodes to k (1..255), found once by bisection
+// on the exact encoding, which rises with its input; threshold[255] is +inf. A pixel's encoding is
+// then the count of thresholds at or below it, 8 branch-free steps instead of a pow
+// (anti-aliasing encodes every pixel's own mixed colour).
+const std::array<double, 256>& srgb_thresholds() {
+  static const std::array<double, 256> t = [] {
+    std::array<double, 256> out{};
+    for (int k = 1; k <= 255; ++k) {
+      double lo = 0.0, hi = 1.0;  // encode(lo) < k <= encode(hi)
+      while (true) {
+        const double mid = lo + (hi - lo) / 2;
+        if (mid <= lo || mid >= hi) break;
+        (encode_srgb_exactly(mid) >= k ? hi : lo) = mid;
+      }
+      out[size_t(k - 1)] = hi;
+    }
+    out[255] = std::numeric_limits<double>::infinity();
+    return out;
+  }();
+  return t;
+}
+
+}  // namespace
+
+uint8_t encode_srgb(double linear) {
+  if (!(linear > 0.0)) return 0;  // NaN too
+  const std::array<double, 256>& t = srgb_thresholds();
+  size_t k = 0;
+  for (size_t step = 128; step; step >>= 1) k += t[k + step - 1] <= linear ? step : 0;
+  return uint8_t(k);
 }
 
 Rgba8 encode_srgb(const glm::dvec3& c) {

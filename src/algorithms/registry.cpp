@@ -1,6 +1,7 @@
 // The registry: every algorithm vsd has, in a stable order (`vsd algos` lists them so).
 #include <string>
 
+#include "algorithms/abuffer/abuffer.hpp"
 #include "algorithms/bsp/bsp.hpp"
 #include "algorithms/depthsort/depthsort.hpp"
 #include "algorithms/raycast/raycast.hpp"
@@ -19,13 +20,10 @@ struct Entry {
   std::unique_ptr<Algorithm> (*make)();
 };
 
-constexpr Entry kEntries[] = {
-    {zbuffer_info, make_zbuffer},
-    {raycast_info, make_raycast},
-    {depthsort_info, make_depthsort},
-    {bsp_info, make_bsp},
-    {scanline_info, make_scanline},
-    {warnock_info, make_warnock}};
+constexpr Entry kEntries[] = {{zbuffer_info, make_zbuffer},     {raycast_info, make_raycast},
+                              {depthsort_info, make_depthsort}, {bsp_info, make_bsp},
+                              {scanline_info, make_scanline},   {warnock_info, make_warnock},
+                              {abuffer_info, make_abuffer}};
 
 }  // namespace
 

@@ -107,9 +107,7 @@ TEST_P(RealMeshes, PerspectiveOrthographicAndCulled) {
   check(c);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cgal, RealMeshes,
-                         testing::Values("armadillo.off", "ChineseDragon-10kv.off", "bunny00.off",
-                                         "fandisk.off", "elephant.off", "cow.off"));
+INSTANTIATE_TEST_SUITE_P(Cgal, RealMeshes, testing::ValuesIn(kOracleMeshes));
 
 TEST(Adversarial, NearPlaneCuttingARealMesh) {
   const Scene s = load_scene(mesh_path("armadillo.off"));

@@ -21,6 +21,11 @@ inline std::string mesh_path(const std::string& name) {
 
 using test::framed;
 
+// The CGAL meshes every oracle suite renders (testing::ValuesIn(kOracleMeshes)).
+inline constexpr const char* kOracleMeshes[] = {"armadillo.off", "ChineseDragon-10kv.off",
+                                                "bunny00.off",   "fandisk.off",
+                                                "elephant.off",  "cow.off"};
+
 // A w x h view from inside the mesh's bounds, looking through it: many faces cross the near plane
 // or lie behind the eye.
 inline View inside_view(const Scene& s, int w, int h) {

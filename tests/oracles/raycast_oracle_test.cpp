@@ -71,9 +71,7 @@ TEST_P(RayCastOracleMeshes, AgreesWithEmbreeAndTheZBuffer) {
   against_zbuffer(name + " culled", s, framed(s, 1600, 1200), CullMode::kBack);
 }
 
-INSTANTIATE_TEST_SUITE_P(RayCastOracle, RayCastOracleMeshes,
-                         testing::Values("armadillo.off", "ChineseDragon-10kv.off", "bunny00.off",
-                                         "fandisk.off", "cow.off", "elephant.off"));
+INSTANTIATE_TEST_SUITE_P(RayCastOracle, RayCastOracleMeshes, testing::ValuesIn(kOracleMeshes));
 
 TEST(RayCastOracle, DefaultScene) {
   const Scene s = default_scene();

@@ -144,3 +144,35 @@ print(f"  {sys.argv[2]:10s} areas {s['areas']:9.0f}  levels {s['levels']:3.0f}  
       f"{x['frame_ms_median']:8.1f} ms")
 PY
 done
+# The A-buffer against the z-buffer and against a 4x4 supersampled z-buffer (the z-buffer at 4
+# times the width and height, 16 samples a pixel, before any downsampling), at 1920x1080: frame
+# time from `vsd bench`, peak memory of a whole `vsd render` to PNG; on a real mesh and on the
+# transparent panes (which only the A-buffer composites).
+echo "A-buffer vs z-buffer and a 4x4 supersampled z-buffer, 1920x1080 (frame ms, peak MiB):"
+for scene in "$meshes/armadillo.off" "$meshes/bunny00.off" scenes/glass_panes.json; do
+  name=$(basename "$scene")
+  "$build/bin/vsd" bench "$scene" --algo zbuffer,abuffer --frames 10 --width 1920 --height 1080 \
+    --json "bench-results/abuffer_${name%.*}.json" >/dev/null
+  "$build/bin/vsd" bench "$scene" --algo zbuffer --frames 5 --width 7680 --height 4320 \
+    --json "bench-results/abuffer_ss_${name%.*}.json" >/dev/null
+  za=$(peak_rss "$build/bin/vsd" render "$scene" --algo abuffer --width 1920 --height 1080 \
+    --out bench-results/memory_abuffer.png)
+  zz=$(peak_rss "$build/bin/vsd" render "$scene" --algo zbuffer --width 1920 --height 1080 2>/dev/null \
+    --out bench-results/memory_zbuffer.png)
+  zs=$(peak_rss "$build/bin/vsd" render "$scene" --algo zbuffer --width 7680 --height 4320 2>/dev/null \
+    --out bench-results/memory_zbuffer_ss.png)
+  python3 - "bench-results/abuffer_${name%.*}.json" "bench-results/abuffer_ss_${name%.*}.json" \
+    "$name" "$za" "$zz" "$zs" <<'PY'
+import json, sys
+r = {x["algo"]: x for x in json.load(open(sys.argv[1]))["results"]}
+ss = json.load(open(sys.argv[2]))["results"][0]["frame_ms_median"]
+a, z = r["abuffer"]["frame_ms_median"], r["zbuffer"]["frame_ms_median"]
+ma, mz, ms = (float(v) for v in sys.argv[4:7])
+s = r["abuffer"]["stats"]
+print(f"  {sys.argv[3]:22s} abuffer {a:7.1f} ms, {ma:5.0f} MiB | zbuffer {z:6.1f} ms ({a / z:4.1f}x), "
+      f"{mz:5.0f} MiB | 4x4 zbuffer {ss:6.1f} ms ({a / ss:4.2f}x), {ms:5.0f} MiB "
+      f"({ma / ms:4.2f}x) | fragments/pixel {s['fragments_per_pixel_mean']:.2f}, "
+      f"lists {s['pixels_with_lists']:.0f}")
+PY
+  rm -f bench-results/memory_*.png
+done

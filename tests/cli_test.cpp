@@ -219,6 +219,30 @@ TEST(Cli, RayTracedRenderWritesItsOwnColour) {
   EXPECT_NE(slurp(scratch() / "traced.json").find("trace_rays"), std::string::npos);
 }
 
+// The A-buffer composites the glass panes the z-buffer draws opaque (and the CLI says so only
+// for the z-buffer); its filters are options; its ids are the z-buffer's.
+TEST(Cli, ABufferCompositesTransparencyWithItsFilters) {
+  const std::string scene = VSD_SOURCE_DIR "/scenes/glass_panes.json";
+  const std::string view = " --width 64 --height 48";
+  const CliRun z = vsd("render " + scene + view + " --out z.png --ids z.npy");
+  ASSERT_EQ(z.exit_code, 0) << z.err;
+  EXPECT_NE(z.err.find("3 materials with opacity < 1; zbuffer draws every face opaque"),
+            std::string::npos)
+      << z.err;
+  const CliRun box = vsd("render " + scene + view + " --algo abuffer --out box.png --ids a.npy");
+  ASSERT_EQ(box.exit_code, 0) << box.err;
+  EXPECT_EQ(box.err.find("opacity"), std::string::npos) << box.err;
+  const CliRun tent = vsd("render " + scene + view + " --algo abuffer --option filter=tent " +
+                          "--out tent.png --stats tent.json");
+  ASSERT_EQ(tent.exit_code, 0) << tent.err;
+  EXPECT_NE(slurp(scratch() / "z.png"), slurp(scratch() / "box.png"));
+  EXPECT_NE(slurp(scratch() / "box.png"), slurp(scratch() / "tent.png"));
+  EXPECT_EQ(slurp(scratch() / "z.npy"), slurp(scratch() / "a.npy"));
+  EXPECT_NE(slurp(scratch() / "tent.json").find("\"filter_radius_pixels\": 1"), std::string::npos);
+  expect_error("render " + scene + view + " --algo abuffer --option filter=lanczos",
+               {"--option filter=lanczos", "box, tent, gaussian"});
+}
+
 // The values of a .npy (<i4 or <f4) after its header, row-major.
 template <typename T>
 std::vector<T> npy_values(const fs::path& npy) {

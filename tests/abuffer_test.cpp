@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <filesystem>
@@ -241,6 +242,85 @@ TEST(ABufferFragments, CrossingDepthsSplitWhereTheyCross) {
   // Sample columns 0..5 (offsets up to +0.1875) are face 0's, 6 and 7 face 1's.
   EXPECT_EQ(of0, 0x3F3F3F3Fu);
   EXPECT_EQ(of1, 0xC0C0C0C0u);
+}
+
+// Random lists against compositing every fragment inserted at every sample, sorted by its depth
+// there: whatever insertion merged, dropped or reordered, and however the resolve split crossing
+// depths, each sample sees every face with the same weight.
+TEST(ABufferFragments, ResolveEqualsPerSampleCompositingOfAllFragments) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int kFaces = 12;
+  for (int trial = 0; trial < 4000; ++trial) {
+    // Each face one plane (a face is a planar polygon), level or tilted to cross others.
+    std::vector<float> opacity(kFaces);
+    std::vector<glm::dvec3> plane(kFaces);
+    for (int f = 0; f < kFaces; ++f) {
+      opacity[size_t(f)] = unit(rng) < 0.5 ? 1.0f : float(0.2 + 0.7 * unit(rng));
+      const double tilt = unit(rng) < 0.5 ? 0.0 : 0.2;
+      plane[size_t(f)] = {unit(rng), tilt * (unit(rng) - 0.5), tilt * (unit(rng) - 0.5)};
+    }
+    FragmentBuffer b;
+    b.reset(1, opacity);
+    abuffer::InsertCounts c;
+    std::vector<Fragment> all;
+    const int n = 1 + int(unit(rng) * (trial % 4 == 0 ? 40 : 8));
+    for (int k = 0; k < n; ++k) {
+      // Full, partial or half-plane masks.
+      Mask m = unit(rng) < 0.3 ? kFullMask : Mask(rng()) | Mask(rng());
+      if (unit(rng) < 0.3) m = abuffer::positive_mask(float(unit(rng) - 0.5), 1.0f, 0.5f);
+      if (!m) continue;
+      const auto face = int32_t(rng() % kFaces);
+      const glm::dvec3 p = plane[size_t(face)];
+      const Fragment f = Fragment::make(p.x, p.y, p.z, m, face);
+      // Sometimes in two pieces of one face and plane (a polygon's triangles).
+      if (unit(rng) < 0.3 && std::popcount(m) > 1) {
+        const Mask low = m & (m - 1) & Mask(rng());
+        for (Mask part : {m & ~low, low}) {
+          if (!part) continue;
+          Fragment piece = f;
+          piece.mask = part;
+          b.insert(0, piece, c);
+          all.push_back(piece);
+        }
+      } else {
+        b.insert(0, f, c);
+        all.push_back(f);
+      }
+    }
+    // weight[sample][face + 1]: from the resolve's terms, and by sorting at each sample.
+    std::vector<std::array<double, kFaces + 1>> got(32), want(32);
+    for (auto& w : got) w.fill(0.0);
+    for (auto& w : want) w.fill(0.0);
+    abuffer::ResolveCounts rc;
+    b.resolve(0, rc, [&](const abuffer::Term& t) {
+      for (int s = 0; s < 32; ++s) {
+        if ((t.mask >> s) & 1u) got[size_t(s)][size_t(t.face + 1)] += t.weight;
+      }
+    });
+    for (int s = 0; s < 32; ++s) {
+      const int i = s % 8, j = s / 8;
+      std::vector<std::pair<double, int32_t>> at;
+      for (const Fragment& f : all) {
+        if ((f.mask >> s) & 1u) {
+          at.emplace_back(double(f.z) + double(f.dzdx) * abuffer::sample_dx(i) +
+                              double(f.dzdy) * abuffer::sample_dy(j),
+                          f.face);
+        }
+      }
+      std::sort(at.begin(), at.end(), [](auto& l, auto& r) { return l.first > r.first; });
+      double light = 1;
+      for (const auto& [z, face] : at) {
+        want[size_t(s)][size_t(face + 1)] += light * opacity[size_t(face)];
+        light *= 1 - opacity[size_t(face)];
+      }
+      want[size_t(s)][0] += light;
+      for (int f = 0; f <= kFaces; ++f) {
+        ASSERT_NEAR(got[size_t(s)][size_t(f)], want[size_t(s)][size_t(f)], 1e-4)
+            << "trial " << trial << " sample " << s << " face " << f - 1 << " of " << all.size();
+      }
+    }
+  }
 }
 
 // What the ray caster and Embree check: the ids are those at the pixel centres.

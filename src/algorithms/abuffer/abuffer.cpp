@@ -33,6 +33,7 @@
 #include "algorithms/abuffer/filter.hpp"
 #include "algorithms/abuffer/fragment_buffer.hpp"
 #include "core/flat_scene.hpp"
+#include "core/progress.hpp"
 #include "core/threads.hpp"
 #include "explain/legend.hpp"
 #include "explain/pictures.hpp"
@@ -194,7 +195,11 @@ class ABuffer final : public Algorithm {
     arena.execute([&] {
       raster_.setup(view, input, kTileSize, kTileSize, Depth::kReversed, true, reach);
       tile_counts.assign(size_t(raster_.tiles()), TileCounts{});
-      tbb::parallel_for(0, raster_.tiles(), tile_work);
+      ProgressReporter progress(options.progress, raster_.tiles());  // many layers take long
+      tbb::parallel_for(0, raster_.tiles(), [&](int t) {
+        tile_work(t);
+        progress.step();
+      });
     });
 
     TileCounts total;

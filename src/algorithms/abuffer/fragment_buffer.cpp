@@ -7,112 +7,165 @@ namespace vsd::abuffer {
 
 void FragmentBuffer::reset(size_t pixels, std::span<const float> opacity) {
   pixels_.assign(pixels, Fragment{});
+  summary_.assign(pixels, Summary{});
   pool_.clear();
   free_.clear();
   opacity_ = opacity;
 }
 
-void FragmentBuffer::gather(size_t pixel, std::vector<Fragment>& out,
-                            std::vector<int32_t>* slots) const {
+void FragmentBuffer::gather(size_t pixel, std::vector<Fragment>& out) const {
   out.clear();
-  if (slots) slots->clear();
   const Fragment& h = pixels_[pixel];
   if (h.mask == 0) return;
   out.push_back(h);
-  for (int32_t i = h.next; i >= 0; i = pool_[size_t(i)].next) {
-    out.push_back(pool_[size_t(i)]);
-    if (slots) slots->push_back(i);
-  }
+  for (int32_t i = h.next; i >= 0; i = pool_[size_t(i)].next) out.push_back(pool_[size_t(i)]);
 }
 
-void FragmentBuffer::store(size_t pixel, const std::vector<Fragment>& list,
-                           std::vector<int32_t>& slots) {
-  // The pool slots the pixel had, then free ones, then new ones; those left over are freed.
-  // Links are written once the slot after is known (the pool may grow meanwhile).
-  size_t used = 0;
-  int32_t previous = -1;  // the pool slot written last, -1: the pixel's own record
-  for (size_t k = 0; k < list.size(); ++k) {
-    if (k == 0) {
-      pixels_[pixel] = list[0];
-      pixels_[pixel].next = -1;
-      continue;
-    }
-    int32_t slot;
-    if (used < slots.size()) {
-      slot = slots[used++];
-    } else if (!free_.empty()) {
-      slot = free_.back(), free_.pop_back();
-    } else {
-      slot = int32_t(pool_.size());
-      pool_.emplace_back();
-    }
-    (previous < 0 ? pixels_[pixel] : pool_[size_t(previous)]).next = slot;
-    pool_[size_t(slot)] = list[k];
-    pool_[size_t(slot)].next = -1;
-    previous = slot;
+int32_t FragmentBuffer::allocate(const Fragment& f) {
+  int32_t slot;
+  if (!free_.empty()) {
+    slot = free_.back(), free_.pop_back();
+  } else {
+    slot = int32_t(pool_.size());
+    pool_.emplace_back();
   }
-  if (list.empty()) pixels_[pixel] = Fragment{};
-  free_.insert(free_.end(), slots.begin() + std::ptrdiff_t(used), slots.end());
+  pool_[size_t(slot)] = f;
+  return slot;
+}
+
+bool FragmentBuffer::merge(size_t pixel, int32_t id, const Fragment& f, InsertCounts& counts) {
+  Fragment& g = node(pixel, id);
+  if (g.face != f.face || (g.mask & f.mask)) return false;
+  g.mask |= f.mask;
+  g.front = std::max(g.front, f.front), g.back = std::min(g.back, f.back);
+  ++counts.merges;
+  if (opaque(g.face)) {
+    Summary& s = summary_[pixel];
+    s.cover |= f.mask, s.cover_back = std::min(s.cover_back, f.back);
+  }
+  return true;
+}
+
+void FragmentBuffer::prune_after(size_t pixel, int32_t from, Mask cover, float cover_back,
+                                 InsertCounts& counts) {
+  Summary& s = summary_[pixel];
+  int32_t prev = from;
+  for (int32_t id = node(pixel, from).next; id >= 0;) {
+    const Fragment& g = pool_[size_t(id)];
+    const int32_t next = g.next;
+    if (g.front < cover_back && !(g.mask & ~cover)) {
+      node(pixel, prev).next = next;
+      if (s.tail == id) s.tail = prev;
+      free_.push_back(id);
+      ++counts.hidden;
+    } else {
+      if (opaque(g.face)) cover |= g.mask, cover_back = std::min(cover_back, g.back);
+      prev = id;
+    }
+    id = next;
+  }
 }
 
 void FragmentBuffer::insert(size_t pixel, const Fragment& f, InsertCounts& counts) {
   ++counts.inserted;
   Fragment& h = pixels_[pixel];
+  Summary& s = summary_[pixel];
+  const bool f_opaque = opaque(f.face);
+  const Mask f_cover = f_opaque ? f.mask : 0;
+  const float f_back = f_opaque ? f.back : std::numeric_limits<float>::infinity();
   if (h.mask == 0) {  // empty: a plain entry
     h = f;
     h.next = -1;
+    s = {f_cover, f_back, -1};
     return;
   }
-  const bool f_covers = f.mask == kFullMask && opaque(f.face);
-  if (h.next < 0 && h.mask == kFullMask && opaque(h.face)) {  // a plain entry
-    if (f.front < h.back) {
-      ++counts.hidden;
+  // Behind the opaque fragments of the list, all of which lie in front of it, and covered.
+  if (s.cover && f.front < s.cover_back && !(f.mask & ~s.cover)) {
+    ++counts.hidden;
+    return;
+  }
+  // Opaque over the whole pixel and in front of the list: it replaces what it hides.
+  if (f_opaque && f.mask == kFullMask && f.back > h.front) {
+    int32_t kept = -1;  // a fragment nearer somewhere than f stays (only rounding puts one here)
+    for (int32_t id = h.next; id >= 0;) {
+      const int32_t next = pool_[size_t(id)].next;
+      if (pool_[size_t(id)].front < f.back) {
+        free_.push_back(id), ++counts.hidden;
+      } else {
+        pool_[size_t(id)].next = kept, kept = id;
+      }
+      id = next;
+    }
+    ++counts.hidden;
+    h = f;
+    h.next = -1;
+    s = {kFullMask, f.back, -1};
+    for (int32_t id = kept; id >= 0;) {  // put back after f, farther ones last
+      const int32_t next = pool_[size_t(id)].next;
+      pool_[size_t(id)].next = h.next, h.next = id;
+      if (s.tail < 0) s.tail = id;
+      id = next;
+    }
+    return;
+  }
+  // At the back, the common place when drawing back to front: no walk.
+  const Fragment& tail = node(pixel, s.tail);
+  if (f.front <= tail.front) {
+    if (merge(pixel, s.tail, f, counts)) return;
+    const int32_t slot = allocate(f);
+    pool_[size_t(slot)].next = -1;
+    node(pixel, s.tail).next = slot;
+    s.tail = slot;
+    if (f_opaque) s.cover |= f.mask, s.cover_back = std::min(s.cover_back, f.back);
+    return;
+  }
+  // At the front: the pixel's record moves to the pool.
+  if (f.front > h.front) {
+    if (merge(pixel, -1, f, counts)) {
+      if (f_opaque) prune_after(pixel, -1, h.mask, h.back, counts);
       return;
     }
-    if (f_covers && f.back > h.front) {
-      h = f;
-      h.next = -1;
-      ++counts.hidden;
-      return;
+    const int32_t slot = allocate(h);
+    if (s.tail < 0) s.tail = slot;
+    h = f;
+    h.next = slot;
+    if (f_opaque) {
+      s.cover |= f.mask, s.cover_back = std::min(s.cover_back, f.back);
+      prune_after(pixel, -1, f.mask, f.back, counts);
     }
+    return;
   }
-  gather(pixel, list_, &slots_);
-  // A fragment of the same face with samples apart from this one's: one fragment of both.
-  bool merged = false;
-  for (Fragment& g : list_) {
-    if (g.face == f.face && !(g.mask & f.mask)) {
-      g.mask |= f.mask;
-      g.front = std::max(g.front, f.front), g.back = std::min(g.back, f.back);
-      merged = true;
-      ++counts.merges;
-      break;
-    }
-  }
-  if (!merged) {
-    const auto at = std::find_if(list_.begin(), list_.end(),
-                                 [&](const Fragment& g) { return g.front < f.front; });
-    list_.insert(at, f);
-  }
-  if (merged) {  // the merged fragment's front may have moved
-    std::stable_sort(list_.begin(), list_.end(),
-                     [](const Fragment& a, const Fragment& b) { return a.front > b.front; });
-  }
-  // Front to back: a fragment wholly behind opaque fragments that cover all its samples is hidden
-  // (cover: their samples; cover_back: the farthest of their depths).
+  // Inside: walk to the first fragment farther than f, with the opaque cover in front of it.
   Mask cover = 0;
   float cover_back = std::numeric_limits<float>::infinity();
-  size_t kept = 0;
-  for (size_t k = 0; k < list_.size(); ++k) {
-    const Fragment& g = list_[k];
-    if (cover && g.front < cover_back && !(g.mask & ~cover)) {
-      ++counts.hidden;
-      continue;
-    }
-    if (opaque(g.face)) cover |= g.mask, cover_back = std::min(cover_back, g.back);
-    list_[kept++] = g;
+  int32_t prev = -1;
+  for (;;) {
+    const Fragment& p = node(pixel, prev);
+    if (opaque(p.face)) cover |= p.mask, cover_back = std::min(cover_back, p.back);
+    if (p.next < 0 || pool_[size_t(p.next)].front < f.front) break;
+    prev = p.next;
   }
-  list_.resize(kept);
-  store(pixel, list_, slots_);
+  if (cover && f.front < cover_back && !(f.mask & ~cover)) {
+    ++counts.hidden;
+    return;
+  }
+  const int32_t after = node(pixel, prev).next;
+  const int32_t merged = merge(pixel, prev, f, counts)                  ? prev
+                         : after >= 0 && merge(pixel, after, f, counts) ? after
+                                                                        : kList;
+  if (merged != kList) {
+    const Fragment& g = node(pixel, merged);
+    if (f_opaque) prune_after(pixel, merged, cover | g.mask, std::min(cover_back, g.back), counts);
+    return;
+  }
+  const int32_t slot = allocate(f);
+  pool_[size_t(slot)].next = after;
+  node(pixel, prev).next = slot;
+  if (after < 0) s.tail = slot;
+  if (f_opaque) {
+    s.cover |= f.mask, s.cover_back = std::min(s.cover_back, f.back);
+    prune_after(pixel, slot, cover | f.mask, std::min(cover_back, f.back), counts);
+  }
 }
 
 size_t FragmentBuffer::fragments(size_t pixel) const {

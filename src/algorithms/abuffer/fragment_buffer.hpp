@@ -114,9 +114,16 @@ class FragmentBuffer {
     float light;
   };
   bool opaque(int32_t face) const { return opacity_[size_t(face)] >= 1.0f; }
-  void gather(size_t pixel, std::vector<Fragment>& out,
-              std::vector<int32_t>* slots = nullptr) const;
-  void store(size_t pixel, const std::vector<Fragment>& list, std::vector<int32_t>& slots);
+  void gather(size_t pixel, std::vector<Fragment>& out) const;
+  // A list's nodes: -1 is the pixel's own record, others the pool's.
+  Fragment& node(size_t pixel, int32_t id) { return id < 0 ? pixels_[pixel] : pool_[size_t(id)]; }
+  int32_t allocate(const Fragment& f);
+  // Removes what lies behind opaque fragments covering all its samples, after node `from`;
+  // `cover` and `cover_back` are those of the opaque fragments before it (`from` included).
+  void prune_after(size_t pixel, int32_t from, Mask cover, float cover_back, InsertCounts& counts);
+  // Merges f into node `id` when it is of the same face with other samples (a polygon's
+  // triangles meeting inside the pixel: one plane, one colour).
+  bool merge(size_t pixel, int32_t id, const Fragment& f, InsertCounts& counts);
   // Reorders samples where a later fragment is nearer than an earlier one; returns the splits.
   uint64_t split_crossings(std::vector<Fragment>& list) const;
 
@@ -141,9 +148,17 @@ class FragmentBuffer {
     for (const Part& p : parts_) emit(Term{-1, p.light, p.mask});
   }
 
+  // What insertion knows of a pixel's list without walking it: the samples its opaque fragments
+  // cover, the farthest of their depths, and its last node.
+  struct Summary {
+    Mask cover = 0;
+    float cover_back = 0;
+    int32_t tail = -1;
+  };
   std::vector<Fragment> pixels_;  // the first fragment of each pixel; mask 0: empty
-  std::vector<Fragment> pool_;    // the rest of the lists
-  std::vector<int32_t> free_;     // pool slots to reuse
+  std::vector<Summary> summary_;
+  std::vector<Fragment> pool_;  // the rest of the lists
+  std::vector<int32_t> free_;   // pool slots to reuse
   std::span<const float> opacity_;
   std::vector<Fragment> list_;  // scratch
   std::vector<int32_t> slots_;  // scratch

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <utility>
 
 #include "raster/triangle_setup.hpp"
@@ -26,10 +27,11 @@ struct FloorStepper {
     step_r = step % d;
     if (step_r < 0) step_r += d, --step_q;
   }
-  void next() {
-    quotient += step_q;
+  void next() {  // branch-free: whether the remainder carries is data, not a pattern
     remainder += step_r;
-    if (remainder >= d) remainder -= d, ++quotient;
+    const int64_t carry = remainder >= d;
+    remainder -= carry * d;
+    quotient += step_q + carry;
   }
 };
 
@@ -70,17 +72,13 @@ inline void for_each_sample_span(const RasterTriangle& t, int y_begin, int y_end
   const int64_t c_lo = int64_t(t.xmin) * SX, c_hi = int64_t(t.xmax) * SX + (SX - 1);
   for (int64_t r = r0, r1 = (int64_t(y1) + 1) * SY; r < r1; ++r) {
     int64_t lo = c_lo, hi = c_hi;
-    for (int i = 0; i < 3; ++i) {
-      if (kind[i] > 0) {
-        lo = std::max(lo, -stepper[i].quotient);
-        stepper[i].next();
-      } else if (kind[i] < 0) {
-        hi = std::min(hi, stepper[i].quotient);
-        stepper[i].next();
-      } else {
-        if (flat_n[i] < 0) hi = lo - 1;
-        flat_n[i] += t.eb[i] * kStepY;
-      }
+    for (int i = 0; i < 3; ++i) {  // selects, not branches: the edges' kinds vary by triangle
+      const int64_t q = stepper[i].quotient;
+      lo = kind[i] > 0 ? std::max(lo, -q) : lo;
+      hi = kind[i] < 0 ? std::min(hi, q) : hi;
+      stepper[i].next();
+      hi = kind[i] == 0 && flat_n[i] < 0 ? std::numeric_limits<int64_t>::min() : hi;
+      flat_n[i] += t.eb[i] * kStepY;
     }
     if (lo <= hi) span(static_cast<int>(r), static_cast<int>(lo), static_cast<int>(hi));
   }

@@ -225,13 +225,15 @@ uint8_t encode_srgb_exactly(double linear) {
                                      : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
 }
 
-// threshold[k - 1]: the least linear value that encodes to k (1..255), found once by bisection
-// on the exact encoding, which rises with its input; threshold[255] is +inf. A pixel's encoding is
-// then the count of thresholds at or below it, 8 branch-free steps instead of a pow
-// (anti-aliasing encodes every pixel's own mixed colour).
-const std::array<double, 256>& srgb_thresholds() {
-  static const std::array<double, 256> t = [] {
-    std::array<double, 256> out{};
+// The exact encoding rises with its input, so it is known by where it steps: threshold[k - 1] is
+// the least linear value that encodes to k (1..255), found once by bisection. A table of the code
+// at the start of each of 4096 equal buckets of [0, 1] leaves at most a step or two to check, so
+// a pixel's encoding costs a look-up instead of a pow (anti-aliasing encodes every pixel's own
+// mixed colour).
+struct SrgbTable {
+  std::array<double, 255> threshold{};
+  std::array<uint8_t, 4097> bucket{};
+  SrgbTable() {
     for (int k = 1; k <= 255; ++k) {
       double lo = 0.0, hi = 1.0;  // encode(lo) < k <= encode(hi)
       while (true) {
@@ -239,21 +241,19 @@ const std::array<double, 256>& srgb_thresholds() {
         if (mid <= lo || mid >= hi) break;
         (encode_srgb_exactly(mid) >= k ? hi : lo) = mid;
       }
-      out[size_t(k - 1)] = hi;
+      threshold[size_t(k - 1)] = hi;
     }
-    out[255] = std::numeric_limits<double>::infinity();
-    return out;
-  }();
-  return t;
-}
-
+    for (size_t i = 0; i < bucket.size(); ++i) bucket[i] = encode_srgb_exactly(double(i) / 4096);
+  }
+};
 }  // namespace
 
 uint8_t encode_srgb(double linear) {
   if (!(linear > 0.0)) return 0;  // NaN too
-  const std::array<double, 256>& t = srgb_thresholds();
-  size_t k = 0;
-  for (size_t step = 128; step; step >>= 1) k += t[k + step - 1] <= linear ? step : 0;
+  if (linear >= 1.0) return 255;
+  static const SrgbTable t;
+  unsigned k = t.bucket[size_t(linear * 4096)];
+  while (k < 255 && t.threshold[k] <= linear) ++k;
   return uint8_t(k);
 }
 

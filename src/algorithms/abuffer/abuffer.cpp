@@ -91,12 +91,19 @@ void insert_fragments(const Rasterizer& raster, int t, const TileRect& r,
         if (first[j] <= last[j]) lo = std::min(lo, first[j]), hi = std::max(hi, last[j]);
       }
       const int x0 = std::max(r.x0, lo / kMaskColumns), x1 = std::min(r.x1 - 1, hi / kMaskColumns);
+      // Pixels [inner0, inner1] lie inside all four rows' spans: their masks are full.
+      const int inner0 =
+                    (*std::max_element(first, first + kMaskRows) + kMaskColumns - 1) / kMaskColumns,
+                inner1 = (*std::min_element(last, last + kMaskRows) + 1) / kMaskColumns - 1;
       for (int x = x0; x <= x1; ++x) {
-        Mask m = 0;
-        for (int j = 0; j < kMaskRows; ++j) {
-          m |= Mask{abuffer::span_row_mask(first[j], last[j], x)} << (j * kMaskColumns);
+        Mask m = abuffer::kFullMask;
+        if (x < inner0 || x > inner1) {
+          m = 0;
+          for (int j = 0; j < kMaskRows; ++j) {
+            m |= Mask{abuffer::span_row_mask(first[j], last[j], x)} << (j * kMaskColumns);
+          }
+          if (!m) continue;
         }
-        if (!m) continue;
         buf.insert(size_t(y - r.y0) * size_t(tw) + size_t(x - r.x0),
                    Fragment::make(tri.z_at(x, y), tri.z.a, tri.z.b, m, face), counts);
       }

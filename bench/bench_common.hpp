@@ -16,9 +16,14 @@
 #include <utility>
 #include <vector>
 
+#include <cmath>
+#include <random>
+
 #include <nlohmann/json.hpp>
 
+#include "vsd/camera.hpp"
 #include "vsd/error.hpp"
+#include "vsd/scene.hpp"
 
 namespace vsd::bench {
 
@@ -41,6 +46,7 @@ inline Timing summarise(std::vector<double> ms) {
 struct Args {
   std::string mesh, json;
   int width = 1920, height = 1080, frames = 10, threads = 0;
+  bool mesh_optional = false;  // a program that can make its scene instead
 };
 
 // A program's own flags: switches (--name) and integers (--name N, at least `min`).
@@ -96,9 +102,54 @@ inline void parse_args(int argc, char** argv, Args& args, const ExtraFlags& extr
       throw Error("unknown flag " + arg);
     }
   }
-  if (args.mesh.empty()) throw Error("no MESH given");
+  if (args.mesh.empty() && !args.mesh_optional) throw Error("no MESH given");
   if (args.threads == 0)
     args.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// The small-triangle fill test: n triangles of about `area` pixels each (equilateral, turned at
+// random) at random places and depths in a width x height orthographic view, listed front to back
+// (nearest first: most fragments fail the depth test) or back to front (every fragment passes).
+// World units are pixels: x right, y up, the eye at z = 10 looking down -z.
+inline Scene random_triangles(int n, double area, int width, int height, bool front_to_back,
+                              View& view, uint32_t seed = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double radius = std::sqrt(4.0 * area / (3.0 * std::sqrt(3.0)));
+  struct Tri {
+    glm::dvec2 c;
+    double turn, z;
+  };
+  std::vector<Tri> tris(static_cast<size_t>(n));
+  for (Tri& t : tris)
+    t = {{u(rng) * width, -u(rng) * height}, u(rng) * 6.283185307, -5 - 90 * u(rng)};
+  std::sort(tris.begin(), tris.end(),
+            [&](const Tri& a, const Tri& b) { return front_to_back ? a.z > b.z : a.z < b.z; });
+  Mesh m;
+  for (const Tri& t : tris) {
+    const uint32_t first = uint32_t(m.positions.size());
+    for (int k = 0; k < 3; ++k) {
+      const double a = t.turn + k * 2.0943951024;  // counter-clockwise seen from the eye
+      m.positions.emplace_back(float(t.c.x + radius * std::cos(a)),
+                               float(t.c.y + radius * std::sin(a)), float(t.z));
+    }
+    m.add_face({first, first + 1, first + 2});
+  }
+  Scene s;
+  s.meshes.push_back(std::move(m));
+  Object o;
+  o.mesh = 0;
+  s.objects.push_back(o);
+  view.width = width, view.height = height;
+  view.camera = Camera{};
+  view.camera.projection = Projection::kOrthographic;
+  view.camera.eye = {width * 0.5, -height * 0.5, 10.0};
+  view.camera.target = {width * 0.5, -height * 0.5, 0.0};
+  view.camera.up = {0, 1, 0};
+  view.camera.ortho = height * 0.5;
+  view.camera.near = 1.0;
+  view.camera.far = 200.0;
+  return s;
 }
 
 // One side's entry in a benchmark's JSON "results" array.

@@ -2,6 +2,15 @@
 // cores: both render the same view to face ids and view-axis depth, frames alternating.
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
+//                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
+//
+// The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
+// that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
+// (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
+//
+// Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
+// the read-back of both buffers (llvmpipe renders into its own tiles, so reading them is part of
+// having the picture); llvmpipe's draw and glFinish alone are reported too.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,7 +33,10 @@
 
 namespace {
 
-using vsd::bench::Args;
+struct Args : vsd::bench::Args {
+  int random = 0, area = 10;
+  bool front_to_back = false, fill = false;
+};
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
 using vsd::bench::result_json;
@@ -35,12 +47,21 @@ int run(const Args& args) {
   // llvmpipe sizes its thread pool from this when the first context is created.
   setenv("LP_NUM_THREADS", std::to_string(args.threads).c_str(), 1);
 
-  const vsd::Scene scene = vsd::load_scene(args.mesh);
-  const vsd::TriangleScene ts = vsd::triangulate(scene);
   vsd::View view;
-  view.width = args.width;
-  view.height = args.height;
-  view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
+  vsd::Scene scene;
+  if (args.random > 0) {
+    scene = vsd::bench::random_triangles(args.random, args.area, args.width, args.height,
+                                         args.front_to_back, view);
+  } else {
+    scene = vsd::load_scene(args.mesh);
+    view.width = args.width;
+    view.height = args.height;
+    view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
+    if (args.fill) {  // the bounding sphere's height fills the picture, not its whole sphere
+      view.camera.eye = view.camera.target + (view.camera.eye - view.camera.target) * 0.55;
+    }
+  }
+  const vsd::TriangleScene ts = vsd::triangulate(scene);
   vsd::validate(view);
 
   auto start = Clock::now();
@@ -54,10 +75,17 @@ int run(const Args& args) {
 
   vsd::RenderOptions options;
   options.threads = args.threads;
-  // Each side fills a Frame it keeps from frame to frame (ids and view-axis depth in memory).
-  auto mesa_frame = [&](vsd::Frame& frame) {
+  // Each side fills buffers it keeps from frame to frame (ids and depth in memory); llvmpipe's
+  // draw (with glFinish) is timed alone too.
+  std::vector<uint32_t> mesa_ids;
+  std::vector<float> mesa_z;
+  std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms;
+  auto mesa_frame = [&](bool timed) {
+    const auto t0 = Clock::now();
     mesa.draw();
-    mesa.read(frame);
+    const double draw = ms_since(t0);
+    mesa.read_raw(mesa_ids, mesa_z);
+    if (timed) mesa_ms.push_back(ms_since(t0)), mesa_draw_ms.push_back(draw);
   };
 
   // Warm-up (caches, thread pools, llvmpipe's shader compilation), and a check that both see the
@@ -65,11 +93,11 @@ int run(const Args& args) {
   vsd::Frame ours, theirs;
   for (int i = 0; i < 2; ++i) {
     zbuffer->render(view, options, ours);
-    mesa_frame(theirs);
+    mesa_frame(false);
   }
+  mesa.read(theirs);
   const vsd::Agreement agreement = vsd::compare(ours, theirs, 1e-3);
 
-  std::vector<double> vsd_ms, mesa_ms;
   for (int i = 0; i < args.frames; ++i) {
     // Alternate who goes first, so neither always runs on a cache the other warmed.
     for (int turn = 0; turn < 2; ++turn) {
@@ -78,34 +106,40 @@ int run(const Args& args) {
         zbuffer->render(view, options, ours);
         vsd_ms.push_back(ms_since(start));
       } else {
-        start = Clock::now();
-        mesa_frame(theirs);
-        mesa_ms.push_back(ms_since(start));
+        mesa_frame(true);
       }
     }
   }
-  const Timing v = vsd::bench::summarise(vsd_ms), m = vsd::bench::summarise(mesa_ms);
-  const double ratio = m.median / v.median;
+  const Timing v = vsd::bench::summarise(vsd_ms), m = vsd::bench::summarise(mesa_ms),
+               md = vsd::bench::summarise(mesa_draw_ms);
+  const double ratio = m.median / v.median, draw_ratio = md.median / v.median;
 
-  std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", args.mesh.c_str(),
+  const std::string what = args.random > 0
+                               ? std::to_string(args.random) + " random triangles of " +
+                                     std::to_string(args.area) + " pixels, " +
+                                     (args.front_to_back ? "front to back" : "back to front")
+                               : args.mesh + (args.fill ? " (filling the picture)" : " (framed)");
+  std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", what.c_str(),
               scene.face_count(), ts.triangles.size(), args.width, args.height, args.frames,
               args.threads, mesa.gl_renderer().c_str());
   std::printf("agreement: %.4f%% of %zu covered pixels the same face\n", agreement.fraction * 100.0,
               agreement.covered);
   std::printf(
-      "vsd zbuffer median %.3f ms (min %.3f) | llvmpipe median %.3f ms (min %.3f) | "
-      "ratio llvmpipe/vsd = %.3f (>1 means vsd is faster)\n",
-      v.median, v.min, m.median, m.min, ratio);
+      "vsd zbuffer median %.3f ms (min %.3f) | llvmpipe draw+finish+read-back median %.3f ms "
+      "(min %.3f), draw+finish alone %.3f ms | ratio llvmpipe/vsd = %.2f (draw alone: %.2f; "
+      ">1 means vsd is faster)\n",
+      v.median, v.min, m.median, m.min, md.median, ratio, draw_ratio);
 
   if (!args.json.empty()) {
     const size_t faces = scene.face_count();
     nlohmann::ordered_json j;
-    j["mesh"] = args.mesh;
+    j["scene"] = what;
     j["threads"] = args.threads;
     j["gl_renderer"] = mesa.gl_renderer();
     j["results"] = {result_json(args, "zbuffer", faces, v, vsd_build_ms),
                     result_json(args, "llvmpipe", faces, m, mesa_build_ms)};
     j["ratio_llvmpipe_over_vsd"] = ratio;
+    j["ratio_llvmpipe_draw_over_vsd"] = draw_ratio;
     j["agreement"] = agreement.fraction;
     write_json(args.json, j);
   }
@@ -117,10 +151,18 @@ int run(const Args& args) {
 int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
-      "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]",
+      "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
+      "[--random-triangles N [--triangle-area A] [--front-to-back]]",
       [&](Args& args) {
         args.frames = 20;
-        vsd::bench::parse_args(argc, argv, args);
+        args.mesh_optional = true;
+        vsd::bench::parse_args(
+            argc, argv, args,
+            {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
+             {{"--random-triangles", &args.random, 1}, {"--triangle-area", &args.area, 1}}});
+        if (args.mesh.empty() == (args.random == 0)) {
+          throw vsd::Error("give a MESH or --random-triangles N (one of them)");
+        }
       },
       run);
 }

@@ -245,6 +245,16 @@ void MesaRenderer::read(Frame& frame) {
   frame.stats = Stats{};
 }
 
+void MesaRenderer::read_raw(std::vector<uint32_t>& ids, std::vector<float>& window_z) {
+  Impl& m = *impl_;
+  m.make_current();
+  ids.resize(size_t(m.width) * size_t(m.height));
+  window_z.resize(ids.size());
+  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, ids.data());
+  glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, window_z.data());
+  check_gl("reading back");
+}
+
 Frame MesaRenderer::render(const View& view, CullMode cull) {
   set_view(view, cull);
   draw();

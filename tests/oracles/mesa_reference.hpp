@@ -39,6 +39,9 @@ class MesaRenderer {
   // Ids and view-axis depth of the last draw into `frame` (resized to the renderer's size), row 0
   // at the top.
   void read(Frame& frame);
+  // The two glReadPixels of read() alone: the colour (id + 1, 0 for background) and window z
+  // as GL gives them, bottom row first, without their conversion (what a benchmark times).
+  void read_raw(std::vector<uint32_t>& ids, std::vector<float>& window_z);
 
   int width() const;
   int height() const;

@@ -15,7 +15,9 @@ namespace {
 Frame render(const Scene& scene, const View& view) {
   auto zb = make_algorithm("zbuffer");
   zb->build(scene);
-  return zb->render(view, {});
+  RenderOptions o;
+  o.pixel_counts = true;
+  return zb->render(view, o);
 }
 
 TEST(FillRule, TessellatedQuadCoversEveryPixelOnce) {

@@ -29,7 +29,14 @@ Scene two_squares(double gap) {
 }
 
 TEST(ZBuffer, NearerFaceWinsAndOverdrawIsCounted) {
-  const Frame f = render(two_squares(1.0), test::pixel_view(20, 20));
+  RenderOptions counted;
+  counted.pixel_counts = true;
+  const Frame f = render(two_squares(1.0), test::pixel_view(20, 20), counted);
+  // Without per-pixel counts the same frame, without the count only they give.
+  const Frame plain = render(two_squares(1.0), test::pixel_view(20, 20));
+  EXPECT_EQ(plain.face, f.face);
+  EXPECT_FALSE(plain.stats.has("depth_complexity_max"));
+  EXPECT_EQ(plain.stats.get("fragments_tested"), 200.0);
   EXPECT_EQ(f.face[f.pixel(3, 3)], 0);
   EXPECT_EQ(f.face[f.pixel(8, 8)], 1);  // overlap: face 1 is nearer
   EXPECT_EQ(f.face[f.pixel(14, 14)], 1);

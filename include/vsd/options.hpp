@@ -37,6 +37,10 @@ struct RenderOptions {
   DepthFormat depth_format = DepthFormat::kReversedFloat32;
   int threads = 0;          // 0: every core. Results never depend on it.
   std::string explain_dir;  // non-empty: write pictures of the algorithm's inside there
+  // Statistics that keep a count per pixel (the z-buffer's depth_complexity_max): they cost time
+  // in the inner loop, so they are made only when asked (the CLI's --stats), or for an explain
+  // picture that shows them; the other statistics are always there.
+  bool pixel_counts = false;
   int explain_row = -1;     // the row a scan-line explain describes (-1: the middle one)
   // Ray tracing (Capabilities::supersampling and ray_tracing; raycast): samples x samples rays per
   // pixel on a regular grid, box-filtered, and up to max_depth bounces of mirror reflection and

@@ -103,6 +103,10 @@ void run_bench(const BenchFlags& f, Progress& progress) {
       algos[a]->render(view, options, frame);
       times.push_back(ms_since(t0));
     }
+    // The statistics, with those that count per pixel, from one more frame, untimed.
+    RenderOptions with_counts = options;
+    with_counts.pixel_counts = true;
+    algos[a]->render(view, with_counts, frame);
     progress.done();
     const double median = median_of(times);
     const double min = *std::min_element(times.begin(), times.end());

@@ -148,6 +148,7 @@ void run_render(const RenderFlags& f, Progress& progress) {
   RenderOptions options = f.view.options();
   options.explain_dir = f.explain;
   options.explain_row = f.explain_row;
+  options.pixel_counts = !f.stats.empty();
   if (f.explain_row >= f.view.height) {
     throw Error("--explain-row " + std::to_string(f.explain_row) + ": the picture has rows 0.." +
                 std::to_string(f.view.height - 1));

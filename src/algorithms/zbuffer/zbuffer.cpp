@@ -74,7 +74,8 @@ class ZBuffer final : public Algorithm {
     const size_t pixels = size_t(w) * h;
     frame.reshape(w, h);
     zbuf.resize(pixels);
-    tested_.resize(pixels);
+    const bool count = options.pixel_counts || !options.explain_dir.empty();
+    tested_.resize(count ? pixels : 0);
     std::vector<uint32_t>& tested = tested_;
     int32_t* winner = frame.face.data();
     size_t culled = 0;
@@ -95,12 +96,12 @@ class ZBuffer final : public Algorithm {
           const size_t row = size_t(y) * w;
           std::fill(zbuf.begin() + row + r.x0, zbuf.begin() + row + r.x1, Traits::kClear);
           std::fill(winner + row + r.x0, winner + row + r.x1, -1);
-          std::fill(tested.begin() + row + r.x0, tested.begin() + row + r.x1, 0u);
+          if (count) std::fill(tested.begin() + row + r.x0, tested.begin() + row + r.x1, 0u);
         }
         TileCounts& counts = tile_counts[size_t(tile)];
-        depth_test_tile<Traits>(raster, tile, r, w, zbuf.data(), winner, tested.data(),
-                                counts.depth);
-        for (int y = r.y0; y < r.y1; ++y) {
+        depth_test_tile<Traits>(raster, tile, r, w, zbuf.data(), winner,
+                                count ? tested.data() : nullptr, counts.depth);
+        for (int y = r.y0; y < r.y1 && count; ++y) {
           const auto row = tested.begin() + std::ptrdiff_t(size_t(y) * w);
           counts.max_tested =
               std::max(counts.max_tested, *std::max_element(row + r.x0, row + r.x1));
@@ -125,7 +126,7 @@ class ZBuffer final : public Algorithm {
     s.set("pixels_covered", double(total.covered));
     s.set("depth_complexity_mean",
           total.covered ? double(total.depth.tested) / double(total.covered) : 0.0);
-    s.set("depth_complexity_max", double(total.max_tested));
+    if (count) s.set("depth_complexity_max", double(total.max_tested));
     const double resolution = depth_resolution(F, view.camera);
     s.set("depth_resolution", resolution);
     s.set("depth_precision_low", resolution > kDepthResolutionLimit ? 1.0 : 0.0);

@@ -186,9 +186,10 @@ TEST(ScanTables, PenetratingPlanesSplitTheSpan) {
 // The edge table hands triangles over by first row, each row's in drawing order: the active table
 // lists them in the order they entered.
 TEST(ScanTables, TrianglesEnterByFirstRowThenDrawingOrder) {
-  const Soup s = make_soup(32, 16, {{glm::dvec3(2, 5.2, 0), {20, 5.2, 0}, {4, 14, 0}},
-                                    {glm::dvec3(10, 2.2, 1), {30, 2.2, 1}, {12, 15, 1}},
-                                    {glm::dvec3(1, 2.7, 2), {9, 3, 2}, {2, 12, 2}}});
+  const Soup s = make_soup(32, 16,
+                           {{glm::dvec3(2, 5.2, 0), {20, 5.2, 0}, {4, 14, 0}},
+                            {glm::dvec3(10, 2.2, 1), {30, 2.2, 1}, {12, 15, 1}},
+                            {glm::dvec3(1, 2.7, 2), {9, 3, 2}, {2, 12, 2}}});
   ASSERT_EQ(s.tris.size(), 3u);
   ScanTables tables;
   std::vector<const RasterTriangle*> all;

@@ -118,7 +118,8 @@ TEST(Warnock, SubPixelSamplesMatchASupersampledRayCast) {
     error += std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
     edge_pixels += i > 0 && w.face[i] != w.face[i - 1];
   }
-  std::printf("[ measure ] mean absolute error %.3f of 255\n", error / (3.0 * double(w.color.size())));
+  std::printf("[ measure ] mean absolute error %.3f of 255\n",
+              error / (3.0 * double(w.color.size())));
   EXPECT_LE(error / (3.0 * double(w.color.size())), 2.0) << "mean absolute error, of 255";
   EXPECT_GT(edge_pixels, 100u) << "the picture has edges to smooth";
   EXPECT_EQ(w.face, test::render_with("warnock", s, v).face) << "ids are the pixel centres'";

@@ -24,6 +24,11 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+# No floating-point contraction anywhere: whether a * b + c rounds once (FMA) or twice must not
+# depend on the instruction set a function was compiled for, so the SIMD paths chosen at run time
+# give the scalar path's results bit for bit (raster/depth_test_simd.cpp).
+add_compile_options(-ffp-contract=off)
+
 add_library(vsd_warnings INTERFACE)
 target_compile_options(vsd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion -Werror=return-type)

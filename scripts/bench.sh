@@ -74,8 +74,8 @@ print(f"moving bunny by a static armadillo: bsp update {b['update_ms_median']:.2
       f"over {b['frames']} moves")
 PY
 # Memory of a large picture: peak resident memory of a whole `vsd render` of armadillo, the
-# z-buffer (the whole frame: it declares 20 bytes a pixel, so 16384 x 16384 needs about 5.4 GB by
-# check_frame_size; 4.1 GiB peak measured with the row writers, on a 24 GiB machine) against the
+# z-buffer (the whole frame: it declares 12 bytes a pixel, so 16384 x 16384 needs about 3.2 GB by
+# check_frame_size; its peak is measured here, with the row writers) against the
 # scanline, which streams rows to the PNG as it finishes them (target: at most a quarter of the
 # z-buffer's). Each run is measured in a fresh python3, as ru_maxrss of its one child.
 peak_rss() {  # prints the peak resident memory of "$@" in MiB

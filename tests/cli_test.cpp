@@ -317,7 +317,7 @@ TEST(Cli, VersionPrintsTheProjectVersion) {
 // would need; so is one past what int32 pixel indices reach.
 TEST(Cli, FrameTooLargeForMemoryIsRefusedUpFront) {
   expect_error("render /nonexistent.off --width 1000000 --height 1000000",
-               {"1000000×1000000 needs", "TiB with zbuffer (20 bytes per pixel)", "is available"});
+               {"1000000×1000000 needs", "TiB with zbuffer (12 bytes per pixel)", "is available"});
   expect_error("render --algo raycast --width 1000000 --height 1000000",
                {"with raycast (16 bytes per pixel)"});
   expect_error("bench --width 1000000 --height 1000000 --frames 1", {"1000000×1000000 needs"});
@@ -341,10 +341,10 @@ TEST(Cli, OutOfMemorySaysWhatWasBeingDone) {
   // One thread and one malloc arena, so the address space left does not depend on the cores.
   const CliRun r = vsd_in_shell(
       "ulimit -v 400000; MALLOC_ARENA_MAX=1 ",
-      "render " + cube.string() + " --width 6000 --height 6000 --threads 1 --out o.png");
+      "render " + cube.string() + " --width 8000 --height 8000 --threads 1 --out o.png");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(r.signalled);
-  EXPECT_EQ(r.err, "vsd: error: out of memory while rendering 6000x6000\n");
+  EXPECT_EQ(r.err, "vsd: error: out of memory while rendering 8000x8000\n");
 #endif
 }
 

@@ -29,7 +29,7 @@ std::string error_of(const std::string& algo, int w, int h, uint64_t available) 
 
 TEST(FrameSize, RefusesWhatTheMemoryCannotHold) {
   EXPECT_EQ(error_of("zbuffer", 32768, 32768, 11 * kGiB + kGiB / 4),
-            "32768×32768 needs 20.0 GiB with zbuffer (20 bytes per pixel); 11.2 GiB is available");
+            "32768×32768 needs 12.0 GiB with zbuffer (12 bytes per pixel); 11.2 GiB is available");
   EXPECT_EQ(error_of("raycast", 4096, 4096, 100 << 20),
             "4096×4096 needs 256.0 MiB with raycast (16 bytes per pixel); 100.0 MiB is available");
   EXPECT_EQ(error_of("zbuffer", 960, 720, 1 * kGiB), "(no error)");
@@ -46,7 +46,7 @@ TEST(FrameSize, RefusesMorePixelsThanInt32Indexes) {
 // Whatever this machine has, a million by a million is more; the render call refuses it too.
 TEST(FrameSize, TheRenderCallRefusesBeforeAllocating) {
   const std::string e = error_of("zbuffer", 1000000, 1000000, vsd::available_memory());
-  EXPECT_EQ(e.rfind("1000000×1000000 needs 18.2 TiB with zbuffer (20 bytes per pixel); ", 0), 0u)
+  EXPECT_EQ(e.rfind("1000000×1000000 needs 10.9 TiB with zbuffer (12 bytes per pixel); ", 0), 0u)
       << e;
   EXPECT_GT(vsd::available_memory(), uint64_t{0});
   vsd::Scene scene;

@@ -9,13 +9,13 @@
 #include <map>
 #include <random>
 
-#include <hwy/targets.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "algorithms/raycast/intersect.hpp"
 #include "algorithms/raycast/ray_scene.hpp"
 #include "core/ray_generator.hpp"
 #include "core/triangle_scene.hpp"
+#include "simd_targets.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/io.hpp"
@@ -194,15 +194,7 @@ TEST(RayCast, WatertightOnCgalElephant) {
 // and packets of mixed direction permutations that fall back to single rays; spheres included.
 void expect_packets_match_single_rays();
 
-// Every instruction set the SIMD traversal was compiled for that this CPU runs (Highway picks one
-// at run time; here each is forced in turn), as (name, target) pairs.
-std::vector<std::pair<std::string, int64_t>> simd_targets() {
-  std::vector<std::pair<std::string, int64_t>> targets;
-  for (const int64_t t : hwy::SupportedAndGeneratedTargets()) {
-    targets.emplace_back(hwy::TargetName(t), t);
-  }
-  return targets;
-}
+using test::simd_targets;
 
 TEST(RayCast, PacketsFindWhatSingleRaysFind) {
   for (const auto& [name, target] : simd_targets()) {

@@ -1,10 +1,18 @@
 // The z-buffer: visibility, statistics, culling, depth formats and thread independence.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <random>
 
 #include "core/backface.hpp"
+#include "core/flat_scene.hpp"
+#include "raster/depth_format.hpp"
+#include "raster/depth_test_simd.hpp"
+#include "raster/triangle_input.hpp"
+#include "simd_targets.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
@@ -198,6 +206,100 @@ TEST(ZBuffer, FrameIsIdenticalForEveryThreadCountAndBinning) {
     const Frame tiled = zb->render(v, o);
     EXPECT_TRUE(same_frame(one, tiled)) << "tiles";
     EXPECT_EQ(one.stats.entries(), tiled.stats.entries());
+  }
+}
+
+}  // namespace
+}  // namespace vsd
+
+namespace vsd {
+namespace {
+
+// Small and large triangles at random, some with corners on pixel centres and edges through them
+// (the fill rule's ties), some reaching far outside the picture, at random depths.
+Scene depth_test_triangles(int w, int h) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::MeshBuilder b;
+  for (int n = 0; n < 3000; ++n) {
+    const double size = n % 10 == 0 ? 400 * u(rng) : (n % 3 == 0 ? 40 * u(rng) : 6 * u(rng));
+    const double cx = -20 + (w + 40) * u(rng), cy = -20 + (h + 40) * u(rng);
+    const double z = -5 - 80 * u(rng);
+    uint32_t c[3];
+    for (uint32_t& k : c) {
+      double x = cx + size * (u(rng) - 0.5), y = cy + size * (u(rng) - 0.5);
+      if (n % 4 == 0) x = std::floor(x) + 0.5, y = std::floor(y) + 0.5;
+      k = b.vertex(x, y, z + 2 * (u(rng) - 0.5));
+    }
+    b.face({c[0], c[1], c[2]});
+  }
+  Scene s;
+  test::add_mesh_object(s, b.mesh);
+  return s;
+}
+
+// The SIMD depth test (raster/depth_test_simd) gives the scalar depth_test_tile's buffers and
+// counts bit for bit, on every instruction set this CPU runs, the emulated one included.
+TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
+  const int w = 203, h = 131;
+  const Scene s = depth_test_triangles(w, h);
+  View persp = test::framed(s, w, h);
+  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
+  RasterScene rs;
+  rs.build(s, flatten(s));
+  for (const View& v : {test::pixel_view(w, h), persp}) {
+    for (bool reversed : {true, false}) {
+      for (int tile : {16, 64}) {
+        Rasterizer raster;
+        raster.setup(v, rs.input, tile == 16 ? w : tile, tile, reversed);
+        const size_t pixels = size_t(w) * h;
+        const float clear = reversed ? -std::numeric_limits<float>::infinity()
+                                     : std::numeric_limits<float>::infinity();
+        struct Buffers {
+          std::vector<float> depth;
+          std::vector<int32_t> winner;
+          std::vector<uint32_t> tested;
+          DepthTestCounts counts;
+        };
+        const auto fresh = [&] {
+          return Buffers{std::vector<float>(pixels, clear),
+                         std::vector<int32_t>(pixels, -1),
+                         std::vector<uint32_t>(pixels, 0u),
+                         {}};
+        };
+        // The whole picture's buffers (the z-buffer's own are per tile: also tested, through it).
+        const auto whole = [&](Buffers& b) {
+          return DepthBuffers<float>{b.depth.data(), b.winner.data(), b.tested.data(), 0, 0, w,
+                                     pixels};
+        };
+        Buffers scalar = fresh();
+        for (int t = 0; t < raster.tiles(); ++t) {
+          if (reversed) {
+            depth_test_tile<DepthTraits<DepthFormat::kReversedFloat32>>(
+                raster, t, raster.tile(t), whole(scalar), scalar.counts);
+          } else {
+            depth_test_tile<DepthTraits<DepthFormat::kFloat32>>(raster, t, raster.tile(t),
+                                                                whole(scalar), scalar.counts);
+          }
+        }
+        ASSERT_GT(scalar.counts.written, 10000u);
+        for (const auto& [name, target] : test::simd_targets()) {
+          SCOPED_TRACE(name + (reversed ? " reversed" : " float32") + " tile " +
+                       std::to_string(tile));
+          hwy::SetSupportedTargetsForTest(target);
+          Buffers simd = fresh();
+          for (int t = 0; t < raster.tiles(); ++t) {
+            depth_test_tile_simd(reversed, raster, t, raster.tile(t), whole(simd), simd.counts);
+          }
+          EXPECT_EQ(simd.winner, scalar.winner);
+          EXPECT_EQ(std::memcmp(simd.depth.data(), scalar.depth.data(), pixels * sizeof(float)), 0);
+          EXPECT_EQ(simd.tested, scalar.tested);
+          EXPECT_EQ(simd.counts.tested, scalar.counts.tested);
+          EXPECT_EQ(simd.counts.written, scalar.counts.written);
+        }
+        hwy::SetSupportedTargetsForTest(0);
+      }
+    }
   }
 }
 

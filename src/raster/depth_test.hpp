@@ -1,7 +1,7 @@
 // The z-buffer's inner loop, shared by every algorithm that depth-tests triangles into a buffer:
-// the z-buffer itself, and the BSP's dynamic objects drawn into the depth its environment left
-// (the Quake engine's split). Depth is the rasteriser's depth key, stepped incrementally along
-// each span (z_{x+1} = z_x + dz/dx) and stored as the DepthTraits format encodes it.
+// the z-buffer itself, the A-buffer's pixel centres, and the BSP's dynamic objects drawn into the
+// depth its environment left (the Quake engine's split). Depth is the rasteriser's depth key, the
+// triangle's plane evaluated at each pixel, stored as the DepthTraits format encodes it.
 #pragma once
 
 #include <cstddef>
@@ -17,28 +17,39 @@ struct DepthTestCounts {
   uint64_t written = 0;  // fragments that won their test
 };
 
-// Depth-tests every triangle of tile `t` of `raster`, in drawing order, against `depth` (the
-// whole picture's, `width` pixels a row, already holding the tile's starting values): where a
-// fragment is closer it stores its depth and its primitive index in `winner`. With `tested`, it
-// also counts the fragments tested per pixel (depth complexity).
+// The buffers a tile is depth-tested into: a tile's own (origin its corner, stride its width) or
+// the whole picture's (origin 0, 0, stride its width). Pixel (x, y) is element
+// (y - y0) * stride + (x - x0) of each; `size` is how many each holds.
+template <class Stored>
+struct DepthBuffers {
+  Stored* depth;     // holding the starting values
+  int32_t* winner;   // the primitive index of each closer fragment is stored here
+  uint32_t* tested;  // with it, the fragments tested per pixel are counted (null: not)
+  int x0, y0, stride;
+  size_t size;
+  size_t at(int x, int y) const { return size_t(y - y0) * size_t(stride) + size_t(x - x0); }
+};
+
+// Depth-tests every triangle of tile `t` of `raster`, in drawing order: where a fragment is
+// closer than the buffer's value it stores its depth and its primitive index.
 template <class Traits>
-void depth_test_tile(const Rasterizer& raster, int t, const TileRect& r, int width,
-                     typename Traits::Stored* depth, int32_t* winner, uint32_t* tested,
-                     DepthTestCounts& counts) {
+void depth_test_tile(const Rasterizer& raster, int t, const TileRect& r,
+                     const DepthBuffers<typename Traits::Stored>& b, DepthTestCounts& counts) {
   raster.for_each_triangle(t, [&](const RasterTriangle& tri) {
     Rasterizer::for_each_span(tri, r, [&](int y, int x0, int x1) {
-      const size_t row = size_t(y) * size_t(width);
-      typename Traits::Stored* d = depth + row;
-      int32_t* win = winner + row;
-      if (tested) {
-        for (int x = x0; x <= x1; ++x) ++tested[row + size_t(x)];
+      const size_t row = b.at(x0, y);
+      typename Traits::Stored* d = b.depth + row;
+      int32_t* win = b.winner + row;
+      if (b.tested) {
+        for (int x = 0; x <= x1 - x0; ++x) ++b.tested[row + size_t(x)];
       }
-      double z = tri.z_at(x0, y);
-      for (int x = x0; x <= x1; ++x, z += tri.z.a) {
-        const typename Traits::Stored v = Traits::encode(z);
-        if (Traits::closer(v, d[x])) {
-          d[x] = v;
-          win[x] = int32_t(tri.prim);
+      // Each pixel's depth straight from the plane (not stepped from the span's first), so that
+      // SIMD lanes (raster/depth_test_simd) compute the same values.
+      for (int x = x0; x <= x1; ++x) {
+        const typename Traits::Stored v = Traits::encode(tri.z_at(x, y));
+        if (Traits::closer(v, d[x - x0])) {
+          d[x - x0] = v;
+          win[x - x0] = int32_t(tri.prim);
           ++counts.written;
         }
       }

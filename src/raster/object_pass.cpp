@@ -47,7 +47,8 @@ ObjectPassCounts ObjectPass::draw(const View& view, CullMode cull, Frame& frame,
       }
     }
     DepthTestCounts tested;
-    depth_test_tile<Key>(raster_, tile, r, w, depth_.data(), winner_.data(), nullptr, tested);
+    depth_test_tile<Key>(raster_, tile, r,
+                         {depth_.data(), winner_.data(), nullptr, 0, 0, w, depth_.size()}, tested);
     ObjectPassCounts& c = tile_counts[size_t(tile)];
     for (int y = r.y0; y < r.y1; ++y) {
       for (size_t p = frame.pixel(r.x0, y), end = p + size_t(r.x1 - r.x0); p < end; ++p) {

@@ -34,11 +34,16 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     return perspective ? c.w : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near));
   };
 
-  // Every vertex once, to clip space.
+  // Every vertex once: to clip space, its outcode against the view volume, and where it is
+  // inside, its projection to the image (shared by the triangles around it).
   clip_.resize(input.positions.size());
+  outcode_.resize(clip_.size());
+  screen_.resize(clip_.size());
   tbb::parallel_for(size_t{0}, clip_.size(), kVertexBlock, [&](size_t begin) {
     for (size_t i = begin, end = std::min(clip_.size(), begin + kVertexBlock); i < end; ++i) {
       clip_[i] = mvp * glm::dvec4(glm::dvec3(input.positions[i]), 1.0);
+      outcode_[i] = uint8_t(outcode(clip_[i], vp.planes));
+      if (!outcode_[i]) screen_[i] = to_screen(vp, clip_[i]);
     }
   });
 
@@ -65,8 +70,14 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
         lo = std::min(lo, d), hi = std::max(hi, d);
       }
       for (uint32_t k = first + 1; k + 1 < last; ++k) {
-        const glm::dvec4 fan[3] = {clip_[corner[first]], clip_[corner[k]], clip_[corner[k + 1]]};
-        setup_triangle(vp, fan, prim, chunk.triangles, counts);
+        const uint32_t a = corner[first], b = corner[k], c3 = corner[k + 1];
+        if (!(outcode_[a] | outcode_[b] | outcode_[c3])) {  // inside: projected already
+          const ScreenVertex s3[3] = {screen_[a], screen_[b], screen_[c3]};
+          setup_projected_triangle(vp, s3, prim, chunk.triangles, counts);
+        } else {
+          const glm::dvec4 fan[3] = {clip_[a], clip_[b], clip_[c3]};
+          setup_triangle(vp, fan, prim, chunk.triangles, counts);
+        }
       }
       // Within near and far (so positive), widened by a few float ulps so that the float range
       // holds every depth the primitive has.
@@ -121,8 +132,25 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
   for (int y = r.y0; y < r.y1; ++y) {
     int32_t* face = frame.face.data() + frame.pixel(0, y);
     float* depth = frame.depth.data() + frame.pixel(0, y);
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face, face, depth,
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face + r.x0, face, depth,
                             [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+  }
+  return covered;
+}
+
+size_t Rasterizer::resolve(const View& view, const RasterInput& input,
+                           std::span<const WorldPlane> planes, const TileRect& r,
+                           const int32_t* winner, size_t stride, Frame& frame) const {
+  const RayGenerator rays(view);
+  size_t covered = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    int32_t* face = frame.face.data() + frame.pixel(0, y);
+    float* depth = frame.depth.data() + frame.pixel(0, y);
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
+                            face, depth, [&](int x) {
+                              face[x] = -1;
+                              depth[x] = std::numeric_limits<float>::infinity();
+                            });
   }
   return covered;
 }
@@ -134,7 +162,7 @@ size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
     const size_t row = frame.pixel(0, y);
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + row,
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + row + r.x0,
                             frame.face.data() + row, frame.depth.data() + row, [](int) {});
   }
   return covered;

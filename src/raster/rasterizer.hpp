@@ -53,11 +53,11 @@ struct WorldPlane {
 };
 
 // The exact-depth resolve of row y's pixels [x0, x1) (DESIGN.md's depth convention): where
-// winner[x] is a primitive index (>= 0), face[x] becomes face_of[primitive] and depth[x] the
+// winner[x - x0] is a primitive index (>= 0), face[x] becomes face_of[primitive] and depth[x] the
 // view-axis depth at which the pixel-centre ray meets planes[primitive], clamped to
 // range[primitive] (a primitive seen nearly edge-on covers pixel centres only through snapping,
 // and there the ray grazes its plane); the other pixels are left to empty(x). `winner` may be
-// `face` itself. Returns the pixels resolved. `rays` is RayGenerator(view).
+// `face + x0` itself. Returns the pixels resolved. `rays` is RayGenerator(view).
 template <class Empty>
 size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> planes,
                       std::span<const glm::vec2> range, std::span<const int32_t> face_of, int y,
@@ -66,26 +66,39 @@ size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> plan
   const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
   const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
   size_t covered = 0;
+  const auto won = [&](int x) { return winner[x - x0]; };  // the caller's pointer is to pixel x0
   for (int x = x0; x < x1;) {
-    const int32_t prim = winner[x];
+    // A run of pixels of one primitive (or of none), then the run in one loop without exits, which
+    // the compiler vectorises.
+    const int32_t prim = won(x);
+    int end = x + 1;
+    if (prim < 0) {  // background: skip 16 pixels at a time while all are
+      while (end + 16 <= x1) {
+        int32_t all = -1;
+        for (int k = 0; k < 16; ++k) all &= won(end + k);
+        if (all != -1) break;
+        end += 16;
+      }
+    }
+    while (end < x1 && won(end) == prim) ++end;
     if (prim < 0) {
-      empty(x);
-      ++x;
+      for (; x < end; ++x) empty(x);
       continue;
     }
-    // A run of pixels of one primitive. The pixel ray's origin and direction are affine in x
-    // (and the direction's view-axis component is 1, so its parameter is view-axis depth), so
-    // along the run the plane's numerator d - n.o and denominator n.dir are linear in x.
+    // The pixel ray's origin and direction are affine in x (and the direction's view-axis
+    // component is 1, so its parameter is view-axis depth), so along the run the plane's
+    // numerator d - n.o and denominator n.dir are linear in x.
     const WorldPlane& pl = planes[size_t(prim)];
     const double num0 = pl.d - glm::dot(pl.n, r00.origin), num_x = -glm::dot(pl.n, ox);
     const double den0 = glm::dot(pl.n, r00.direction), den_x = glm::dot(pl.n, dx);
-    const glm::vec2 r = range[size_t(prim)];
+    const float lo = range[size_t(prim)].x, hi = range[size_t(prim)].y;
     const int32_t id = face_of[size_t(prim)];
-    for (; x < x1 && winner[x] == prim; ++x) {
+    covered += size_t(end - x);
+    for (; x < end; ++x) {
       const double d = (num0 + num_x * x) / (den0 + den_x * x);
-      depth[x] = std::clamp(std::isfinite(d) ? float(d) : r.y, r.x, r.y);
+      // NaN (a ray in the plane) and +-inf (parallel to it) take the far end of the range.
+      depth[x] = std::isfinite(d) ? std::clamp(float(d), lo, hi) : hi;
       face[x] = id;
-      ++covered;
     }
   }
   return covered;
@@ -155,6 +168,10 @@ class Rasterizer {
   // of the last setup().
   size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
                  const TileRect& r, Frame& frame) const;
+  // The same from primitive indices held apart from the frame, in the tile's own buffer: pixel
+  // (x, y)'s at winner[(y - r.y0) * stride + (x - r.x0)].
+  size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
+                 const TileRect& r, const int32_t* winner, size_t stride, Frame& frame) const;
   // The same for a pass drawn over a frame another pass resolved: only the pixels where
   // `winner` (the whole picture's, as frame.face is laid out) holds a primitive index change;
   // the others keep their face and depth. Returns the pixels changed.
@@ -180,8 +197,10 @@ class Rasterizer {
                       const int32_t* winner, int32_t* face, float* depth, Empty&& empty) const;
 
   std::vector<Chunk> chunks_;
-  std::vector<glm::dvec4> clip_;  // clip-space positions of the input's vertices
-  std::vector<glm::vec2> range_;  // per primitive set up: its view-axis depth range
+  std::vector<glm::dvec4> clip_;      // clip-space positions of the input's vertices
+  std::vector<uint8_t> outcode_;      // each vertex's outcode against the view volume
+  std::vector<ScreenVertex> screen_;  // the projection of each vertex inside it
+  std::vector<glm::vec2> range_;      // per primitive set up: its view-axis depth range
   SetupCounts counts_;
   int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;
 };

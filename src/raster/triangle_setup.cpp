@@ -18,11 +18,6 @@ Viewport::Viewport(const View& view, bool reversed_z, bool area)
 
 namespace {
 
-struct ScreenVertex {
-  int64_t x, y;  // fixed point, y down
-  double z;      // window z
-};
-
 // Round half away from zero, inline (std::llround is a library call on baseline x86-64). Defined
 // for any input: a camera whose matrices overflow (an eye at 1e300) gives infinities and NaN here,
 // and converting those to an integer is undefined; clipped geometry never comes near the clamp.
@@ -31,6 +26,8 @@ int64_t round_to_int(double v) {
   v = v >= -kLimit ? std::min(v, kLimit) : (v < -kLimit ? -kLimit : 0.0);
   return v >= 0 ? static_cast<int64_t>(v + 0.5) : -static_cast<int64_t>(0.5 - v);
 }
+
+}  // namespace
 
 ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
   const double inv_w = 1.0 / c.w;
@@ -43,6 +40,8 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
                                     : 0.5 - c.z * inv_w * 0.5;
   return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0)};
 }
+
+namespace {
 
 int64_t ceil_div(int64_t n, int64_t d) {  // d > 0
   return n >= 0 ? (n + d - 1) / d : -((-n) / d);
@@ -110,6 +109,12 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
 }
 
 }  // namespace
+
+void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,
+                              std::vector<RasterTriangle>& out, SetupCounts& counts) {
+  ScreenVertex s[3] = {corner[0], corner[1], corner[2]};
+  setup_screen_triangle(vp, s, prim, out, counts);
+}
 
 void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
                     std::vector<RasterTriangle>& out, SetupCounts& counts) {

@@ -80,4 +80,16 @@ struct SetupCounts {
 void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
                     std::vector<RasterTriangle>& out, SetupCounts& counts);
 
+// A vertex inside the view volume (with its guard band) projected to the image: what
+// setup_triangle computes per corner, done once per vertex when many triangles share it.
+struct ScreenVertex {
+  int64_t x, y;  // fixed point, 1/256 pixel, y down
+  double z;      // the depth key (Viewport::reversed)
+};
+ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
+// setup_triangle for a triangle whose corners (in their original order) all lie inside the view
+// volume: no clipping; appends 0 or 1 RasterTriangle.
+void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,
+                              std::vector<RasterTriangle>& out, SetupCounts& counts);
+
 }  // namespace vsd

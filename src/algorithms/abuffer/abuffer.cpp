@@ -40,6 +40,7 @@
 #include "explain/text.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
+#include "raster/depth_test_simd.hpp"
 #include "raster/rasterizer.hpp"
 #include "raster/scan.hpp"
 #include "raster/triangle_input.hpp"
@@ -173,7 +174,8 @@ class ABuffer final : public Algorithm {
         std::fill(winner + row + r.x0, winner + row + r.x1, -1);
       }
       DepthTestCounts tested;
-      depth_test_tile<Depth>(raster_, t, r, w, zbuf_.data(), winner, nullptr, tested);
+      depth_test_tile_simd(true, raster_, t, r, {zbuf_.data(), winner, nullptr, 0, 0, w, pixels},
+                           tested);
       counts.covered = raster_.resolve(view, input, scene_.planes, r, frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.

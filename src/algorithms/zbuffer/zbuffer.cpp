@@ -17,6 +17,7 @@
 #include <limits>
 #include <type_traits>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -24,6 +25,7 @@
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
+#include "raster/depth_test_simd.hpp"
 #include "raster/rasterizer.hpp"
 #include "raster/triangle_input.hpp"
 #include "vsd/error.hpp"
@@ -63,9 +65,18 @@ class ZBuffer final : public Algorithm {
     throw Error("zbuffer: unknown depth format");
   }
 
-  // The buffers live across frames, so a sequence of frames allocates (and page-faults) nothing.
-  // While a tile is rasterised, frame.face holds the winning triangle's index; the resolve turns
-  // it into the face id.
+  // Each tile is depth-tested in buffers of its own, which stay in the cache: the depth buffer,
+  // the winning triangle's index per pixel (the resolve turns it into the face id) and, when
+  // asked, the fragments tested per pixel. They live across frames with the threads, so a
+  // sequence of frames allocates nothing. The whole picture's depth buffer and counts are kept
+  // only for the explain pictures.
+  template <class Stored>
+  struct TileStore {
+    std::vector<Stored> depth;
+    std::vector<int32_t> winner;
+    std::vector<uint32_t> tested;
+  };
+
   template <DepthFormat F, class Stored>
   void render_as(const View& view, const RenderOptions& options, Frame& frame,
                  std::vector<Stored>& zbuf) {
@@ -73,11 +84,10 @@ class ZBuffer final : public Algorithm {
     const int w = view.width, h = view.height;
     const size_t pixels = size_t(w) * h;
     frame.reshape(w, h);
-    zbuf.resize(pixels);
-    const bool count = options.pixel_counts || !options.explain_dir.empty();
-    tested_.resize(count ? pixels : 0);
-    std::vector<uint32_t>& tested = tested_;
-    int32_t* winner = frame.face.data();
+    const bool pictures = !options.explain_dir.empty();
+    const bool count = options.pixel_counts || pictures;
+    zbuf.resize(pictures ? pixels : 0);
+    tested_.resize(pictures ? pixels : 0);
     size_t culled = 0;
     std::vector<uint8_t> drawn;
     const RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
@@ -86,27 +96,46 @@ class ZBuffer final : public Algorithm {
     tbb::task_arena arena(arena_threads(options.threads));
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
+    auto& stores = tile_stores<Stored>();
     arena.execute([&] {
       raster.setup(view, input, bands ? w : kTileSize, bands ? kBandHeight : kTileSize,
                    Traits::kReversed);
       tile_counts.assign(size_t(raster.tiles()), TileCounts{});
       tbb::parallel_for(0, raster.tiles(), [&](int tile) {
         const TileRect r = raster.tile(tile);
-        for (int y = r.y0; y < r.y1; ++y) {
-          const size_t row = size_t(y) * w;
-          std::fill(zbuf.begin() + row + r.x0, zbuf.begin() + row + r.x1, Traits::kClear);
-          std::fill(winner + row + r.x0, winner + row + r.x1, -1);
-          if (count) std::fill(tested.begin() + row + r.x0, tested.begin() + row + r.x1, 0u);
-        }
+        const int tw = r.x1 - r.x0;
+        const size_t n = size_t(tw) * size_t(r.y1 - r.y0);
         TileCounts& counts = tile_counts[size_t(tile)];
-        depth_test_tile<Traits>(raster, tile, r, w, zbuf.data(), winner,
-                                count ? tested.data() : nullptr, counts.depth);
-        for (int y = r.y0; y < r.y1 && count; ++y) {
-          const auto row = tested.begin() + std::ptrdiff_t(size_t(y) * w);
-          counts.max_tested =
-              std::max(counts.max_tested, *std::max_element(row + r.x0, row + r.x1));
+        TileStore<Stored>& store = stores.local();
+        store.depth.assign(n, Traits::kClear);
+        store.winner.assign(n, -1);
+        store.tested.assign(count ? n : 0, 0u);
+        if (raster.tile_triangles(tile) > 0) {
+          const DepthBuffers<Stored> b{store.depth.data(),
+                                       store.winner.data(),
+                                       count ? store.tested.data() : nullptr,
+                                       r.x0,
+                                       r.y0,
+                                       tw,
+                                       n};
+          if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
+            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth);
+          } else {
+            depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
+          }
         }
-        counts.covered = raster.resolve(view, input, scene_.planes, r, frame);
+        if (count && n)
+          counts.max_tested = *std::max_element(store.tested.begin(), store.tested.end());
+        counts.covered =
+            raster.resolve(view, input, scene_.planes, r, store.winner.data(), size_t(tw), frame);
+        if (!pictures) return;
+        for (int y = r.y0; y < r.y1; ++y) {
+          const size_t from = size_t(y - r.y0) * size_t(tw), to = frame.pixel(r.x0, y);
+          std::copy_n(store.depth.begin() + std::ptrdiff_t(from), tw,
+                      zbuf.begin() + std::ptrdiff_t(to));
+          std::copy_n(store.tested.begin() + std::ptrdiff_t(from), tw,
+                      tested_.begin() + std::ptrdiff_t(to));
+        }
       });
     });
 
@@ -131,7 +160,7 @@ class ZBuffer final : public Algorithm {
     s.set("depth_resolution", resolution);
     s.set("depth_precision_low", resolution > kDepthResolutionLimit ? 1.0 : 0.0);
     if (!options.explain_dir.empty())
-      explain(options.explain_dir, view, F, zbuf, tested, total.max_tested);
+      explain(options.explain_dir, view, F, zbuf, tested_, total.max_tested);
   }
 
   template <class Stored>
@@ -159,11 +188,23 @@ class ZBuffer final : public Algorithm {
                                "fragments tested per pixel", "0: no fragment (background)"}));
   }
 
+  template <class Stored>
+  tbb::enumerable_thread_specific<TileStore<Stored>>& tile_stores() {
+    if constexpr (std::is_same_v<Stored, float>) {
+      return stores32_;
+    } else {
+      return stores32u_;
+    }
+  }
+
   RasterScene scene_;  // the scene's triangles in scene order
   Rasterizer raster_;
-  std::vector<float> zbuf32_;      // float32 and reversed-Z
-  std::vector<uint32_t> zbuf32u_;  // 24- and 16-bit fixed point
-  std::vector<uint32_t> tested_;   // fragments tested per pixel (depth complexity)
+  tbb::enumerable_thread_specific<TileStore<float>> stores32_;      // float32 and reversed-Z
+  tbb::enumerable_thread_specific<TileStore<uint32_t>> stores32u_;  // 24- and 16-bit fixed point
+  // The explain pictures': the whole picture's stored depth and fragments tested per pixel.
+  std::vector<float> zbuf32_;
+  std::vector<uint32_t> zbuf32u_;
+  std::vector<uint32_t> tested_;
 };
 
 }  // namespace
@@ -175,8 +216,9 @@ const AlgorithmInfo& zbuffer_info() {
         "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
         {}};
     i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
-    // The frame's 12 plus the depth buffer and the fragments-tested counts, 4 bytes each.
-    i.capabilities.bytes_per_pixel = 12 + sizeof(float) + sizeof(uint32_t);
+    // The frame's 12; the depth buffer and the counts are per tile (the explain pictures add the
+    // whole picture's, 8 bytes a pixel).
+    i.capabilities.bytes_per_pixel = 12;
     i.capabilities.options = {{"bins",
                                "how the picture is cut for the threads: bands of 16 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",

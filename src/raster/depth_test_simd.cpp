@@ -1,0 +1,163 @@
+// The z-buffer's inner loop in SIMD, compiled for every target Highway knows and dispatched at run
+// time (raster/depth_test_simd.hpp). Each lane is a pixel:
+//  - small triangles (every edge shorter than kSmallExtent pixels in x and y): their edge functions
+//    relative to the row's first pixel fit 32-bit lanes, so the bounding box is tested a chunk of
+//    lanes at a time with no edge walk at all;
+//  - larger ones: the exact span walker (raster/scan.hpp) gives each row's covered run, filled a
+//    chunk at a time.
+// Depth is computed per pixel exactly as RasterTriangle::z_at does, in double, then stored as the
+// format's float: this file is compiled without floating-point contraction (CMakeLists.txt), so
+// every target, the emulated one included, gives the scalar depth_test_tile's frame bit for bit.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "raster/depth_test_simd.cpp"
+#include <hwy/foreach_target.h>  // re-includes this file once per target
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "raster/depth_test_simd.hpp"
+#include "raster/scan.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace vsd::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Lanes of double for depth, and as many float / int32 lanes (half a vector) for the rest.
+using DD = hn::ScalableTag<double>;
+using DF = hn::Rebind<float, DD>;
+using DI = hn::Rebind<int32_t, DD>;
+using DU = hn::Rebind<uint32_t, DD>;
+
+// Depth-tests the pixels x .. x + lanes - 1 of row y where `inside` holds: z = c + a (x - xmin)
+// + b (y - ymin) per lane, as z_at evaluates it.
+template <bool kReversed>
+HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> inside,
+                           const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  const DD dd;
+  const DF df;
+  const DI di;
+  const DU du;
+  const size_t n = hn::Lanes(dd);
+  const size_t at = b.at(x, y);
+  counts.tested += hn::CountTrue(di, inside);
+  if (at + n > b.size) {  // the buffers' last pixels: lane by lane, no vector past their end
+    int32_t in[16];
+    hn::StoreU(hn::VecFromMask(di, inside), di, in);
+    for (size_t i = 0; i < n; ++i) {
+      if (!in[i]) continue;
+      const float v = float(t.z_at(x + int(i), y));
+      if (b.tested) ++b.tested[at + i];
+      if (kReversed ? v > b.depth[at + i] : v < b.depth[at + i]) {
+        b.depth[at + i] = v, b.winner[at + i] = int32_t(t.prim);
+        ++counts.written;
+      }
+    }
+    return;
+  }
+  const auto dx = hn::Add(hn::Set(dd, double(x - t.xmin)), hn::Iota(dd, 0.0));
+  const auto z = hn::Add(hn::Add(hn::Set(dd, t.z.c), hn::Mul(hn::Set(dd, t.z.a), dx)),
+                         hn::Set(dd, t.z.b * double(y - t.ymin)));
+  const auto key = hn::DemoteTo(df, z);
+  const auto in_f = hn::RebindMask(df, inside);
+  const auto old = hn::MaskedLoad(in_f, df, b.depth + at);
+  const auto closer = hn::And(in_f, kReversed ? hn::Gt(key, old) : hn::Lt(key, old));
+  if (b.tested) {
+    const auto in_u = hn::RebindMask(du, inside);
+    const auto c = hn::MaskedLoad(in_u, du, b.tested + at);
+    hn::BlendedStore(hn::Add(c, hn::Set(du, 1u)), in_u, du, b.tested + at);
+  }
+  if (hn::AllFalse(df, closer)) return;
+  counts.written += hn::CountTrue(df, closer);
+  hn::BlendedStore(key, closer, df, b.depth + at);
+  hn::BlendedStore(hn::Set(di, int32_t(t.prim)), hn::RebindMask(di, closer), di, b.winner + at);
+}
+
+// A small triangle: every lane of its bounding box (within the tile) tested by its three edge
+// functions, E >= 0 inside with the top-left bias folded in, as the span walker decides.
+template <bool kReversed>
+HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const DepthBuffers<float>& b,
+                           DepthTestCounts& counts) {
+  const DI di;
+  const int n = int(hn::Lanes(di));
+  const int x0 = std::max<int>(t.xmin, r.x0), x1 = std::min<int>(t.xmax, r.x1 - 1);
+  const int y0 = std::max<int>(t.ymin, r.y0), y1 = std::min<int>(t.ymax, r.y1 - 1);
+  if (x0 > x1 || y0 > y1) return;
+  // E_i at the centre of pixel (x0, y) and its steps: kSubpixel * ea per pixel, * eb per row.
+  int64_t row[3];
+  int32_t step_x[3], step_y[3];
+  hn::Vec<DI> lane_step[3];
+  for (int i = 0; i < 3; ++i) {
+    row[i] = t.ea[i] * (int64_t(x0) * kSubpixel + kSubpixel / 2) +
+             t.eb[i] * (int64_t(y0) * kSubpixel + kSubpixel / 2) + t.ec[i];
+    step_x[i] = int32_t(t.ea[i] * kSubpixel);
+    step_y[i] = int32_t(t.eb[i] * kSubpixel);
+    lane_step[i] = hn::Mul(hn::Set(di, step_x[i]), hn::Iota(di, 0));
+  }
+  const auto minus_one = hn::Set(di, -1);  // E >= 0 as E > -1: integers have no >= here
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; x += n) {
+      const int32_t dx = (x - x0);
+      auto inside = hn::FirstN(di, size_t(x1 - x + 1));
+      for (int i = 0; i < 3; ++i) {
+        const auto e =
+            hn::Add(hn::Set(di, int32_t(row[i] + int64_t(step_x[i]) * dx)), lane_step[i]);
+        inside = hn::And(inside, hn::Gt(e, minus_one));
+      }
+      if (!hn::AllFalse(di, inside)) test_lanes<kReversed>(t, y, x, inside, b, counts);
+    }
+    for (int i = 0; i < 3; ++i) row[i] += step_y[i];
+  }
+}
+
+template <bool kReversed>
+void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
+                DepthTestCounts& counts) {
+  const DI di;
+  const int n = int(hn::Lanes(di));
+  raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
+    bool small = true;
+    for (int i = 0; i < 3; ++i) {
+      small = small && std::abs(t.ea[i]) <= kSmallExtent * kSubpixel &&
+              std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
+    }
+    if (small) return test_small<kReversed>(t, r, b, counts);
+    Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
+      for (int x = x0; x <= x1; x += n) {
+        test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), b, counts);
+      }
+    });
+  });
+}
+
+void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,
+                       const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  depth_test<true>(raster, tile, r, b, counts);
+}
+void DepthTestFloat(const Rasterizer& raster, int tile, const TileRect& r,
+                    const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  depth_test<false>(raster, tile, r, b, counts);
+}
+
+}  // namespace vsd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vsd {
+
+HWY_EXPORT(DepthTestReversed);
+HWY_EXPORT(DepthTestFloat);
+
+void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
+                          const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  if (reversed) {
+    HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts);
+  } else {
+    HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts);
+  }
+}
+
+}  // namespace vsd
+#endif

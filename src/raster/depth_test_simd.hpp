@@ -1,0 +1,24 @@
+// The z-buffer's inner loop (raster/depth_test.hpp's depth_test_tile) in SIMD for the float depth
+// formats (float32 window z and reversed-Z), dispatched at run time to the best target the CPU has
+// (Highway): small triangles are tested lane by lane over their bounding box by 32-bit edge
+// functions, larger ones fill the exact span walker's runs a chunk of lanes at a time. The frame
+// is depth_test_tile's, bit for bit, on every target.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "raster/depth_test.hpp"
+#include "raster/rasterizer.hpp"
+
+namespace vsd {
+
+// Triangles whose edges are all shorter than this many pixels in x and in y are "small": their
+// edge functions relative to a pixel inside their bounds stay below 2^30, in 32-bit lanes.
+inline constexpr int64_t kSmallExtent = 64;
+
+// depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`.
+void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
+                          const DepthBuffers<float>& b, DepthTestCounts& counts);
+
+}  // namespace vsd

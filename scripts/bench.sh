@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same mesh and view, in one run, at
-# 1920x1080; then `vsd bench` on the same mesh; then vsd's ray caster against Embree on armadillo
-# and on a 9x9 grid of bunnies (6.1 million triangles); then BSP and depth sort against the
+# `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same meshes and views, in one run, at
+# 1920x1080, and on the small-triangle fill test; then `vsd bench` on the same mesh; then vsd's
+# ray caster against Embree on armadillo and on a 9x9 grid of bunnies (6.1 million triangles);
+# then BSP and depth sort against the
 # z-buffer, and their fragment growth over real meshes; then a BSP with a moving object; then the
 # peak memory of 8192^2 and 16384^2 renders, whole (zbuffer) and streamed (scanline). Results go to
 # bench-results/.
@@ -9,9 +10,23 @@ set -euo pipefail
 build=${1:-build}
 meshes="${VSD_MESH_DIR:-$HOME/.cache/vsd/cgal/data/meshes}"
 mkdir -p bench-results
-for mesh in armadillo.off bunny00.off; do
-  "$build/bin/vsd_bench_mesa" "$meshes/$mesh" --width 1920 --height 1080 --frames 30 \
-    --json "bench-results/zbuffer_vs_llvmpipe_${mesh%.off}.json"
+# The z-buffer against llvmpipe: each mesh framed by its bounds (vsd's default camera: the mesh
+# small in the picture, many tiny triangles) and seen from closer (--fill: it fills the picture's
+# height, where llvmpipe's per-pixel work pays off), then the small-triangle fill test (400,000
+# random 10-pixel triangles, back to front and front to back), on one thread and on two.
+for threads in 1 2; do
+  for mesh in armadillo.off bunny00.off; do
+    for view in "" --fill; do
+      "$build/bin/vsd_bench_mesa" "$meshes/$mesh" --width 1920 --height 1080 --frames 30 \
+        --threads "$threads" $view \
+        --json "bench-results/zbuffer_vs_llvmpipe_${mesh%.off}${view:+_fill}_t$threads.json"
+    done
+  done
+  for order in "" --front-to-back; do
+    "$build/bin/vsd_bench_mesa" --random-triangles 400000 --triangle-area 10 $order \
+      --width 1920 --height 1080 --frames 10 --threads "$threads" \
+      --json "bench-results/zbuffer_vs_llvmpipe_random${order:+_f2b}_t$threads.json"
+  done
 done
 "$build/bin/vsd" bench "$meshes/armadillo.off" --algo zbuffer --frames 30 --width 1920 --height 1080 \
   --json bench-results/vsd_bench_armadillo.json

@@ -1,15 +1,17 @@
 // The z-buffer (depth buffer).
 // This work is based on: E. Catmull, "A Subdivision Algorithm for Computer Display of Curved
-// Surfaces", PhD thesis, University of Utah, 1974 (the depth buffer), with depth interpolated
-// incrementally from the polygon's plane equation along and between scan lines as the lecture notes
-// describe (z_{x+1} = z_x - A/C along a line; a constant step per line down the plane).
+// Surfaces", PhD thesis, University of Utah, 1974 (the depth buffer), with depth from the polygon's
+// plane equation as the lecture notes describe it (z_{x+1} = z_x - A/C along a line, a constant
+// step per line down the plane), here the same plane evaluated at each pixel, so that SIMD lanes
+// compute it alike.
 //
 // Per frame: cull (core/backface), then the shared rasteriser (raster/rasterizer) clips, sets up
 // and bins the scene's triangles, in scene order, into bands of scan lines or 2-D tiles (the
-// option `bins`); the tiles are rasterised in parallel, each in scene order, so the frame never
-// depends on the thread count. The buffer stores window z in the chosen DepthFormat; after a tile
-// is done, the rasteriser's resolve gives each pixel's winning triangle's face id and exact
-// view-axis depth along the pixel-centre ray.
+// option `bins`); the tiles are rasterised in parallel, each in scene order and in buffers of its
+// own, so the frame never depends on the thread count. The float formats go through the SIMD
+// depth test (raster/depth_test_simd), the fixed-point ones through the scalar loop it equals
+// (raster/depth_test). After a tile is done, the rasteriser's resolve gives each pixel's winning
+// triangle's face id and exact view-axis depth along the pixel-centre ray.
 #include "algorithms/zbuffer/zbuffer.hpp"
 
 #include <algorithm>
@@ -213,7 +215,7 @@ const AlgorithmInfo& zbuffer_info() {
   static const AlgorithmInfo info = [] {
     AlgorithmInfo i{
         "zbuffer",
-        "z-buffer: scan conversion with incremental depth, top-left fill rule (Catmull 1974)",
+        "z-buffer: scan conversion with plane-equation depth, top-left fill rule, SIMD (Catmull 1974)",
         {}};
     i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
     // The frame's 12; the depth buffer and the counts are per tile (the explain pictures add the

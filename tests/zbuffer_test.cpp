@@ -9,8 +9,10 @@
 
 #include "core/backface.hpp"
 #include "core/flat_scene.hpp"
+#include "core/ray_generator.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test_simd.hpp"
+#include "raster/resolve_simd.hpp"
 #include "raster/triangle_input.hpp"
 #include "simd_targets.hpp"
 #include "test_util.hpp"
@@ -300,6 +302,74 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
         hwy::SetSupportedTargetsForTest(0);
       }
     }
+  }
+}
+
+// The SIMD resolve (raster/resolve_simd) gives resolve_pixels' face ids and depths bit for bit, on
+// every instruction set this CPU runs, with and without filling the background.
+TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
+  const int w = 203, h = 131;
+  const Scene s = depth_test_triangles(w, h);
+  View persp = test::framed(s, w, h);
+  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
+  RasterScene rs;
+  rs.build(s, flatten(s));
+  for (const View& v : {test::pixel_view(w, h), persp}) {
+    Rasterizer raster;
+    raster.setup(v, rs.input, w, 16, true);
+    const size_t pixels = size_t(w) * h;
+    std::vector<float> depth(pixels, -std::numeric_limits<float>::infinity());
+    std::vector<int32_t> winner(pixels, -1);
+    DepthTestCounts counts;
+    for (int t = 0; t < raster.tiles(); ++t) {
+      depth_test_tile<DepthTraits<DepthFormat::kReversedFloat32>>(
+          raster, t, raster.tile(t), {depth.data(), winner.data(), nullptr, 0, 0, w, pixels},
+          counts);
+    }
+    std::vector<glm::vec2> range(rs.input.primitives());
+    for (uint32_t p = 0; p < range.size(); ++p) range[p] = raster.depth_range(p);
+    const RayGenerator rays(v);
+    std::vector<int32_t> face(pixels);
+    std::vector<float> want(pixels);
+    size_t covered = 0;
+    for (int y = 0; y < h; ++y) {
+      const size_t row = size_t(y) * w;
+      covered += resolve_pixels(rays, rs.planes, range, rs.input.face, y, 0, w, &winner[row],
+                                &face[row], &want[row], [&](int x) {
+                                  face[row + size_t(x)] = -1;
+                                  want[row + size_t(x)] = std::numeric_limits<float>::infinity();
+                                });
+    }
+    ASSERT_GT(covered, pixels / 4);
+    for (const auto& [name, target] : test::simd_targets()) {
+      SCOPED_TRACE(name);
+      hwy::SetSupportedTargetsForTest(target);
+      for (bool fill : {true, false}) {
+        std::vector<int32_t> got_face(pixels, -7);
+        std::vector<float> got(pixels, 7.0f);
+        size_t n = 0;
+        for (int y = 0; y < h; ++y) {
+          const size_t row = size_t(y) * w;
+          const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
+          const RowRays rr{r00.origin, r10.origin - r00.origin, r00.direction,
+                           r10.direction - r00.direction};
+          // From x = 3, so that chunks do not start at the row's start.
+          n += resolve_row_simd(rr, rs.planes.data(), range.data(), rs.input.face.data(), 3, w,
+                                &winner[row + 3], &got_face[row], &got[row], fill);
+        }
+        for (size_t p = 0; p < pixels; ++p) {
+          if (p % size_t(w) < 3) continue;
+          if (winner[p] >= 0 || fill) {
+            ASSERT_EQ(got_face[p], face[p]) << p;
+            ASSERT_EQ(std::memcmp(&got[p], &want[p], sizeof(float)), 0) << p;
+          } else {
+            ASSERT_EQ(got_face[p], -7) << p;  // left alone
+          }
+        }
+        EXPECT_GT(n, 0u);
+      }
+    }
+    hwy::SetSupportedTargetsForTest(0);
   }
 }
 

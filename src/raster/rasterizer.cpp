@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/ray_generator.hpp"
+#include "raster/resolve_simd.hpp"
 
 namespace vsd {
 
@@ -115,13 +116,21 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-template <class Empty>
+namespace {
+
+RowRays row_rays(const RayGenerator& rays, int y) {
+  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
+  return {r00.origin, r10.origin - r00.origin, r00.direction, r10.direction - r00.direction};
+}
+
+}  // namespace
+
 size_t Rasterizer::resolve_span(const RayGenerator& rays, const RasterInput& input,
                                 std::span<const WorldPlane> planes, int y, int x0, int x1,
                                 const int32_t* winner, int32_t* face, float* depth,
-                                Empty&& empty) const {
-  return resolve_pixels(rays, planes, range_, input.face, y, x0, x1, winner, face, depth,
-                        std::forward<Empty>(empty));
+                                bool fill_empty) const {
+  return resolve_row_simd(row_rays(rays, y), planes.data(), range_.data(), input.face.data(), x0,
+                          x1, winner, face, depth, fill_empty);
 }
 
 size_t Rasterizer::resolve(const View& view, const RasterInput& input,
@@ -132,8 +141,7 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
   for (int y = r.y0; y < r.y1; ++y) {
     int32_t* face = frame.face.data() + frame.pixel(0, y);
     float* depth = frame.depth.data() + frame.pixel(0, y);
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face + r.x0, face, depth,
-                            [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face + r.x0, face, depth, true);
   }
   return covered;
 }
@@ -144,13 +152,9 @@ size_t Rasterizer::resolve(const View& view, const RasterInput& input,
   const RayGenerator rays(view);
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
-    int32_t* face = frame.face.data() + frame.pixel(0, y);
-    float* depth = frame.depth.data() + frame.pixel(0, y);
     covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
-                            face, depth, [&](int x) {
-                              face[x] = -1;
-                              depth[x] = std::numeric_limits<float>::infinity();
-                            });
+                            frame.face.data() + frame.pixel(0, y),
+                            frame.depth.data() + frame.pixel(0, y), true);
   }
   return covered;
 }
@@ -163,7 +167,7 @@ size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
   for (int y = r.y0; y < r.y1; ++y) {
     const size_t row = frame.pixel(0, y);
     covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + row + r.x0,
-                            frame.face.data() + row, frame.depth.data() + row, [](int) {});
+                            frame.face.data() + row, frame.depth.data() + row, false);
   }
   return covered;
 }
@@ -171,8 +175,7 @@ size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
 size_t Rasterizer::resolve_row(const RayGenerator& rays, const RasterInput& input,
                                std::span<const WorldPlane> planes, int y, int32_t* face,
                                float* depth) const {
-  return resolve_span(rays, input, planes, y, 0, width_, face, face, depth,
-                      [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+  return resolve_span(rays, input, planes, y, 0, width_, face, face, depth, true);
 }
 
 }  // namespace vsd

@@ -97,7 +97,7 @@ size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> plan
     for (; x < end; ++x) {
       const double d = (num0 + num_x * x) / (den0 + den_x * x);
       // NaN (a ray in the plane) and +-inf (parallel to it) take the far end of the range.
-      depth[x] = std::isfinite(d) ? std::clamp(float(d), lo, hi) : hi;
+      depth[x] = std::isfinite(d) ? float(std::clamp(d, double(lo), double(hi))) : hi;
       face[x] = id;
     }
   }
@@ -191,10 +191,11 @@ class Rasterizer {
     std::vector<uint32_t> tile_begin;  // tiles + 1 offsets into `order`
     std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
   };
-  template <class Empty>
+  // resolve_pixels of row y's [x0, x1) (raster/resolve_simd); pixels without a primitive become
+  // -1 and +inf with `fill_empty`, else stay.
   size_t resolve_span(const RayGenerator& rays, const RasterInput& input,
                       std::span<const WorldPlane> planes, int y, int x0, int x1,
-                      const int32_t* winner, int32_t* face, float* depth, Empty&& empty) const;
+                      const int32_t* winner, int32_t* face, float* depth, bool fill_empty) const;
 
   std::vector<Chunk> chunks_;
   std::vector<glm::dvec4> clip_;      // clip-space positions of the input's vertices

@@ -1,0 +1,30 @@
+// The exact-depth resolve of a row (rasterizer.hpp's resolve_pixels) in SIMD, dispatched at run
+// time (Highway): each lane a pixel, its primitive's plane gathered, the pixel-centre ray's
+// parameter where it meets the plane computed as resolve_pixels computes it, so the frame is the
+// same bit for bit on every target. Runs of one primitive are a few pixels on real meshes; lanes do
+// not care.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "raster/rasterizer.hpp"
+
+namespace vsd {
+
+// A row's pixel-centre rays: origin and direction at x = 0 (the ray through (0.5, y + 0.5)) and
+// their steps per pixel.
+struct RowRays {
+  glm::dvec3 origin, origin_x, direction, direction_x;
+};
+
+// resolve_pixels over [x0, x1) of one row: winner[x - x0] is a primitive index or negative;
+// face[x] and depth[x] are written where it is an index and, with `fill_empty`, set to -1 and
+// +inf where it is not (else left). Returns the pixels resolved.
+size_t resolve_row_simd(const RowRays& rays, const WorldPlane* planes, const glm::vec2* range,
+                        const int32_t* face_of, int x0, int x1, const int32_t* winner,
+                        int32_t* face, float* depth, bool fill_empty);
+
+}  // namespace vsd

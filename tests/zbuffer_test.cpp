@@ -12,6 +12,7 @@
 #include "core/ray_generator.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test_simd.hpp"
+#include "raster/rasterizer.hpp"
 #include "raster/resolve_simd.hpp"
 #include "raster/triangle_input.hpp"
 #include "simd_targets.hpp"
@@ -301,6 +302,53 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
         }
         hwy::SetSupportedTargetsForTest(0);
       }
+    }
+  }
+}
+
+// The z-buffer's SIMD depth test and resolve give the frame of the scalar depth test and the plane
+// resolve, bit for bit, on every target, in bands and tiles.
+TEST(ZBuffer, FramesEqualTheScalarTestAndThePlaneResolve) {
+  const int w = 203, h = 131;
+  const Scene s = depth_test_triangles(w, h);
+  View persp = test::framed(s, w, h);
+  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
+  RasterScene rs;
+  rs.build(s, flatten(s));
+  auto zb = make_algorithm("zbuffer");
+  zb->build(s);
+  for (const View& v : {test::pixel_view(w, h), persp}) {
+    for (bool reversed : {true, false}) {
+      Rasterizer raster;
+      raster.setup(v, rs.input, w, 16, reversed);
+      const size_t pixels = size_t(w) * h;
+      std::vector<float> depth(pixels, reversed ? -std::numeric_limits<float>::infinity()
+                                                : std::numeric_limits<float>::infinity());
+      Frame want(w, h);
+      DepthTestCounts counts;
+      for (int t = 0; t < raster.tiles(); ++t) {
+        const DepthBuffers<float> b{depth.data(), want.face.data(), nullptr, 0, 0, w, pixels};
+        if (reversed) {
+          depth_test_tile<DepthTraits<DepthFormat::kReversedFloat32>>(raster, t, raster.tile(t), b,
+                                                                      counts);
+        } else {
+          depth_test_tile<DepthTraits<DepthFormat::kFloat32>>(raster, t, raster.tile(t), b, counts);
+        }
+        raster.resolve(v, rs.input, rs.planes, raster.tile(t), want);
+      }
+      for (const auto& [name, target] : test::simd_targets()) {
+        for (const char* bins : {"bands", "tiles"}) {
+          SCOPED_TRACE(name + " " + bins + (reversed ? " reversed" : " float32"));
+          hwy::SetSupportedTargetsForTest(target);
+          RenderOptions o;
+          o.depth_format = reversed ? DepthFormat::kReversedFloat32 : DepthFormat::kFloat32;
+          o.params["bins"] = bins;
+          const Frame got = zb->render(v, o);
+          EXPECT_EQ(got.face, want.face);
+          EXPECT_EQ(std::memcmp(got.depth.data(), want.depth.data(), pixels * sizeof(float)), 0);
+        }
+      }
+      hwy::SetSupportedTargetsForTest(0);
     }
   }
 }

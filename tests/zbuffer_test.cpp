@@ -241,16 +241,28 @@ Scene depth_test_triangles(int w, int h) {
   return s;
 }
 
+// The triangles above, prepared for the rasteriser, and two views of them: orthographic in
+// pixel units and a perspective one from closer than the framing.
+struct SimdCase {
+  int w = 203, h = 131;
+  Scene scene = depth_test_triangles(w, h);
+  RasterScene rs;
+  std::vector<View> views;
+  SimdCase() {
+    rs.build(scene, flatten(scene));
+    View persp = test::framed(scene, w, h);
+    persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
+    views = {test::pixel_view(w, h), persp};
+  }
+};
+
 // The SIMD depth test (raster/depth_test_simd) gives the scalar depth_test_tile's buffers and
 // counts bit for bit, on every instruction set this CPU runs, the emulated one included.
 TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
-  const int w = 203, h = 131;
-  const Scene s = depth_test_triangles(w, h);
-  View persp = test::framed(s, w, h);
-  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
-  RasterScene rs;
-  rs.build(s, flatten(s));
-  for (const View& v : {test::pixel_view(w, h), persp}) {
+  const SimdCase c;
+  const int w = c.w, h = c.h;
+  const RasterScene& rs = c.rs;
+  for (const View& v : c.views) {
     for (bool reversed : {true, false}) {
       for (int tile : {16, 64}) {
         Rasterizer raster;
@@ -309,15 +321,13 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
 // The z-buffer's SIMD depth test and resolve give the frame of the scalar depth test and the plane
 // resolve, bit for bit, on every target, in bands and tiles.
 TEST(ZBuffer, FramesEqualTheScalarTestAndThePlaneResolve) {
-  const int w = 203, h = 131;
-  const Scene s = depth_test_triangles(w, h);
-  View persp = test::framed(s, w, h);
-  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
-  RasterScene rs;
-  rs.build(s, flatten(s));
+  const SimdCase c;
+  const int w = c.w, h = c.h;
+  const Scene& s = c.scene;
+  const RasterScene& rs = c.rs;
   auto zb = make_algorithm("zbuffer");
   zb->build(s);
-  for (const View& v : {test::pixel_view(w, h), persp}) {
+  for (const View& v : c.views) {
     for (bool reversed : {true, false}) {
       Rasterizer raster;
       raster.setup(v, rs.input, w, 16, reversed);
@@ -356,13 +366,10 @@ TEST(ZBuffer, FramesEqualTheScalarTestAndThePlaneResolve) {
 // The SIMD resolve (raster/resolve_simd) gives resolve_pixels' face ids and depths bit for bit, on
 // every instruction set this CPU runs, with and without filling the background.
 TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
-  const int w = 203, h = 131;
-  const Scene s = depth_test_triangles(w, h);
-  View persp = test::framed(s, w, h);
-  persp.camera.eye = persp.camera.target + (persp.camera.eye - persp.camera.target) * 0.6;
-  RasterScene rs;
-  rs.build(s, flatten(s));
-  for (const View& v : {test::pixel_view(w, h), persp}) {
+  const SimdCase c;
+  const int w = c.w, h = c.h;
+  const RasterScene& rs = c.rs;
+  for (const View& v : c.views) {
     Rasterizer raster;
     raster.setup(v, rs.input, w, 16, true);
     const size_t pixels = size_t(w) * h;

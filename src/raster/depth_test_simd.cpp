@@ -44,7 +44,7 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> i
   const size_t at = b.at(x, y);
   counts.tested += hn::CountTrue(di, inside);
   if (at + n > b.size) {  // the buffers' last pixels: lane by lane, no vector past their end
-    int32_t in[16];
+    int32_t in[HWY_MAX_BYTES / sizeof(double)];  // a lane each, whatever the vector width
     hn::StoreU(hn::VecFromMask(di, inside), di, in);
     for (size_t i = 0; i < n; ++i) {
       if (!in[i]) continue;

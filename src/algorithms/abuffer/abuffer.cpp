@@ -141,7 +141,6 @@ class ABuffer final : public Algorithm {
     const size_t pixels = size_t(w) * h;
     frame.reshape(w, h);
     frame.color.resize(pixels);
-    zbuf_.resize(pixels);
     const abuffer::FilterTable& filter =
         filter_table(abuffer::filter_from_name(option(options, "filter")));
     const int reach = filter.radius();
@@ -158,25 +157,33 @@ class ABuffer final : public Algorithm {
     srgb_.clear();
     for (const glm::vec3& c : colors_) srgb_.push_back(encode_srgb(glm::dvec3(c)));
     background_srgb_ = encode_srgb(glm::dvec3(background_));
-    int32_t* winner = frame.face.data();
 
     tbb::task_arena arena(arena_threads(options.threads));
     std::vector<TileCounts> tile_counts;
     tbb::enumerable_thread_specific<FragmentBuffer> buffers;
+    struct CentreBuffers {
+      std::vector<float> depth;
+      std::vector<int32_t> winner;
+    };
+    tbb::enumerable_thread_specific<CentreBuffers> centres;
     tbb::enumerable_thread_specific<std::vector<glm::vec3>> sums;
     const auto tile_work = [&](int t) {
       const TileRect r = raster_.tile(t);
       TileCounts& counts = tile_counts[size_t(t)];
-      // 1. Face ids and depth at the pixel centres.
-      for (int y = r.y0; y < r.y1; ++y) {
-        const size_t row = size_t(y) * w;
-        std::fill(zbuf_.begin() + row + r.x0, zbuf_.begin() + row + r.x1, Depth::kClear);
-        std::fill(winner + row + r.x0, winner + row + r.x1, -1);
-      }
+      // 1. Face ids and depth at the pixel centres: the z-buffer's depth test and resolve, in
+      // buffers of the tile's own.
+      const int tw0 = r.x1 - r.x0;
+      const size_t tile_pixels = size_t(tw0) * size_t(r.y1 - r.y0);
+      CentreBuffers& centre = centres.local();
+      centre.depth.assign(tile_pixels, Depth::kClear);
+      centre.winner.assign(tile_pixels, -1);
       DepthTestCounts tested;
-      depth_test_tile_simd(true, raster_, t, r, {zbuf_.data(), winner, nullptr, 0, 0, w, pixels},
-                           tested);
-      counts.covered = raster_.resolve(view, input, scene_.planes, r, frame);
+      depth_test_tile_simd(
+          true, raster_, t, r,
+          {centre.depth.data(), centre.winner.data(), nullptr, r.x0, r.y0, tw0, tile_pixels},
+          tested);
+      counts.covered =
+          raster_.resolve(view, input, scene_.planes, r, centre.winner.data(), size_t(tw0), frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.
       const TileRect e{std::max(0, r.x0 - reach), std::max(0, r.y0 - reach),
@@ -336,7 +343,6 @@ class ABuffer final : public Algorithm {
   std::vector<Rgba8> srgb_;        // the same encoded
   Rgba8 background_srgb_;
   Rasterizer raster_;
-  std::vector<float> zbuf_;       // reversed-Z at the pixel centres, for the face ids
   std::vector<uint32_t> counts_;  // explain: fragments per pixel
 };
 
@@ -472,8 +478,8 @@ const AlgorithmInfo& abuffer_info() {
                     {}};
     i.capabilities.depth_formats = {DepthFormat::kReversedFloat32};
     i.capabilities.transparency = true;
-    // The frame's 12 and the centre depth; the fragment lists are per tile.
-    i.capabilities.bytes_per_pixel = 12 + sizeof(float);
+    // The frame's 12; the centre depth and the fragment lists are per tile.
+    i.capabilities.bytes_per_pixel = 12;
     i.capabilities.options = {
         {"filter",
          "the pixel filter: box over the pixel, or tent / gaussian over the 3 x 3 pixels around it",

@@ -389,8 +389,8 @@ TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
     size_t covered = 0;
     for (int y = 0; y < h; ++y) {
       const size_t row = size_t(y) * w;
-      covered += resolve_pixels(rays, rs.planes, range, rs.input.face, y, 0, w, &winner[row],
-                                &face[row], &want[row], [&](int x) {
+      covered += resolve_pixels(row_rays(rays, y), rs.planes, range, rs.input.face, 0, w,
+                                &winner[row], &face[row], &want[row], [&](int x) {
                                   face[row + size_t(x)] = -1;
                                   want[row + size_t(x)] = std::numeric_limits<float>::infinity();
                                 });
@@ -405,11 +405,8 @@ TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
         size_t n = 0;
         for (int y = 0; y < h; ++y) {
           const size_t row = size_t(y) * w;
-          const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
-          const RowRays rr{r00.origin, r10.origin - r00.origin, r00.direction,
-                           r10.direction - r00.direction};
           // From x = 3, so that chunks do not start at the row's start.
-          n += resolve_row_simd(rr, rs.planes.data(), range.data(), rs.input.face.data(), 3, w,
+          n += resolve_row_simd(row_rays(rays, y), rs.planes, range, rs.input.face, 3, w,
                                 &winner[row + 3], &got_face[row], &got[row], fill);
         }
         for (size_t p = 0; p < pixels; ++p) {

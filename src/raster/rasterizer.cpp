@@ -116,34 +116,20 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-namespace {
-
-RowRays row_rays(const RayGenerator& rays, int y) {
-  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
-  return {r00.origin, r10.origin - r00.origin, r00.direction, r10.direction - r00.direction};
-}
-
-}  // namespace
-
 size_t Rasterizer::resolve_span(const RayGenerator& rays, const RasterInput& input,
                                 std::span<const WorldPlane> planes, int y, int x0, int x1,
                                 const int32_t* winner, int32_t* face, float* depth,
                                 bool fill_empty) const {
-  return resolve_row_simd(row_rays(rays, y), planes.data(), range_.data(), input.face.data(), x0,
-                          x1, winner, face, depth, fill_empty);
+  return resolve_row_simd(row_rays(rays, y), planes, range_, input.face, x0, x1, winner, face,
+                          depth, fill_empty);
 }
 
 size_t Rasterizer::resolve(const View& view, const RasterInput& input,
                            std::span<const WorldPlane> planes, const TileRect& r,
                            Frame& frame) const {
-  const RayGenerator rays(view);
-  size_t covered = 0;
-  for (int y = r.y0; y < r.y1; ++y) {
-    int32_t* face = frame.face.data() + frame.pixel(0, y);
-    float* depth = frame.depth.data() + frame.pixel(0, y);
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, face + r.x0, face, depth, true);
-  }
-  return covered;
+  // The winners are frame.face itself: each row's are read before its ids are written.
+  return resolve(view, input, planes, r, frame.face.data() + frame.pixel(r.x0, r.y0),
+                 size_t(frame.width), frame);
 }
 
 size_t Rasterizer::resolve(const View& view, const RasterInput& input,

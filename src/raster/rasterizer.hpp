@@ -52,34 +52,34 @@ struct WorldPlane {
   double d = 0;
 };
 
-// The exact-depth resolve of row y's pixels [x0, x1) (DESIGN.md's depth convention): where
+// A row's pixel-centre rays: origin and direction at x = 0 (the ray through (0.5, y + 0.5)) and
+// their steps per pixel (both are affine in x).
+struct RowRays {
+  glm::dvec3 origin, origin_x, direction, direction_x;
+};
+inline RowRays row_rays(const RayGenerator& rays, int y) {
+  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
+  return {r00.origin, r10.origin - r00.origin, r00.direction, r10.direction - r00.direction};
+}
+
+// The exact-depth resolve of a row's pixels [x0, x1) (DESIGN.md's depth convention): where
 // winner[x - x0] is a primitive index (>= 0), face[x] becomes face_of[primitive] and depth[x] the
 // view-axis depth at which the pixel-centre ray meets planes[primitive], clamped to
 // range[primitive] (a primitive seen nearly edge-on covers pixel centres only through snapping,
 // and there the ray grazes its plane); the other pixels are left to empty(x). `winner` may be
-// `face + x0` itself. Returns the pixels resolved. `rays` is RayGenerator(view).
+// `face + x0` itself. Returns the pixels resolved. `rays` is row_rays(RayGenerator(view), y).
+// The scalar reference: the rasteriser's resolves use its SIMD form (raster/resolve_simd), which
+// gives the same bits.
 template <class Empty>
-size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> planes,
-                      std::span<const glm::vec2> range, std::span<const int32_t> face_of, int y,
-                      int x0, int x1, const int32_t* winner, int32_t* face, float* depth,
-                      Empty&& empty) {
-  const PixelRay r00 = rays.at(0.5, y + 0.5), r10 = rays.at(1.5, y + 0.5);
-  const glm::dvec3 ox = r10.origin - r00.origin, dx = r10.direction - r00.direction;
+size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
+                      std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
+                      int x1, const int32_t* winner, int32_t* face, float* depth, Empty&& empty) {
   size_t covered = 0;
   const auto won = [&](int x) { return winner[x - x0]; };  // the caller's pointer is to pixel x0
   for (int x = x0; x < x1;) {
-    // A run of pixels of one primitive (or of none), then the run in one loop without exits, which
-    // the compiler vectorises.
+    // A run of pixels of one primitive (or of none), then the run in one loop without exits.
     const int32_t prim = won(x);
     int end = x + 1;
-    if (prim < 0) {  // background: skip 16 pixels at a time while all are
-      while (end + 16 <= x1) {
-        int32_t all = -1;
-        for (int k = 0; k < 16; ++k) all &= won(end + k);
-        if (all != -1) break;
-        end += 16;
-      }
-    }
     while (end < x1 && won(end) == prim) ++end;
     if (prim < 0) {
       for (; x < end; ++x) empty(x);
@@ -89,8 +89,8 @@ size_t resolve_pixels(const RayGenerator& rays, std::span<const WorldPlane> plan
     // component is 1, so its parameter is view-axis depth), so along the run the plane's
     // numerator d - n.o and denominator n.dir are linear in x.
     const WorldPlane& pl = planes[size_t(prim)];
-    const double num0 = pl.d - glm::dot(pl.n, r00.origin), num_x = -glm::dot(pl.n, ox);
-    const double den0 = glm::dot(pl.n, r00.direction), den_x = glm::dot(pl.n, dx);
+    const double num0 = pl.d - glm::dot(pl.n, rays.origin), num_x = -glm::dot(pl.n, rays.origin_x);
+    const double den0 = glm::dot(pl.n, rays.direction), den_x = glm::dot(pl.n, rays.direction_x);
     const float lo = range[size_t(prim)].x, hi = range[size_t(prim)].y;
     const int32_t id = face_of[size_t(prim)];
     covered += size_t(end - x);

@@ -21,17 +21,17 @@ using DL = hn::Rebind<int64_t, DD>;
 using DF = hn::Rebind<float, DD>;
 using DI = hn::Rebind<int32_t, DD>;
 
-size_t ResolveRow(const RowRays& rays, const WorldPlane* planes, const glm::vec2* range,
-                  const int32_t* face_of, int x0, int x1, const int32_t* winner, int32_t* face,
-                  float* depth, bool fill_empty) {
+size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
+                  std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
+                  int x1, const int32_t* winner, int32_t* face, float* depth, bool fill_empty) {
   static_assert(sizeof(WorldPlane) == 4 * sizeof(double) && sizeof(glm::vec2) == 2 * sizeof(float));
   const DD dd;
   const DL dl;
   const DF df;
   const DI di;
   const int n = int(hn::Lanes(dd));
-  const double* plane = &planes[0].n.x;  // n.x, n.y, n.z, d per primitive
-  const float* bounds = &range[0].x;     // lo, hi per primitive
+  const double* plane = &planes.data()->n.x;  // n.x, n.y, n.z, d per primitive
+  const float* bounds = &range.data()->x;     // lo, hi per primitive
   // glm's dot, (a.x b.x + a.y b.y) + a.z b.z, lane by lane.
   const auto dot = [&](auto nx, auto ny, auto nz, const glm::dvec3& v) {
     return hn::Add(hn::Add(hn::Mul(nx, hn::Set(dd, v.x)), hn::Mul(ny, hn::Set(dd, v.y))),
@@ -71,7 +71,7 @@ size_t ResolveRow(const RowRays& rays, const WorldPlane* planes, const glm::vec2
     const auto lo_d = hn::PromoteTo(dd, lo), hi_d = hn::PromoteTo(dd, hi);
     const auto kept = hn::IfThenElse(hn::IsFinite(q), hn::Min(hn::Max(q, lo_d), hi_d), hi_d);
     auto d = hn::DemoteTo(df, kept);
-    auto id = hn::GatherIndex(di, face_of, safe);
+    auto id = hn::GatherIndex(di, face_of.data(), safe);
     const auto valid_f = hn::RebindMask(df, valid);
     if (fill_empty) {
       d = hn::IfThenElse(valid_f, d, hn::Set(df, std::numeric_limits<float>::infinity()));
@@ -83,24 +83,14 @@ size_t ResolveRow(const RowRays& rays, const WorldPlane* planes, const glm::vec2
       hn::BlendedStore(id, valid, di, face + x);
     }
   }
-  // The last pixels, fewer than a vector: as resolve_pixels does them.
-  const auto one = [&](int px) {
-    const int32_t p = winner[px - x0];
-    if (p < 0) {
-      if (fill_empty) face[px] = -1, depth[px] = std::numeric_limits<float>::infinity();
-      return;
-    }
-    const WorldPlane& pl = planes[p];
-    const double num0 = pl.d - glm::dot(pl.n, rays.origin), num_x = -glm::dot(pl.n, rays.origin_x);
-    const double den0 = glm::dot(pl.n, rays.direction), den_x = glm::dot(pl.n, rays.direction_x);
-    const double q = (num0 + num_x * px) / (den0 + den_x * px);
-    depth[px] = std::isfinite(q) ? float(std::clamp(q, double(range[p].x), double(range[p].y)))
-                                 : range[p].y;
-    face[px] = face_of[p];
-    ++covered;
-  };
-  for (; x < x1; ++x) one(x);
-  return covered;
+  // The last pixels, fewer than a vector: resolve_pixels itself.
+  return covered + resolve_pixels(rays, planes, range, face_of, x, x1, winner + (x - x0), face,
+                                  depth, [&](int px) {
+                                    if (fill_empty) {
+                                      face[px] = -1;
+                                      depth[px] = std::numeric_limits<float>::infinity();
+                                    }
+                                  });
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -111,9 +101,10 @@ namespace vsd {
 
 HWY_EXPORT(ResolveRow);
 
-size_t resolve_row_simd(const RowRays& rays, const WorldPlane* planes, const glm::vec2* range,
-                        const int32_t* face_of, int x0, int x1, const int32_t* winner,
-                        int32_t* face, float* depth, bool fill_empty) {
+size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
+                        std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
+                        int x1, const int32_t* winner, int32_t* face, float* depth,
+                        bool fill_empty) {
   return HWY_DYNAMIC_DISPATCH(ResolveRow)(rays, planes, range, face_of, x0, x1, winner, face, depth,
                                           fill_empty);
 }

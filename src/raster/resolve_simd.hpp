@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include <glm/glm.hpp>
 
@@ -14,17 +15,12 @@
 
 namespace vsd {
 
-// A row's pixel-centre rays: origin and direction at x = 0 (the ray through (0.5, y + 0.5)) and
-// their steps per pixel.
-struct RowRays {
-  glm::dvec3 origin, origin_x, direction, direction_x;
-};
-
 // resolve_pixels over [x0, x1) of one row: winner[x - x0] is a primitive index or negative;
 // face[x] and depth[x] are written where it is an index and, with `fill_empty`, set to -1 and
 // +inf where it is not (else left). Returns the pixels resolved.
-size_t resolve_row_simd(const RowRays& rays, const WorldPlane* planes, const glm::vec2* range,
-                        const int32_t* face_of, int x0, int x1, const int32_t* winner,
-                        int32_t* face, float* depth, bool fill_empty);
+size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
+                        std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
+                        int x1, const int32_t* winner, int32_t* face, float* depth,
+                        bool fill_empty);
 
 }  // namespace vsd

@@ -357,8 +357,9 @@ class Warnock final : public Algorithm {
     for (int y = 0; y < h; ++y) {
       int32_t* face = frame.face.data() + frame.pixel(0, y);
       float* depth = frame.depth.data() + frame.pixel(0, y);
-      covered += resolve_pixels(rays, planes, ranges_, list_.face, y, 0, w, face, face, depth,
-                                [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+      covered +=
+          resolve_pixels(row_rays(rays, y), planes, ranges_, list_.face, 0, w, face, face, depth,
+                         [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
     }
 
     Stats& s = frame.stats;

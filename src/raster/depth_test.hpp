@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "raster/depth_format.hpp"
 #include "raster/rasterizer.hpp"
@@ -28,6 +29,26 @@ struct DepthBuffers {
   int x0, y0, stride;
   size_t size;
   size_t at(int x, int y) const { return size_t(y - y0) * size_t(stride) + size_t(x - x0); }
+};
+
+// A tile's own depth-test buffers, which stay in the cache while it is tested and are kept from
+// tile to tile (one set per thread), so a sequence of frames allocates nothing.
+template <class Stored>
+struct TileDepthBuffers {
+  std::vector<Stored> depth;
+  std::vector<int32_t> winner;
+  std::vector<uint32_t> tested;
+
+  // Clears them for tile r: depth to `clear`, no winner and, with `count`, no fragment counted
+  // (without, DepthBuffers::tested is null).
+  DepthBuffers<Stored> reset(const TileRect& r, Stored clear, bool count) {
+    const int w = r.x1 - r.x0;
+    const size_t n = size_t(w) * size_t(r.y1 - r.y0);
+    depth.assign(n, clear);
+    winner.assign(n, -1);
+    tested.assign(count ? n : 0, 0u);
+    return {depth.data(), winner.data(), count ? tested.data() : nullptr, r.x0, r.y0, w, n};
+  }
 };
 
 // Depth-tests every triangle of tile `t` of `raster`, in drawing order: where a fragment is

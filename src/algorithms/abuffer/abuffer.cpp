@@ -161,29 +161,18 @@ class ABuffer final : public Algorithm {
     tbb::task_arena arena(arena_threads(options.threads));
     std::vector<TileCounts> tile_counts;
     tbb::enumerable_thread_specific<FragmentBuffer> buffers;
-    struct CentreBuffers {
-      std::vector<float> depth;
-      std::vector<int32_t> winner;
-    };
-    tbb::enumerable_thread_specific<CentreBuffers> centres;
+    tbb::enumerable_thread_specific<TileDepthBuffers<float>> centres;
     tbb::enumerable_thread_specific<std::vector<glm::vec3>> sums;
     const auto tile_work = [&](int t) {
       const TileRect r = raster_.tile(t);
       TileCounts& counts = tile_counts[size_t(t)];
       // 1. Face ids and depth at the pixel centres: the z-buffer's depth test and resolve, in
       // buffers of the tile's own.
-      const int tw0 = r.x1 - r.x0;
-      const size_t tile_pixels = size_t(tw0) * size_t(r.y1 - r.y0);
-      CentreBuffers& centre = centres.local();
-      centre.depth.assign(tile_pixels, Depth::kClear);
-      centre.winner.assign(tile_pixels, -1);
+      const DepthBuffers<float> centre = centres.local().reset(r, Depth::kClear, false);
       DepthTestCounts tested;
-      depth_test_tile_simd(
-          true, raster_, t, r,
-          {centre.depth.data(), centre.winner.data(), nullptr, r.x0, r.y0, tw0, tile_pixels},
-          tested);
-      counts.covered =
-          raster_.resolve(view, input, scene_.planes, r, centre.winner.data(), size_t(tw0), frame);
+      depth_test_tile_simd(true, raster_, t, r, centre, tested);
+      counts.covered = raster_.resolve(view, input, scene_.planes, r, centre.winner,
+                                       size_t(centre.stride), frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.
       const TileRect e{std::max(0, r.x0 - reach), std::max(0, r.y0 - reach),

@@ -67,17 +67,10 @@ class ZBuffer final : public Algorithm {
     throw Error("zbuffer: unknown depth format");
   }
 
-  // Each tile is depth-tested in buffers of its own, which stay in the cache: the depth buffer,
-  // the winning triangle's index per pixel (the resolve turns it into the face id) and, when
-  // asked, the fragments tested per pixel. They live across frames with the threads, so a
-  // sequence of frames allocates nothing. The whole picture's depth buffer and counts are kept
-  // only for the explain pictures.
-  template <class Stored>
-  struct TileStore {
-    std::vector<Stored> depth;
-    std::vector<int32_t> winner;
-    std::vector<uint32_t> tested;
-  };
+  // Each tile is depth-tested in buffers of its own (TileDepthBuffers): the depth buffer, the
+  // winning triangle's index per pixel (the resolve turns it into the face id) and, when asked,
+  // the fragments tested per pixel. The whole picture's depth buffer and counts are kept only
+  // for the explain pictures.
 
   template <DepthFormat F, class Stored>
   void render_as(const View& view, const RenderOptions& options, Frame& frame,
@@ -106,27 +99,17 @@ class ZBuffer final : public Algorithm {
       tbb::parallel_for(0, raster.tiles(), [&](int tile) {
         const TileRect r = raster.tile(tile);
         const int tw = r.x1 - r.x0;
-        const size_t n = size_t(tw) * size_t(r.y1 - r.y0);
         TileCounts& counts = tile_counts[size_t(tile)];
-        TileStore<Stored>& store = stores.local();
-        store.depth.assign(n, Traits::kClear);
-        store.winner.assign(n, -1);
-        store.tested.assign(count ? n : 0, 0u);
+        TileDepthBuffers<Stored>& store = stores.local();
+        const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count);
         if (raster.tile_triangles(tile) > 0) {
-          const DepthBuffers<Stored> b{store.depth.data(),
-                                       store.winner.data(),
-                                       count ? store.tested.data() : nullptr,
-                                       r.x0,
-                                       r.y0,
-                                       tw,
-                                       n};
           if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
             depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth);
           } else {
             depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
           }
         }
-        if (count && n)
+        if (count && b.size)
           counts.max_tested = *std::max_element(store.tested.begin(), store.tested.end());
         counts.covered =
             raster.resolve(view, input, scene_.planes, r, store.winner.data(), size_t(tw), frame);
@@ -191,7 +174,7 @@ class ZBuffer final : public Algorithm {
   }
 
   template <class Stored>
-  tbb::enumerable_thread_specific<TileStore<Stored>>& tile_stores() {
+  tbb::enumerable_thread_specific<TileDepthBuffers<Stored>>& tile_stores() {
     if constexpr (std::is_same_v<Stored, float>) {
       return stores32_;
     } else {
@@ -201,8 +184,8 @@ class ZBuffer final : public Algorithm {
 
   RasterScene scene_;  // the scene's triangles in scene order
   Rasterizer raster_;
-  tbb::enumerable_thread_specific<TileStore<float>> stores32_;      // float32 and reversed-Z
-  tbb::enumerable_thread_specific<TileStore<uint32_t>> stores32u_;  // 24- and 16-bit fixed point
+  tbb::enumerable_thread_specific<TileDepthBuffers<float>> stores32_;      // float32 and reversed-Z
+  tbb::enumerable_thread_specific<TileDepthBuffers<uint32_t>> stores32u_;  // 24- and 16-bit
   // The explain pictures': the whole picture's stored depth and fragments tested per pixel.
   std::vector<float> zbuf32_;
   std::vector<uint32_t> zbuf32u_;
@@ -213,10 +196,10 @@ class ZBuffer final : public Algorithm {
 
 const AlgorithmInfo& zbuffer_info() {
   static const AlgorithmInfo info = [] {
-    AlgorithmInfo i{
-        "zbuffer",
-        "z-buffer: scan conversion with plane-equation depth, top-left fill rule, SIMD (Catmull 1974)",
-        {}};
+    AlgorithmInfo i{"zbuffer",
+                    "z-buffer: scan conversion with plane-equation depth, top-left fill rule, SIMD "
+                    "(Catmull 1974)",
+                    {}};
     i.capabilities.depth_formats.assign(std::begin(kDepthFormats), std::end(kDepthFormats));
     // The frame's 12; the depth buffer and the counts are per tile (the explain pictures add the
     // whole picture's, 8 bytes a pixel).

@@ -88,21 +88,15 @@ class FragmentBuffer {
   // The pixel's colour as terms, front to back, the background's last: emit(const Term&).
   template <class Emit>
   void resolve(size_t pixel, ResolveCounts& counts, Emit&& emit) {
-    const Fragment& h = pixels_[pixel];
-    if (h.mask == 0) {
-      emit(Term{-1, 1.0f, kFullMask});
-      return;
-    }
-    ++counts.pixels, ++counts.fragments;
-    if (h.next < 0 && h.mask == kFullMask && opaque(h.face)) {
-      counts.max_fragments = std::max(counts.max_fragments, 1u);
-      emit(Term{h.face, 1.0f, kFullMask});
+    const int32_t plain = resolve_plain(pixel, counts);
+    if (plain != kList) {
+      emit(Term{plain, 1.0f, kFullMask});
       return;
     }
     gather(pixel, list_);
-    counts.fragments += list_.size() - 1;
+    ++counts.pixels, ++counts.list_pixels;
+    counts.fragments += list_.size();
     counts.max_fragments = std::max(counts.max_fragments, uint32_t(list_.size()));
-    ++counts.list_pixels;
     counts.splits += split_crossings(list_);
     composite(list_, emit);
   }

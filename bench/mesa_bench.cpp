@@ -77,14 +77,14 @@ int run(const Args& args) {
   options.threads = args.threads;
   // Each side fills buffers it keeps from frame to frame (ids and depth in memory); llvmpipe's
   // draw (with glFinish) is timed alone too.
-  std::vector<uint32_t> mesa_ids;
-  std::vector<float> mesa_z;
+  std::vector<uint32_t> mesa_ids(size_t(args.width) * size_t(args.height));
+  std::vector<float> mesa_z(mesa_ids.size());
   std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms;
   auto mesa_frame = [&](bool timed) {
     const auto t0 = Clock::now();
     mesa.draw();
     const double draw = ms_since(t0);
-    mesa.read_raw(mesa_ids, mesa_z);
+    mesa.read_raw(mesa_ids.data(), mesa_z.data());
     if (timed) mesa_ms.push_back(ms_since(t0)), mesa_draw_ms.push_back(draw);
   };
 

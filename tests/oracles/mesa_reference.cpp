@@ -217,16 +217,13 @@ void MesaRenderer::draw() {
 
 void MesaRenderer::read(Frame& frame) {
   Impl& m = *impl_;
-  m.make_current();
   const size_t w = static_cast<size_t>(m.width), h = static_cast<size_t>(m.height);
   frame.width = m.width;
   frame.height = m.height;
   frame.face.resize(w * h);
   frame.depth.resize(w * h);
   frame.color.clear();
-  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, frame.face.data());
-  glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth.data());
-  check_gl("reading back");
+  read_raw(reinterpret_cast<uint32_t*>(frame.face.data()), frame.depth.data());
 
   // Window z back to view-axis depth (glm's OpenGL-style matrices, glDepthRange(0, 1)).
   const double n = m.camera.near, f = m.camera.far;
@@ -245,13 +242,11 @@ void MesaRenderer::read(Frame& frame) {
   frame.stats = Stats{};
 }
 
-void MesaRenderer::read_raw(std::vector<uint32_t>& ids, std::vector<float>& window_z) {
+void MesaRenderer::read_raw(uint32_t* ids, float* window_z) {
   Impl& m = *impl_;
   m.make_current();
-  ids.resize(size_t(m.width) * size_t(m.height));
-  window_z.resize(ids.size());
-  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, ids.data());
-  glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, window_z.data());
+  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, ids);
+  glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, window_z);
   check_gl("reading back");
 }
 

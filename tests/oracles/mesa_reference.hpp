@@ -40,8 +40,9 @@ class MesaRenderer {
   // at the top.
   void read(Frame& frame);
   // The two glReadPixels of read() alone: the colour (id + 1, 0 for background) and window z
-  // as GL gives them, bottom row first, without their conversion (what a benchmark times).
-  void read_raw(std::vector<uint32_t>& ids, std::vector<float>& window_z);
+  // as GL gives them, bottom row first, without their conversion (what a benchmark times), into
+  // width x height values each.
+  void read_raw(uint32_t* ids, float* window_z);
 
   int width() const;
   int height() const;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "png_util.hpp"
+#include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 
@@ -322,14 +323,6 @@ TEST(Cli, FrameTooLargeForMemoryIsRefusedUpFront) {
                {"with raycast (16 bytes per pixel)"});
   expect_error("bench --width 1000000 --height 1000000 --frames 1", {"1000000×1000000 needs"});
 }
-
-#if defined(__SANITIZE_ADDRESS__)
-#define VSD_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define VSD_UNDER_ASAN 1
-#endif
-#endif
 
 // Running out of memory anyway (here: an address-space limit the up-front check cannot see) is one
 // line saying what was being done.

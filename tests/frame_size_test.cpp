@@ -96,7 +96,13 @@ TEST(FrameSize, EstimatesMatchWhatARenderAllocates) {
     vsd::Frame frame = algo->render(v, {});
     vsd::shade(frame, scene, v, vsd::ShadeMode::kLambert);
     const double grown = double(resident_bytes() - before) / (double(w) * h);
-    const double declared = double(info.capabilities.bytes_per_pixel);
+    // Under AddressSanitizer every 8 bytes the process touches map a byte of shadow memory.
+#ifdef VSD_UNDER_ASAN
+    constexpr double kShadow = 9.0 / 8.0;
+#else
+    constexpr double kShadow = 1.0;
+#endif
+    const double declared = double(info.capabilities.bytes_per_pixel) * kShadow;
     EXPECT_GT(grown, declared * 0.85) << grown << " bytes per pixel";
     EXPECT_LT(grown, declared * 1.15) << grown << " bytes per pixel";
   }

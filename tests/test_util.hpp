@@ -20,6 +20,15 @@
 #include "vsd/io.hpp"
 #include "vsd/scene.hpp"
 
+// Defined when the tests run under AddressSanitizer (gcc's and clang's ways of saying so).
+#if defined(__SANITIZE_ADDRESS__)
+#define VSD_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VSD_UNDER_ASAN 1
+#endif
+#endif
+
 namespace vsd::test {
 
 // An orthographic view in which world (x, y) at z = 0 maps to image point (x, y) in pixel units,

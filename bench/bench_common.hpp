@@ -1,5 +1,5 @@
 // What the side-by-side benchmarks share: timing, medians and their command line
-// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] plus a program's own
+// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] [--png OUT] plus a program's own
 // flags).
 #pragma once
 
@@ -44,7 +44,7 @@ inline Timing summarise(std::vector<double> ms) {
 }
 
 struct Args {
-  std::string mesh, json;
+  std::string mesh, json, png;  // png: the first vsd frame, to see what was timed
   int width = 1920, height = 1080, frames = 10, threads = 0;
   bool mesh_optional = false;  // a program that can make its scene instead
 };
@@ -98,6 +98,8 @@ inline void parse_args(int argc, char** argv, Args& args, const ExtraFlags& extr
       *in->value = parse_int(arg, value, in->min);
     } else if (arg == "--json") {
       args.json = value;
+    } else if (arg == "--png") {
+      args.png = value;
     } else {
       throw Error("unknown flag " + arg);
     }

@@ -3,12 +3,14 @@
 // frames alternating. Embree runs in its fastest mode for coherent primary rays (static scene,
 // default build quality, 4x4 packets with rtcIntersect16, coherent context, 16x16 tiles).
 //
-//   vsd_bench_embree MESH [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K]
-//                         [--embree-only] [--json OUT]
+//   vsd_bench_embree MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N]
+//                         [--grid K] [--embree-only] [--json OUT] [--png OUT]
 //
 // --grid K places K x K copies of the scene side by side in the world x-z plane (objects that share
 // the mesh, translated by 1.1x the scene's extent in x and z), so a real mesh becomes a large
 // scene: bunny00.off (75 408 triangles) with --grid 9 has 81 copies, 6.1 million triangles.
+// --city N generates a city of N x N blocks instead (city.hpp; N = 8: 3.4 million triangles), seen
+// from street level.
 // --embree-only runs only the Embree half. Without it, a vsd that has no "raycast" algorithm yet
 // still gets the Embree half measured and reported, but the exit status is 1.
 #include <algorithm>
@@ -31,12 +33,14 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.hpp"
+#include "city.hpp"
 #include "compare.hpp"
 #include "core/ray_generator.hpp"
 #include "core/triangle_scene.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
+#include "vsd/shade.hpp"
 
 namespace {
 
@@ -47,7 +51,7 @@ using vsd::bench::Timing;
 using vsd::bench::write_json;
 
 struct Args : vsd::bench::Args {
-  int grid = 1;
+  int grid = 1, city = 0;
   bool embree_only = false;
 };
 
@@ -219,15 +223,22 @@ class EmbreeBench {
 };
 
 int run(const Args& args) {
-  vsd::Scene scene = vsd::load_scene(args.mesh);
-  if (args.grid > 1) make_grid(scene, args.grid);
+  vsd::View view;
+  vsd::Scene scene;
+  const vsd::bench::CityLayout layout{.blocks = args.city};
+  if (args.city > 0) {
+    scene = vsd::bench::city(layout);
+    view = vsd::bench::city_street_view(layout, args.width, args.height);
+  } else {
+    scene = vsd::load_scene(args.mesh);
+    if (args.grid > 1) make_grid(scene, args.grid);
+    view.width = args.width;
+    view.height = args.height;
+    view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
+  }
   auto start = Clock::now();
   const vsd::TriangleScene ts = vsd::triangulate(scene);
   const double flatten_ms = ms_since(start);
-  vsd::View view;
-  view.width = args.width;
-  view.height = args.height;
-  view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
   vsd::validate(view);
 
   // Every build and frame of both sides runs in this arena, so both get the same threads.
@@ -265,6 +276,11 @@ int run(const Args& args) {
   }
   std::optional<vsd::Agreement> agreement;
   if (raycast) agreement = vsd::compare(ours, theirs, 1e-4);
+  if (raycast && !args.png.empty()) {
+    vsd::Frame picture = ours;
+    vsd::shade(picture, scene, view, vsd::ShadeMode::kLambert);
+    vsd::write_png(args.png, picture);
+  }
   // build() also flattens the scene; the ray caster reports its BVH build alone in its statistics
   // (0 if it does not).
   const double vsd_bvh_ms = raycast ? ours.stats.get("bvh_build_ms") : 0.0;
@@ -291,10 +307,11 @@ int run(const Args& args) {
   const Timing v = raycast ? vsd::bench::summarise(vsd_ms) : Timing{};
 
   const std::string grid =
-      args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
+      args.city > 0 ? " (" + std::to_string(args.city) + "x" + std::to_string(args.city) + " blocks)"
+      : args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
                     : "";
   std::printf("%s%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, embree packets: %s\n",
-              args.mesh.c_str(), grid.c_str(), scene.face_count(), ts.triangles.size(), args.width,
+              args.city > 0 ? "city" : args.mesh.c_str(), grid.c_str(), scene.face_count(), ts.triangles.size(), args.width,
               args.height, args.frames, args.threads, embree.packets().c_str());
   if (!raycast && !args.embree_only) {
     std::printf("vsd raycast: not available (%s); Embree measured alone\n", missing.c_str());
@@ -318,6 +335,10 @@ int run(const Args& args) {
     std::printf("embree median %.3f ms (min %.3f), %.2f Mrays/s, build %.1f ms\n", e.median, e.min,
                 mrays(e), embree_build_ms);
   }
+  if (raycast) {
+    std::printf("vsd traversal: %.1f nodes and %.1f triangle tests per ray\n",
+                ours.stats.get("nodes_visited_per_ray"), ours.stats.get("triangle_tests_per_ray"));
+  }
   std::printf("(flattening the scene takes %.1f ms: in vsd's build time, not in embree's",
               flatten_ms);
   if (vsd_bvh_ms > 0) std::printf("; vsd's BVH build alone: %.1f ms", vsd_bvh_ms);
@@ -330,8 +351,9 @@ int run(const Args& args) {
       return r;
     };
     nlohmann::ordered_json j;
-    j["mesh"] = args.mesh;
+    j["mesh"] = args.city > 0 ? "city" : args.mesh;
     j["grid"] = args.grid;
+    if (args.city > 0) j["city_blocks"] = args.city;
     j["triangles"] = ts.triangles.size();
     j["threads"] = args.threads;
     j["embree_packets"] = embree.packets();
@@ -358,12 +380,17 @@ int run(const Args& args) {
 int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_embree",
-      "MESH [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K] [--embree-only] "
-      "[--json OUT]",
+      "MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K] "
+      "[--embree-only] "
+      "[--json OUT] [--png OUT]",
       [&](Args& args) {
+        args.mesh_optional = true;
         vsd::bench::parse_args(
             argc, argv, args,
-            {{{"--embree-only", &args.embree_only}}, {{"--grid", &args.grid, 1}}});
+            {{{"--embree-only", &args.embree_only}},
+             {{"--grid", &args.grid, 1}, {"--city", &args.city, 1}}});
+        if (args.mesh.empty() == (args.city == 0))
+          throw vsd::Error("give a MESH or --city N (one of them)");
       },
       run);
 }

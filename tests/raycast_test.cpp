@@ -241,7 +241,7 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
     hwy::SetSupportedTargetsForTest(target);
     raycast::Packet packet;
     for (int l = 0; l < raycast::kPacket; ++l) {
-      const float x = l % 2 == 0 ? 0.25f + 0.1f * float(l) : 1.5f + 0.1f * float(l);
+      const float x = l % 2 == 0 ? 0.05f + 0.06f * float(l) : 1.5f + 0.1f * float(l);
       packet.ray[l] = make_ray({x, 0.5f, 5}, {0, 0, -1}, 0.0f, Cull::kNone);
       packet.size = l + 1;
     }
@@ -256,6 +256,71 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
       hits += alone.prim != raycast::kTriangle;
     }
     EXPECT_EQ(hits, raycast::kPacket / 2);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+// A packet of pixel rays made in SIMD holds, lane by lane, exactly the rays PixelRays::ray makes
+// one at a time (origin, direction, shear, inverse, permutation), on every SIMD target; a block
+// whose rays do not share a permutation is refused. The views include one looking along a
+// diagonal (|x| = |y| for some rays: the permutation's tie) and axis-aligned directions.
+TEST(RayCast, PixelPacketsEqualPixelRays) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<View> views;
+  for (int i = 0; i < 20; ++i) {
+    View v;
+    v.width = 37, v.height = 23;
+    v.camera.eye = {u(rng) * 5, u(rng) * 5, u(rng) * 5};
+    v.camera.target = v.camera.eye + glm::dvec3(u(rng), u(rng), u(rng));
+    v.camera.projection = i % 3 == 0 ? Projection::kOrthographic : Projection::kPerspective;
+    v.camera.fovy = 10 + 150 * (u(rng) + 1) / 2;
+    views.push_back(v);
+  }
+  View diagonal = views[1];
+  diagonal.camera.target = diagonal.camera.eye + glm::dvec3(1, 1, 0);
+  views.push_back(diagonal);
+  View axis = views[2];
+  axis.camera.target = axis.camera.eye + glm::dvec3(0, 0, -1);
+  views.push_back(axis);
+  raycast::RaySpace space;
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    size_t refused = 0, packets = 0;
+    for (const View& v : views) {
+      const raycast::PixelRays rays(v, space);
+      for (int y = 0; y < v.height; y += 4) {
+        for (int x = 0; x < v.width; x += 4) {
+          const int w = std::min(4, v.width - x), h = std::min(4, v.height - y);
+          raycast::PacketRays p;
+          if (!raycast::pixel_packet(rays, x, y, w, h, 0.5f, 9.0f, Cull::kBack, p)) {
+            ++refused;
+            continue;
+          }
+          ++packets;
+          for (int l = 0; l < raycast::kPacket; ++l) {
+            const raycast::Ray r = rays.ray(x + l % 4, y + l / 4, 0.5f, Cull::kBack);
+            for (int k = 0; k < 3; ++k) {
+              EXPECT_EQ(r.org[k], p.org[k][l]);
+              EXPECT_EQ(r.dir[k], p.dir[k][l]);
+              EXPECT_EQ(r.inv[k], p.inv[k][l]);
+            }
+            EXPECT_EQ(r.sx, p.s[0][l]);
+            EXPECT_EQ(r.sy, p.s[1][l]);
+            EXPECT_EQ(r.sz, p.s[2][l]);
+            EXPECT_EQ(r.kx, p.kx);
+            EXPECT_EQ(r.ky, p.ky);
+            EXPECT_EQ(r.kz, p.kz);
+            EXPECT_EQ(r.keep_sign, p.keep_sign);
+            const bool in = l % 4 < w && l / 4 < h;
+            EXPECT_EQ(p.t[l], in ? 9.0f : -std::numeric_limits<float>::infinity());
+          }
+        }
+      }
+    }
+    EXPECT_GT(packets, 0u);
+    EXPECT_GT(refused, 0u);  // the diagonal view's blocks straddle the tie
   }
   hwy::SetSupportedTargetsForTest(0);
 }

@@ -1,6 +1,6 @@
 // The camera's rays, one through every pixel centre, cast the fast way: 16 x 16 tiles in parallel
 // (oneTBB, in the caller's task arena), each tile starting at the deepest BVH node its frustum
-// needs (none: the tile is background without a ray), its rays in 4 x 2 packets.
+// needs (none: the tile is background without a ray), its rays in 4 x 4 packets.
 #pragma once
 
 #include <algorithm>
@@ -56,27 +56,26 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
       }
       return;
     }
-    for (int by = y0; by < y1; by += 2) {
+    for (int by = y0; by < y1; by += 4) {
       for (int bx = x0; bx < x1; bx += 4) {
-        Packet packet;
-        int px[kPacket], py[kPacket];
-        for (int y = by; y < std::min(y1, by + 2); ++y) {
-          for (int x = bx; x < std::min(x1, bx + 4); ++x) {
-            const int l = packet.size++;
-            packet.ray[l] = rays.ray(x, y, tnear, cull);
-            packet.hit[l].t = tmax;
-            px[l] = x, py[l] = y;
-          }
-        }
-        if (packets) {
+        const int bw = std::min(4, x1 - bx), bh = std::min(4, y1 - by);
+        PacketRays packet;
+        if (packets && pixel_packet(rays, bx, by, bw, bh, tnear, tmax, cull, packet)) {
           scene.intersect(packet, start);
-        } else {
-          for (int l = 0; l < packet.size; ++l) {
-            scene.intersect<false>(packet.ray[l], packet.hit[l], packet.counts[l], start.wide);
+          for (int l = 0; l < kPacket; ++l) {
+            if ((l & 3) < bw && (l >> 2) < bh)
+              on_pixel(tile, bx + (l & 3), by + (l >> 2), packet.hit(l), packet.counts(l));
           }
+          continue;
         }
-        for (int l = 0; l < packet.size; ++l) {
-          on_pixel(tile, px[l], py[l], packet.hit[l], packet.counts[l]);
+        for (int y = by; y < by + bh; ++y) {
+          for (int x = bx; x < bx + bw; ++x) {
+            Hit hit;
+            hit.t = tmax;
+            RayCounts counts;
+            scene.intersect<false>(rays.ray(x, y, tnear, cull), hit, counts, start.wide);
+            on_pixel(tile, x, y, hit, counts);
+          }
         }
       }
     }

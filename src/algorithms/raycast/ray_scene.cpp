@@ -197,6 +197,21 @@ void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   }
 }
 
+void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
+  if (!planes_.empty()) {
+    for (int l = 0; l < packet.size; ++l) {
+      if (packet.t[l] == -std::numeric_limits<float>::infinity()) continue;  // no ray in the lane
+      Hit hit = packet.hit(l);
+      RayCounts counts;
+      intersect_planes<false>(packet.ray(l), hit, counts);
+      packet.set_hit(l, hit);
+      packet.tests[l] += counts.tests;
+    }
+  }
+  if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
+  traverse_packet(tree(), packet, start.binary);
+}
+
 void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,
                              RayCounts& counts) const {
   if (!ray.valid) return;

@@ -27,22 +27,29 @@ namespace vsd::raycast {
 // space of a RayScene (RaySpace: their t is view-axis depth times the space's scale).
 class PixelRays {
  public:
+  // origin(x, y) = org + ox x + oy y, direction(x, y) = dir + dx x + dy y, evaluated in that order.
+  struct Steps {
+    glm::dvec3 org, dir, ox, oy, dx, dy;
+  };
+
   PixelRays(const View& view, const RaySpace& space) {
     const RayGenerator rays(view);
     const PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
-    org_ = space.to_ray(r00.origin), dir_ = r00.direction;
-    ox_ = (r10.origin - r00.origin) * space.scale, oy_ = (r01.origin - r00.origin) * space.scale;
-    dx_ = r10.direction - r00.direction, dy_ = r01.direction - r00.direction;
+    s_.org = space.to_ray(r00.origin), s_.dir = r00.direction;
+    s_.ox = (r10.origin - r00.origin) * space.scale,
+    s_.oy = (r01.origin - r00.origin) * space.scale;
+    s_.dx = r10.direction - r00.direction, s_.dy = r01.direction - r00.direction;
   }
   // The ray through the centre of pixel (x, y); any real x, y (pixel units, 0 = the first centre).
-  glm::dvec3 origin(double x, double y) const { return org_ + ox_ * x + oy_ * y; }
-  glm::dvec3 direction(double x, double y) const { return dir_ + dx_ * x + dy_ * y; }
+  glm::dvec3 origin(double x, double y) const { return s_.org + s_.ox * x + s_.oy * y; }
+  glm::dvec3 direction(double x, double y) const { return s_.dir + s_.dx * x + s_.dy * y; }
   Ray ray(int x, int y, float tnear, Cull cull) const {
     return make_ray(glm::vec3(origin(x, y)), glm::vec3(direction(x, y)), tnear, cull);
   }
+  const Steps& steps() const { return s_; }
 
  private:
-  glm::dvec3 org_, dir_, ox_, oy_, dx_, dy_;
+  Steps s_;
 };
 
 // A polygon is one primitive when it is planar: no corner farther from its Newell plane than
@@ -167,6 +174,8 @@ class RayScene {
   // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
   // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
   void intersect(Packet& packet, const bvh::Entry& start) const;
+  // The same for a packet made ready (pixel_packet): its rays always go down together.
+  void intersect(PacketRays& packet, const bvh::Entry& start) const;
 
   // Every hit with ray.tnear <= t < tmax (traverse_all's, and the planes'), appended to `out` in
   // no particular order.

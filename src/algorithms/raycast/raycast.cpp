@@ -270,7 +270,7 @@ const AlgorithmInfo& raycast_info() {
     c.supersampling = c.ray_tracing = true;
     c.bytes_per_pixel = 12 + sizeof(uint32_t);  // the frame's, and nodes visited per pixel
     c.options = {{"packets",
-                  "primary rays in 4 x 2 SIMD packets down the binary tree, or one at a time down "
+                  "primary rays in 4 x 4 SIMD packets down the binary tree, or one at a time down "
                   "the 8-wide tree (the frame is the same; the statistics differ)",
                   {"on", "off"},
                   "on"}};

@@ -156,25 +156,32 @@ done:
   return found;
 }
 
-// The packet's rays as structure of arrays, one lane a ray; a lane whose ray is missing or invalid
-// has t = -inf, so it never enters a box.
-struct alignas(64) PacketSoA {
-  float org[3][kPacket], inv[3][kPacket], s[3][kPacket], tnear[kPacket];
-  float t[kPacket], u[kPacket], v[kPacket];
-  uint32_t prim[kPacket], sub[kPacket];  // sub: as Hit::sub (only a CSG hit reads it)
-};
+// The mask's lanes as bits (lane i: bit i), for up to 16 lanes.
+template <class D, class M>
+uint32_t mask_bits(D d, M m) {
+  uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, m, bytes);
+  return uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8;
+}
+
+// Lanes [g, g + Lanes(d)) of `bits` as a mask.
+template <class D>
+auto bits_mask(D d, uint32_t bits, size_t g) {
+  const uint32_t mine = (bits >> g) & ((1u << hn::Lanes(d)) - 1);
+  const uint8_t bytes[8] = {uint8_t(mine), uint8_t(mine >> 8)};
+  return hn::LoadMaskBits(d, bytes);
+}
 
 // Woop's test of one triangle against the lanes in `lanes_in` (those whose rays entered the leaf's
 // box), the same float operations in the same order as intersect_triangle, so each lane's answer is
 // bit for bit the single ray's. Lanes with an edge function exactly 0 take the scalar test (its
 // exact fallback and tie rule).
 template <int KX, int KY, int KZ>
-void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32_t index,
-                     uint32_t lanes_in) {
+void packet_triangle(PacketRays& p, const Prim& tri, uint32_t index, uint32_t lanes_in) {
   const hn::CappedTag<float, kPacket> d;
   const size_t lanes = hn::Lanes(d);
   const auto zero = hn::Zero(d);
-  const int8_t keep = packet.ray[0].keep_sign;
+  const int8_t keep = p.keep_sign;
   uint32_t exact = 0;
   for (size_t g = 0; g < kPacket; g += lanes) {
     const auto okx = hn::Load(d, p.org[KX] + g), oky = hn::Load(d, p.org[KY] + g);
@@ -206,11 +213,8 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
     const auto t_hit = hn::Load(d, p.t + g);
     ok = hn::And(ok, hn::And(hn::Ge(t, hn::Load(d, p.tnear + g)), hn::Lt(t, t_hit)));
     // Only lanes whose ray entered the leaf's box: a ray alone would not test the triangle.
-    const auto in_bits = uint8_t((lanes_in >> g) & ((1u << lanes) - 1));
-    ok = hn::And(ok, hn::LoadMaskBits(d, &in_bits));
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(d, is_zero, bits);
-    exact |= uint32_t(bits[0]) << g;
+    ok = hn::And(ok, bits_mask(d, lanes_in, g));
+    exact |= mask_bits(d, is_zero) << g;
     if (hn::AllFalse(d, ok)) continue;
     hn::Store(hn::IfThenElse(ok, t, t_hit), d, p.t + g);
     hn::Store(hn::IfThenElse(ok, hn::Mul(v, rcp), hn::Load(d, p.u + g)), d, p.u + g);
@@ -221,10 +225,8 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
   }
   for (exact &= lanes_in; exact != 0; exact &= exact - 1) {
     const int l = std::countr_zero(exact);
-    Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
-    if (intersect_triangle<KX, KY, KZ>(packet.ray[l], tri, index, h)) {
-      p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
-    }
+    Hit h = p.hit(l);
+    if (intersect_triangle<KX, KY, KZ>(p.ray(l), tri, index, h)) p.set_hit(l, h);
   }
 }
 
@@ -235,28 +237,16 @@ void packet_triangle(const Packet& packet, PacketSoA& p, const Prim& tri, uint32
 // the first ray's direction on the split axis) goes first. The slab test takes the min and max
 // of both slabs per lane, which for each lane equals the near/far choice of hit_box bit for bit.
 template <int KX, int KY, int KZ>
-void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
+void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
   const hn::CappedTag<float, kPacket> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
   const size_t lanes = hn::Lanes(d);
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const auto widen = hn::Set(d, kSlabWiden);
-  PacketSoA p;
-  for (int l = 0; l < kPacket; ++l) {
-    const bool in = l < packet.size;
-    const Ray& r = packet.ray[in ? l : 0];
-    for (int k = 0; k < 3; ++k) p.org[k][l] = r.org[k], p.inv[k][l] = r.inv[k];
-    p.s[0][l] = r.sx, p.s[1][l] = r.sy, p.s[2][l] = r.sz;
-    p.tnear[l] = r.tnear;
-    p.t[l] = in ? packet.hit[l].t : -kInf;
-    p.prim[l] = in ? packet.hit[l].prim : kTriangle;
-    p.u[l] = in ? packet.hit[l].u : 0;
-    p.v[l] = in ? packet.hit[l].v : 0;
-    p.sub[l] = in ? packet.hit[l].sub : 0;
-  }
+  const auto one = hn::Set(du, 1u);
   const bvh::Node* nodes = tree.binary;
   const Prim* prims = tree.prims;
-  const bool neg[3] = {packet.ray[0].dir.x < 0, packet.ray[0].dir.y < 0, packet.ray[0].dir.z < 0};
-  uint32_t visited[kPacket] = {}, tested[kPacket] = {};
+  const bool neg[3] = {p.dir[0][0] < 0, p.dir[1][0] < 0, p.dir[2][0] < 0};
   uint32_t stack[bvh::kMaxDepth];
   int sp = 0;
   uint32_t index = start;
@@ -273,12 +263,20 @@ void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
         out = hn::Min(out, hn::Max(t0, t1));
       }
       out = hn::Mul(out, widen);
-      uint8_t mask[8] = {};
-      hn::StoreMaskBits(d, hn::Le(in, hn::Min(out, hn::Load(d, p.t + g))), mask);
-      bits |= uint32_t(mask[0]) << g;
+      const auto entered = hn::Le(in, hn::Min(out, hn::Load(d, p.t + g)));
+      bits |= mask_bits(d, entered) << g;
+      // Counted in SIMD: a lane's visits go up where its ray entered the box, its tests by the
+      // leaf's primitives.
+      const auto counted = hn::RebindMask(du, entered);
+      const auto visits = hn::Load(du, p.nodes + g);
+      hn::Store(hn::IfThenElse(counted, hn::Add(visits, one), visits), du, p.nodes + g);
+      if (n.count != 0) {
+        const auto tests = hn::Load(du, p.tests + g);
+        hn::Store(hn::IfThenElse(counted, hn::Add(tests, hn::Set(du, uint32_t(n.count))), tests),
+                  du, p.tests + g);
+      }
     }
     if (bits != 0) {
-      for (uint32_t b = bits; b != 0; b &= b - 1) ++visited[std::countr_zero(b)];
       if (n.count == 0) {
         uint32_t first = index + 1, second = n.offset;
         if (neg[n.axis]) std::swap(first, second);
@@ -286,36 +284,110 @@ void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
         index = first;
         continue;
       }
-      for (uint32_t b = bits; b != 0; b &= b - 1) tested[std::countr_zero(b)] += n.count;
       for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
         const Prim& prim = prims[i];
         if (prim.shape == kTriangle) {
-          packet_triangle<KX, KY, KZ>(packet, p, prim, i, bits);
+          packet_triangle<KX, KY, KZ>(p, prim, i, bits);
           continue;
         }
         for (uint32_t b = bits; b != 0; b &= b - 1) {
           const int l = std::countr_zero(b);
-          Hit h{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
-          if (tree.shapes->intersect<KX, KY, KZ>(packet.ray[l], prim, i, h)) {
-            p.t[l] = h.t, p.prim[l] = h.prim, p.u[l] = h.u, p.v[l] = h.v, p.sub[l] = h.sub;
-          }
+          Hit h = p.hit(l);
+          if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
         }
       }
     }
     if (sp == 0) break;
     index = stack[--sp];
   }
-  for (int l = 0; l < packet.size; ++l) {
-    packet.hit[l] = Hit{p.t[l], p.prim[l], p.u[l], p.v[l], p.sub[l]};
-    packet.counts[l].nodes += visited[l];
-    packet.counts[l].tests += tested[l];
-  }
 }
 
-void TraversePacket(const PrimTree& tree, Packet& packet, uint32_t start) {
-  with_permutation(packet.ray[0], [&]<int KX, int KY, int KZ>() {
+void TraversePacket(const PrimTree& tree, PacketRays& packet, uint32_t start) {
+  Ray permutation;
+  permutation.kx = packet.kx, permutation.ky = packet.ky, permutation.kz = packet.kz;
+  with_permutation(permutation, [&]<int KX, int KY, int KZ>() {
     traverse_packet<KX, KY, KZ>(tree, packet, start);
   });
+}
+
+// Lane l of a packet of pixel rays: pixel (x + l % 4, y + l / 4).
+alignas(64) constexpr double kLaneX[16] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
+alignas(64) constexpr double kLaneY[16] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3};
+static_assert(kPacket == 16);
+
+// PixelRays::ray for 16 pixels at once: the same double arithmetic, rounded to float, then
+// make_ray's, lane by lane the same operations.
+bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear, float tmax,
+                 Cull cull, PacketRays& p) {
+  const hn::CappedTag<double, kPacket> dd;
+  const hn::Rebind<float, decltype(dd)> df;
+  const size_t lanes = hn::Lanes(dd);
+  const PixelRays::Steps& st = rays.steps();
+  const auto px = hn::Set(dd, double(x)), py = hn::Set(dd, double(y));
+  for (size_t g = 0; g < kPacket; g += lanes) {
+    const auto X = hn::Add(px, hn::Load(dd, kLaneX + g)), Y = hn::Add(py, hn::Load(dd, kLaneY + g));
+    for (int k = 0; k < 3; ++k) {
+      const auto o = hn::Add(hn::Add(hn::Set(dd, st.org[k]), hn::Mul(hn::Set(dd, st.ox[k]), X)),
+                             hn::Mul(hn::Set(dd, st.oy[k]), Y));
+      const auto dir = hn::Add(hn::Add(hn::Set(dd, st.dir[k]), hn::Mul(hn::Set(dd, st.dx[k]), X)),
+                               hn::Mul(hn::Set(dd, st.dy[k]), Y));
+      hn::Store(hn::DemoteTo(df, o), df, p.org[k] + g);
+      hn::Store(hn::DemoteTo(df, dir), df, p.dir[k] + g);
+    }
+  }
+  // The permutation of lane 0's ray (make_ray's); every lane must have it.
+  const Ray r0 = p.ray(0);
+  if (!r0.valid) return false;
+  p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz;
+  p.keep_sign = static_cast<int8_t>(static_cast<int>(cull) * kFrontSign);
+  const hn::CappedTag<float, kPacket> d;
+  const size_t fl = hn::Lanes(d);
+  const auto tiny = hn::Set(d, 1e-30f), zero = hn::Zero(d);
+  const auto limit = hn::Set(d, std::numeric_limits<float>::max());
+  bool together = true;
+  for (size_t g = 0; g < kPacket; g += fl) {
+    const auto dx = hn::Load(d, p.dir[0] + g), dy = hn::Load(d, p.dir[1] + g);
+    const auto dz = hn::Load(d, p.dir[2] + g);
+    const auto ax = hn::Abs(dx), ay = hn::Abs(dy), az = hn::Abs(dz);
+    // Finite and not zero (make_ray's `valid`), origins finite too.
+    auto ok = hn::And(hn::And(hn::Le(ax, limit), hn::Le(ay, limit)), hn::Le(az, limit));
+    ok = hn::And(ok, hn::Or(hn::Or(hn::Gt(ax, zero), hn::Gt(ay, zero)), hn::Gt(az, zero)));
+    for (int k = 0; k < 3; ++k) ok = hn::And(ok, hn::Le(hn::Abs(hn::Load(d, p.org[k] + g)), limit));
+    // make_ray's kz: x if |x| > |y| and |x| > |z|; else y if |y| > |z|; else z.
+    const auto x_most = hn::And(hn::Gt(ax, ay), hn::Gt(ax, az));
+    const auto y_most = hn::AndNot(hn::Gt(ax, ay), hn::Gt(ay, az));
+    const auto kz = r0.kz == 0 ? x_most : r0.kz == 1 ? y_most : hn::Not(hn::Or(x_most, y_most));
+    const auto dkz = r0.kz == 0 ? dx : r0.kz == 1 ? dy : dz;
+    const auto sign = r0.dir[r0.kz] < 0 ? hn::Lt(dkz, zero) : hn::Not(hn::Lt(dkz, zero));
+    together = together && hn::AllTrue(d, hn::And(ok, hn::And(kz, sign)));
+    const auto dkx = r0.kx == 0 ? dx : r0.kx == 1 ? dy : dz;
+    const auto dky = r0.ky == 0 ? dx : r0.ky == 1 ? dy : dz;
+    hn::Store(hn::Div(dkx, dkz), d, p.s[0] + g);
+    hn::Store(hn::Div(dky, dkz), d, p.s[1] + g);
+    hn::Store(hn::Div(hn::Set(d, 1.0f), dkz), d, p.s[2] + g);
+    const hn::Vec<decltype(d)> dirs[3] = {dx, dy, dz};
+    for (int k = 0; k < 3; ++k) {
+      // make_ray's replacement of a zero or tiny component, then 1 / it.
+      const auto zero_as = hn::Set(d, k == r0.ky ? -1e-30f : 1e-30f);
+      const auto c = dirs[k];
+      const auto small = hn::IfThenElse(hn::Eq(c, zero), zero_as, hn::CopySign(tiny, c));
+      const auto safe = hn::IfThenElse(hn::Gt(hn::Abs(c), tiny), c, small);
+      hn::Store(hn::Div(hn::Set(d, 1.0f), safe), d, p.inv[k] + g);
+    }
+  }
+  if (!together) return false;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  p.size = kPacket;
+  for (int l = 0; l < kPacket; ++l) {
+    const bool in = (l & 3) < w && (l >> 2) < h;
+    p.tnear[l] = tnear;
+    p.t[l] = in ? tmax : -kInf;
+    p.prim[l] = kTriangle;
+    p.u[l] = p.v[l] = 0;
+    p.sub[l] = 0;
+    p.nodes[l] = p.tests[l] = 0;
+  }
+  return true;
 }
 
 bool Traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
@@ -345,9 +417,41 @@ namespace vsd::raycast {
 HWY_EXPORT(Traverse);
 HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
+HWY_EXPORT(PixelPacket);
+
+void traverse_packet(const PrimTree& tree, PacketRays& packet, uint32_t start) {
+  HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
+}
 
 void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
-  HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  PacketRays p;
+  const Ray& r0 = packet.ray[0];
+  p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz, p.keep_sign = r0.keep_sign;
+  p.size = packet.size;
+  for (int l = 0; l < kPacket; ++l) {
+    const bool in = l < packet.size && packet.ray[l].valid;
+    const Ray& r = packet.ray[in ? l : 0];
+    for (int k = 0; k < 3; ++k)
+      p.org[k][l] = r.org[k], p.dir[k][l] = r.dir[k], p.inv[k][l] = r.inv[k];
+    p.s[0][l] = r.sx, p.s[1][l] = r.sy, p.s[2][l] = r.sz;
+    p.tnear[l] = r.tnear;
+    p.set_hit(l, in ? packet.hit[l] : Hit{});
+    if (!in) p.t[l] = -kInf;
+    p.nodes[l] = p.tests[l] = 0;
+  }
+  traverse_packet(tree, p, start);
+  for (int l = 0; l < packet.size; ++l) {
+    if (!packet.ray[l].valid) continue;
+    packet.hit[l] = p.hit(l);
+    packet.counts[l].nodes += p.nodes[l];
+    packet.counts[l].tests += p.tests[l];
+  }
+}
+
+bool pixel_packet(const PixelRays& rays, int x, int y, int w, int h, float tnear, float tmax,
+                  Cull cull, PacketRays& packet) {
+  return HWY_DYNAMIC_DISPATCH(PixelPacket)(rays, x, y, w, h, tnear, tmax, cull, packet);
 }
 
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,

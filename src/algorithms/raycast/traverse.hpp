@@ -29,7 +29,7 @@ struct RayCounts {
   uint32_t nodes = 0, tests = 0;
 };
 
-constexpr int kPacket = 8;
+constexpr int kPacket = 16;  // 4 x 4 pixels: one AVX-512 vector, two AVX2 ones
 
 // Rays traced together (the first `size` lanes), with their hits and counts.
 struct Packet {
@@ -38,6 +38,41 @@ struct Packet {
   RayCounts counts[kPacket];
   int size = 0;
 };
+
+// A packet as the traversal reads it: rays that share a direction permutation (kx, ky, kz) and a
+// culling mode, one lane a ray, as structure of arrays, with their nearest hits so far and their
+// counts. A lane with no ray (from `size` on, or one to skip) has t = -inf, so it never enters a
+// box.
+struct alignas(64) PacketRays {
+  float org[3][kPacket], dir[3][kPacket];
+  float inv[3][kPacket], s[3][kPacket], tnear[kPacket];  // as Ray's inv, sx sy sz, tnear
+  float t[kPacket], u[kPacket], v[kPacket];
+  uint32_t prim[kPacket], sub[kPacket];  // sub: as Hit::sub (only a CSG hit reads it)
+  uint32_t nodes[kPacket], tests[kPacket];
+  int kx = 0, ky = 1, kz = 2;
+  int8_t keep_sign = 0;
+  int size = 0;
+
+  // Lane l's ray, exactly as make_ray builds it from the lane's origin, direction and tnear.
+  Ray ray(int l) const {
+    return make_ray({org[0][l], org[1][l], org[2][l]}, {dir[0][l], dir[1][l], dir[2][l]}, tnear[l],
+                    static_cast<Cull>(keep_sign * kFrontSign));
+  }
+  Hit hit(int l) const { return {t[l], prim[l], u[l], v[l], sub[l]}; }
+  void set_hit(int l, const Hit& h) {
+    t[l] = h.t, prim[l] = h.prim, u[l] = h.u, v[l] = h.v, sub[l] = h.sub;
+  }
+  RayCounts counts(int l) const { return {nodes[l], tests[l]}; }
+};
+
+class PixelRays;  // ray_scene.hpp
+
+// The pixel-centre rays of the block of w x h <= 4 x 4 pixels at (x, y) (lane i: pixel
+// (x + i % 4, y + i / 4)), with tnear and a first hit distance tmax, each lane's ray bit for bit
+// PixelRays::ray's for its pixel; counts zero. False (the packet unusable) when the rays do not
+// share a direction permutation or one is invalid: then they go one at a time.
+bool pixel_packet(const PixelRays& rays, int x, int y, int w, int h, float tnear, float tmax,
+                  Cull cull, PacketRays& packet);
 
 // One ray from `start` (a reference into the wide tree: the root 0, or a bvh::Entry's): the
 // nearest hit with ray.tnear <= t < hit.t, updating hit (any_hit: any such hit, then stop).
@@ -52,9 +87,12 @@ bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
 void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
                   RayCounts& counts);
 
-// Up to kPacket rays that share an axis permutation and a culling mode, from node `start` of the
-// binary tree, each lane getting bit for bit the hit traverse() finds for its ray alone. Every
-// lane's tnear must be >= 0 (the camera's rays: the near plane).
+// The packet's rays from node `start` of the binary tree, each lane getting bit for bit the hit
+// traverse() finds for its ray alone. Every lane's tnear must be >= 0 (the camera's rays: the near
+// plane).
+void traverse_packet(const PrimTree& tree, PacketRays& packet, uint32_t start);
+// The same for up to kPacket rays given one by one, which must share an axis permutation and a
+// culling mode.
 void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start);
 
 }  // namespace vsd::raycast

@@ -282,6 +282,7 @@ TEST(RayCast, PixelPacketsEqualPixelRays) {
   views.push_back(diagonal);
   View axis = views[2];
   axis.camera.target = axis.camera.eye + glm::dvec3(0, 0, -1);
+  axis.camera.projection = Projection::kOrthographic;  // every ray (0, 0, -1): zeros replaced
   views.push_back(axis);
   raycast::RaySpace space;
   for (const auto& [name, target] : simd_targets()) {

@@ -1,6 +1,6 @@
 // What the side-by-side benchmarks share: timing, medians and their command line
-// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] [--png OUT] plus a program's own
-// flags).
+// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] [--png OUT] plus a
+// program's own flags).
 #pragma once
 
 #include <algorithm>

@@ -18,14 +18,14 @@
 namespace vsd::bench {
 
 struct CityLayout {
-  int blocks = 8;         // blocks per side
-  int lots = 3;           // lots per block side
-  double lot = 24.0;      // metres per lot side
-  double setback = 2.0;   // from the lot's edge to the building
-  double street = 20.0;   // between blocks
-  double bay = 4.0;       // window columns
-  double storey = 3.5;    // window rows
-  double recess = 0.3;    // how deep the windows sit
+  int blocks = 8;        // blocks per side
+  int lots = 3;          // lots per block side
+  double lot = 24.0;     // metres per lot side
+  double setback = 2.0;  // from the lot's edge to the building
+  double street = 20.0;  // between blocks
+  double bay = 4.0;      // window columns
+  double storey = 3.5;   // window rows
+  double recess = 0.3;   // how deep the windows sit
   double pitch() const { return lots * lot + street; }
 };
 
@@ -84,9 +84,9 @@ inline Scene city(const CityLayout& c, uint32_t seed = 1) {
   for (int bz = 0; bz < c.blocks; ++bz) {
     for (int bx = 0; bx < c.blocks; ++bx) {
       // Taller towards the middle, as cities are.
-      const double middle = 1.0 - glm::length(glm::dvec2(bx + 0.5, bz + 0.5) / double(c.blocks) -
-                                              glm::dvec2(0.5)) *
-                                      1.4;
+      const double middle =
+          1.0 -
+          glm::length(glm::dvec2(bx + 0.5, bz + 0.5) / double(c.blocks) - glm::dvec2(0.5)) * 1.4;
       for (int lz = 0; lz < c.lots; ++lz) {
         for (int lx = 0; lx < c.lots; ++lx) {
           const double x0 = bx * c.pitch() + c.street * 0.5 + lx * c.lot + c.setback;

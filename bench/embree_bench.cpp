@@ -78,7 +78,10 @@ constexpr int kTile = 16;
 // What every tile of one Embree frame reads and writes.
 struct FrameJob {
   RTCScene scene;
-  const vsd::RayGenerator* rays;
+  // Pixel-centre rays are affine in the pixel's coordinates: ray (x, y) has origin
+  // org + ox x + oy y and direction dir + dx x + dy y (x, y counted from the first centre), as
+  // vsd's PixelRays makes them, so both sides pay the same for their rays.
+  glm::dvec3 org, dir, ox, oy, dx, dy;
   const int32_t* tri_face;
   float tnear, tfar;
   vsd::Frame* frame;
@@ -104,13 +107,14 @@ void trace_tile(const FrameJob& job, int x0, int y0) {
         valid[i] = x < x1 && y < y1 ? -1 : 0;
         // The direction's view-axis component is 1, so t is view-axis depth and the near/far
         // planes are exactly tnear/tfar, as for vsd's rays.
-        const vsd::PixelRay r = job.rays->at(x + 0.5, y + 0.5);
-        rh.ray.org_x[i] = static_cast<float>(r.origin.x);
-        rh.ray.org_y[i] = static_cast<float>(r.origin.y);
-        rh.ray.org_z[i] = static_cast<float>(r.origin.z);
-        rh.ray.dir_x[i] = static_cast<float>(r.direction.x);
-        rh.ray.dir_y[i] = static_cast<float>(r.direction.y);
-        rh.ray.dir_z[i] = static_cast<float>(r.direction.z);
+        const glm::dvec3 o = job.org + job.ox * double(x) + job.oy * double(y);
+        const glm::dvec3 d = job.dir + job.dx * double(x) + job.dy * double(y);
+        rh.ray.org_x[i] = static_cast<float>(o.x);
+        rh.ray.org_y[i] = static_cast<float>(o.y);
+        rh.ray.org_z[i] = static_cast<float>(o.z);
+        rh.ray.dir_x[i] = static_cast<float>(d.x);
+        rh.ray.dir_y[i] = static_cast<float>(d.y);
+        rh.ray.dir_z[i] = static_cast<float>(d.z);
         rh.ray.tnear[i] = job.tnear;
         rh.ray.tfar[i] = job.tfar;
         rh.ray.time[i] = 0.0f;
@@ -192,8 +196,14 @@ class EmbreeBench {
   void render(const vsd::View& view, vsd::Frame& frame) const {
     frame.reshape(view.width, view.height);
     const vsd::RayGenerator rays(view);
+    const vsd::PixelRay r00 = rays.at(0.5, 0.5), r10 = rays.at(1.5, 0.5), r01 = rays.at(0.5, 1.5);
     const FrameJob job{scene_,
-                       &rays,
+                       r00.origin,
+                       r00.direction,
+                       r10.origin - r00.origin,
+                       r01.origin - r00.origin,
+                       r10.direction - r00.direction,
+                       r01.direction - r00.direction,
                        ts_.tri_face.data(),
                        static_cast<float>(view.camera.near),
                        static_cast<float>(view.camera.far),
@@ -276,6 +286,14 @@ int run(const Args& args) {
   }
   std::optional<vsd::Agreement> agreement;
   if (raycast) agreement = vsd::compare(ours, theirs, 1e-4);
+  // The traversal's counts come from one more frame that keeps them (they cost time, so the timed
+  // frames do not).
+  vsd::Frame counted;
+  if (raycast) {
+    vsd::RenderOptions with_counts = options;
+    with_counts.pixel_counts = true;
+    arena.execute([&] { raycast->render(view, with_counts, counted); });
+  }
   if (raycast && !args.png.empty()) {
     vsd::Frame picture = ours;
     vsd::shade(picture, scene, view, vsd::ShadeMode::kLambert);
@@ -307,12 +325,15 @@ int run(const Args& args) {
   const Timing v = raycast ? vsd::bench::summarise(vsd_ms) : Timing{};
 
   const std::string grid =
-      args.city > 0 ? " (" + std::to_string(args.city) + "x" + std::to_string(args.city) + " blocks)"
-      : args.grid > 1 ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
-                    : "";
+      args.city > 0
+          ? " (" + std::to_string(args.city) + "x" + std::to_string(args.city) + " blocks)"
+      : args.grid > 1
+          ? " (" + std::to_string(args.grid) + "x" + std::to_string(args.grid) + " grid)"
+          : "";
   std::printf("%s%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, embree packets: %s\n",
-              args.city > 0 ? "city" : args.mesh.c_str(), grid.c_str(), scene.face_count(), ts.triangles.size(), args.width,
-              args.height, args.frames, args.threads, embree.packets().c_str());
+              args.city > 0 ? "city" : args.mesh.c_str(), grid.c_str(), scene.face_count(),
+              ts.triangles.size(), args.width, args.height, args.frames, args.threads,
+              embree.packets().c_str());
   if (!raycast && !args.embree_only) {
     std::printf("vsd raycast: not available (%s); Embree measured alone\n", missing.c_str());
   }
@@ -337,7 +358,8 @@ int run(const Args& args) {
   }
   if (raycast) {
     std::printf("vsd traversal: %.1f nodes and %.1f triangle tests per ray\n",
-                ours.stats.get("nodes_visited_per_ray"), ours.stats.get("triangle_tests_per_ray"));
+                counted.stats.get("nodes_visited_per_ray"),
+                counted.stats.get("triangle_tests_per_ray"));
   }
   std::printf("(flattening the scene takes %.1f ms: in vsd's build time, not in embree's",
               flatten_ms);
@@ -385,10 +407,9 @@ int main(int argc, char** argv) {
       "[--json OUT] [--png OUT]",
       [&](Args& args) {
         args.mesh_optional = true;
-        vsd::bench::parse_args(
-            argc, argv, args,
-            {{{"--embree-only", &args.embree_only}},
-             {{"--grid", &args.grid, 1}, {"--city", &args.city, 1}}});
+        vsd::bench::parse_args(argc, argv, args,
+                               {{{"--embree-only", &args.embree_only}},
+                                {{"--grid", &args.grid, 1}, {"--city", &args.city, 1}}});
         if (args.mesh.empty() == (args.city == 0))
           throw vsd::Error("give a MESH or --city N (one of them)");
       },

@@ -320,7 +320,7 @@ TEST(Cli, FrameTooLargeForMemoryIsRefusedUpFront) {
   expect_error("render /nonexistent.off --width 1000000 --height 1000000",
                {"1000000×1000000 needs", "TiB with zbuffer (12 bytes per pixel)", "is available"});
   expect_error("render --algo raycast --width 1000000 --height 1000000",
-               {"with raycast (16 bytes per pixel)"});
+               {"with raycast (12 bytes per pixel)"});
   expect_error("bench --width 1000000 --height 1000000 --frames 1", {"1000000×1000000 needs"});
 }
 

@@ -31,7 +31,7 @@ TEST(FrameSize, RefusesWhatTheMemoryCannotHold) {
   EXPECT_EQ(error_of("zbuffer", 32768, 32768, 11 * kGiB + kGiB / 4),
             "32768×32768 needs 12.0 GiB with zbuffer (12 bytes per pixel); 11.2 GiB is available");
   EXPECT_EQ(error_of("raycast", 4096, 4096, 100 << 20),
-            "4096×4096 needs 256.0 MiB with raycast (16 bytes per pixel); 100.0 MiB is available");
+            "4096×4096 needs 192.0 MiB with raycast (12 bytes per pixel); 100.0 MiB is available");
   EXPECT_EQ(error_of("zbuffer", 960, 720, 1 * kGiB), "(no error)");
 }
 

@@ -245,7 +245,7 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
       packet.ray[l] = make_ray({x, 0.5f, 5}, {0, 0, -1}, 0.0f, Cull::kNone);
       packet.size = l + 1;
     }
-    raycast::traverse_packet(t, packet, 0);
+    raycast::traverse_packet(t, packet, bvh::Entry{});
     int hits = 0;
     for (int l = 0; l < packet.size; ++l) {
       Hit alone;
@@ -744,6 +744,7 @@ TEST(RayCast, FrameIsIdenticalForEveryThreadCount) {
   rc->build(s);
   RenderOptions o;
   o.threads = 1;
+  o.pixel_counts = true;
   const Frame one = rc->render(v, o);
   for (int t : {2, 3, 7}) {
     o.threads = t;

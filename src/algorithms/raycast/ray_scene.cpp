@@ -190,7 +190,7 @@ void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
     const Ray& r = packet.ray[l];
     together = together && r.valid && r.kx == r0.kx && r.ky == r0.ky && r.keep_sign == r0.keep_sign;
   }
-  if (together) return traverse_packet(tree(), packet, start.binary);
+  if (together) return traverse_packet(tree(), packet, start);
   for (int l = 0; l < packet.size; ++l) {
     if (packet.ray[l].valid)
       traverse(tree(), packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
@@ -209,7 +209,7 @@ void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
     }
   }
   if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
-  traverse_packet(tree(), packet, start.binary);
+  traverse_packet(tree(), packet, start);
 }
 
 void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,

@@ -73,8 +73,12 @@ class RayCast final : public Algorithm {
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
     const int w = view.width, h = view.height;
     frame.reshape(w, h);
-    visited_.resize(size_t(w) * h);
+    // Per-pixel traversal counts (the nodes-visited picture and its statistics) cost a tenth of
+    // a frame on big scenes, so they are kept only when asked for.
+    const bool count = options.pixel_counts || !options.explain_dir.empty();
+    if (count) visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
+    const double to_depth = 1.0 / scene_.space().scale;  // exact: the scale is a power of two
     const Cull cull = to_cull(options.cull);
     tbb::task_arena arena(arena_threads(options.threads));
     arena.execute([&] {
@@ -85,15 +89,17 @@ class RayCast final : public Algorithm {
             const size_t p = frame.pixel(x, y);
             if (hit.prim != raycast::kTriangle) {
               frame.face[p] = scene_.face_of(hit);
-              frame.depth[p] = float(double(hit.t) / scene_.space().scale);
+              frame.depth[p] = float(double(hit.t) * to_depth);
               ++tc.hits;
             } else {
               frame.face[p] = -1;
               frame.depth[p] = std::numeric_limits<float>::infinity();
             }
-            visited_[p] = counts.nodes;
-            tc.nodes += counts.nodes;
-            tc.tests += counts.tests;
+            if (count) {
+              visited_[p] = counts.nodes;
+              tc.nodes += counts.nodes;
+              tc.tests += counts.tests;
+            }
           },
           option(options, "packets") == "on");
     });
@@ -122,10 +128,12 @@ class RayCast final : public Algorithm {
     s.set("build_ms", build_ms_);
     s.set("rays", rays_cast);
     s.set("hits", double(total.hits));
-    s.set("nodes_visited", double(total.nodes));
-    s.set("triangle_tests", double(total.tests));
-    s.set("nodes_visited_per_ray", double(total.nodes) / rays_cast);
-    s.set("triangle_tests_per_ray", double(total.tests) / rays_cast);
+    if (count) {
+      s.set("nodes_visited", double(total.nodes));
+      s.set("triangle_tests", double(total.tests));
+      s.set("nodes_visited_per_ray", double(total.nodes) / rays_cast);
+      s.set("triangle_tests_per_ray", double(total.tests) / rays_cast);
+    }
     if (options.samples > 1 || options.max_depth > 0) {
       const auto start = std::chrono::steady_clock::now();
       s.set("trace_rays", double(tracer_.render(scene_, view, options, cull, frame)));
@@ -268,7 +276,8 @@ const AlgorithmInfo& raycast_info() {
     Capabilities& c = i.capabilities;
     c.spheres = c.planes = c.csg = true;
     c.supersampling = c.ray_tracing = true;
-    c.bytes_per_pixel = 12 + sizeof(uint32_t);  // the frame's, and nodes visited per pixel
+    // The frame's; with counts (--stats, --explain) 4 more, the nodes visited per pixel.
+    c.bytes_per_pixel = 12;
     c.options = {{"packets",
                   "primary rays in 4 x 4 SIMD packets down the binary tree, or one at a time down "
                   "the 8-wide tree (the frame is the same; the statistics differ)",

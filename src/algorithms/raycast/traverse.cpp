@@ -302,11 +302,171 @@ void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
   }
 }
 
-void TraversePacket(const PrimTree& tree, PacketRays& packet, uint32_t start) {
+// Frustum traversal of the wide tree (A. Reshetov, A. Soupikov, J. Hurley, "Multi-Level Ray
+// Tracing Algorithm", SIGGRAPH 2005; interval arithmetic as in I. Wald, S. Boulos, P. Shirley,
+// "Ray Tracing Deformable Scenes Using Dynamic Bounding Volume Hierarchies", ACM TOG 26(1), 2007):
+// for a coherent packet whose rays' directions have one sign per axis, one SIMD pass tests all
+// eight children of a node against the whole packet at once, from the extremes of the lanes'
+// origins and inverse directions. The bounds are conservative for the lanes' own float slab tests
+// (every float operation rounds monotonically, so the extremes' results bound every lane's), so
+// no child a lane would enter is skipped. Children are visited nearest bound first; at a leaf each
+// lane takes the exact slab test of the leaf's box, and the lanes that enter it test its
+// primitives, as in traverse_packet. False (nothing done) when the signs differ across the packet
+// or the start is a leaf.
+template <int KX, int KY, int KZ>
+bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
+  if (bvh::is_leaf(start)) return false;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // The packet's extremes over the lanes with a ray: the origin coordinate that gives the least
+  // near (or the greatest far) slab distance, and the range of the inverse direction.
+  const hn::CappedTag<float, kPacket> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const size_t lanes = hn::Lanes(d);
+  uint32_t active = 0;
+  for (size_t g = 0; g < kPacket; g += lanes) {
+    active |= mask_bits(d, hn::Ne(hn::Load(d, p.t + g), hn::Set(d, -kInf))) << g;
+  }
+  if (active == 0) return true;
+  // The least and greatest of v over the lanes with a ray.
+  const auto extremes = [&](const float* v, float& lo, float& hi) {
+    auto mn = hn::Set(d, kInf), mx = hn::Set(d, -kInf);
+    for (size_t g = 0; g < kPacket; g += lanes) {
+      const auto m = bits_mask(d, active, g);
+      const auto x = hn::Load(d, v + g);
+      mn = hn::Min(mn, hn::IfThenElse(m, x, hn::Set(d, kInf)));
+      mx = hn::Max(mx, hn::IfThenElse(m, x, hn::Set(d, -kInf)));
+    }
+    lo = hn::GetLane(hn::MinOfLanes(d, mn)), hi = hn::GetLane(hn::MaxOfLanes(d, mx));
+  };
+  float o_near[3], o_far[3], inv_lo[3], inv_hi[3], tnear, unused;
+  int near_slab[3], far_slab[3];
+  for (int k = 0; k < 3; ++k) {
+    float o_min, o_max;
+    extremes(p.org[k], o_min, o_max);
+    extremes(p.inv[k], inv_lo[k], inv_hi[k]);
+    if (!(inv_lo[k] > 0) && !(inv_hi[k] < 0)) return false;  // the signs differ
+    const bool positive = inv_lo[k] > 0;
+    near_slab[k] = positive ? k : 3 + k, far_slab[k] = positive ? 3 + k : k;
+    o_near[k] = positive ? o_max : o_min, o_far[k] = positive ? o_min : o_max;
+  }
+  extremes(p.tnear, tnear, unused);
+
+  const hn::CappedTag<float, bvh::kWidth> d8;
+  const size_t lanes8 = hn::Lanes(d8);
+  const auto widen8 = hn::Set(d8, kSlabWiden), widen8_negative = hn::Set(d8, kSlabWidenNegative);
+  const auto widen = hn::Set(d, kSlabWiden);
+  const auto tnear8 = hn::Set(d8, tnear);
+  const bvh::WideNode* nodes = tree.wide;
+  const Prim* prims = tree.prims;
+  // The farthest nearest hit of any lane: a box entered beyond it holds nothing for the packet.
+  const auto farthest_hit = [&] {
+    auto m = hn::Load(d, p.t);
+    for (size_t g = lanes; g < kPacket; g += lanes) m = hn::Max(m, hn::Load(d, p.t + g));
+    return hn::GetLane(hn::MaxOfLanes(d, m));
+  };
+  float t_max = farthest_hit();
+  uint32_t visited = 0;
+
+  struct Entry {
+    uint32_t ref;
+    float t;
+    uint32_t parent, slot;  // where the child's box is
+  };
+  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
+  int sp = 0;
+  Entry cur{start, 0, 0, 0};
+  for (;;) {
+    while (!bvh::is_leaf(cur.ref)) {
+      const bvh::WideNode& n = nodes[cur.ref];
+      ++visited;
+      alignas(64) float enter[bvh::kWidth];
+      uint32_t bits = 0;
+      const auto tmax8 = hn::Set(d8, t_max);
+      for (size_t i = 0; i < bvh::kWidth; i += lanes8) {
+        auto in = tnear8, out = hn::Set(d8, kInf);
+        for (int k = 0; k < 3; ++k) {
+          const auto lo = hn::Set(d8, inv_lo[k]), hi = hn::Set(d8, inv_hi[k]);
+          const auto xn = hn::Sub(hn::Load(d8, n.box[near_slab[k]] + i), hn::Set(d8, o_near[k]));
+          const auto xf = hn::Sub(hn::Load(d8, n.box[far_slab[k]] + i), hn::Set(d8, o_far[k]));
+          in = hn::Max(in, hn::Min(hn::Mul(xn, lo), hn::Mul(xn, hi)));
+          out = hn::Min(out, hn::Max(hn::Mul(xf, lo), hn::Mul(xf, hi)));
+        }
+        out = hn::Max(hn::Mul(out, widen8), hn::Mul(out, widen8_negative));
+        hn::Store(in, d8, enter + i);
+        bits |= mask_bits(d8, hn::Le(in, hn::Min(out, tmax8))) << i;
+      }
+      if (bits == 0) goto pop;
+      {
+        // Nearest bound first: the others are pushed farthest first.
+        Entry hits[bvh::kWidth];
+        int m = 0;
+        for (; bits != 0; bits &= bits - 1) {
+          const int k = std::countr_zero(bits);
+          const Entry e{n.child[k], enter[k], cur.ref, uint32_t(k)};
+          int j = m++;
+          for (; j > 0 && hits[j - 1].t < e.t; --j) hits[j] = hits[j - 1];
+          hits[j] = e;
+        }
+        for (int j = 0; j + 1 < m; ++j) stack[sp++] = hits[j];
+        cur = hits[m - 1];
+      }
+    }
+    {
+      // A leaf: each lane's own slab test of its box, as traverse_packet's.
+      const bvh::WideNode& n = nodes[cur.parent];
+      uint32_t in_bits = 0;
+      for (size_t g = 0; g < kPacket; g += lanes) {
+        auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, kInf);
+        for (int k = 0; k < 3; ++k) {
+          const auto o = hn::Load(d, p.org[k] + g), inv = hn::Load(d, p.inv[k] + g);
+          const auto t0 = hn::Mul(hn::Sub(hn::Set(d, n.box[k][cur.slot]), o), inv);
+          const auto t1 = hn::Mul(hn::Sub(hn::Set(d, n.box[3 + k][cur.slot]), o), inv);
+          in = hn::Max(in, hn::Min(t0, t1));
+          out = hn::Min(out, hn::Max(t0, t1));
+        }
+        out = hn::Mul(out, widen);
+        const auto entered = hn::Le(in, hn::Min(out, hn::Load(d, p.t + g)));
+        in_bits |= mask_bits(d, entered) << g;
+        const auto tests = hn::Load(du, p.tests + g);
+        const auto count = hn::Set(du, bvh::leaf_count(cur.ref));
+        hn::Store(hn::IfThenElse(hn::RebindMask(du, entered), hn::Add(tests, count), tests), du,
+                  p.tests + g);
+      }
+      if (in_bits != 0) {
+        const uint32_t first = bvh::leaf_first(cur.ref), end = first + bvh::leaf_count(cur.ref);
+        for (uint32_t i = first; i < end; ++i) {
+          const Prim& prim = prims[i];
+          if (prim.shape == kTriangle) {
+            packet_triangle<KX, KY, KZ>(p, prim, i, in_bits);
+            continue;
+          }
+          for (uint32_t b = in_bits; b != 0; b &= b - 1) {
+            const int l = std::countr_zero(b);
+            Hit h = p.hit(l);
+            if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
+          }
+        }
+        t_max = farthest_hit();
+      }
+    }
+  pop:
+    do {
+      if (sp == 0) goto done;
+      --sp;
+    } while (stack[sp].t > t_max);
+    cur = stack[sp];
+  }
+done:
+  for (uint32_t b = active; b != 0; b &= b - 1) p.nodes[std::countr_zero(b)] += visited;
+  return true;
+}
+
+void TraversePacket(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
   Ray permutation;
   permutation.kx = packet.kx, permutation.ky = packet.ky, permutation.kz = packet.kz;
   with_permutation(permutation, [&]<int KX, int KY, int KZ>() {
-    traverse_packet<KX, KY, KZ>(tree, packet, start);
+    if (tree.wide == nullptr || !traverse_frustum<KX, KY, KZ>(tree, packet, start.wide))
+      traverse_packet<KX, KY, KZ>(tree, packet, start.binary);
   });
 }
 
@@ -419,11 +579,11 @@ HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 HWY_EXPORT(PixelPacket);
 
-void traverse_packet(const PrimTree& tree, PacketRays& packet, uint32_t start) {
+void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
   HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
 }
 
-void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
+void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   PacketRays p;
   const Ray& r0 = packet.ray[0];

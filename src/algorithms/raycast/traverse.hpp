@@ -9,6 +9,7 @@
 
 #include "algorithms/raycast/intersect.hpp"
 #include "bvh/bvh.hpp"
+#include "bvh/frustum.hpp"
 #include "bvh/wide_bvh.hpp"
 
 namespace vsd::raycast {
@@ -87,12 +88,12 @@ bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
 void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
                   RayCounts& counts);
 
-// The packet's rays from node `start` of the binary tree, each lane getting bit for bit the hit
-// traverse() finds for its ray alone. Every lane's tnear must be >= 0 (the camera's rays: the near
-// plane).
-void traverse_packet(const PrimTree& tree, PacketRays& packet, uint32_t start);
+// The packet's rays from `start` (in the wide tree, or in the binary one when the packet's
+// direction signs differ across its lanes), each lane getting bit for bit the hit traverse() finds
+// for its ray alone. Every lane's tnear must be >= 0 (the camera's rays: the near plane).
+void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start);
 // The same for up to kPacket rays given one by one, which must share an axis permutation and a
 // culling mode.
-void traverse_packet(const PrimTree& tree, Packet& packet, uint32_t start);
+void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start);
 
 }  // namespace vsd::raycast

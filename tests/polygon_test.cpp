@@ -157,7 +157,7 @@ struct Faces {
       const std::vector<glm::dvec3> exact(c.begin(), c.end());
       std::vector<glm::uvec3> local;
       triangulate_polygon(exact, local);
-      for (const glm::uvec3& t : local) triangles.push_back(Prim{c[t.x], face, c[t.y], 0, c[t.z]});
+      for (const glm::uvec3& t : local) triangles.push_back(Prim{c[t.x], face, c[t.y], 0, c[t.z], 0});
     }
   }
 
@@ -248,7 +248,8 @@ TEST(Polygon, MatchesTheTriangleTestOnTriangles) {
            0,
            {coord(rng), coord(rng), coord(rng)},
            0,
-           {coord(rng), coord(rng), coord(rng)}};
+           {coord(rng), coord(rng), coord(rng)},
+           0};
     const glm::dvec3 normal = glm::cross(glm::dvec3(p.b - p.a), glm::dvec3(p.c - p.a));
     if (glm::length(normal) == 0) continue;  // both tests miss it; the polygon has no plane
     const std::vector<glm::vec3> corners = {p.a, p.b, p.c};
@@ -295,7 +296,7 @@ TEST(Polygon, AnEdgeFunctionRoundedToZeroTakesItsExactSign) {
   const raycast::Ray ray = make_ray({0, 0, 0}, {0, 0, 1}, 0.0f, Cull::kNone);
   ASSERT_EQ(q.x * p.y - q.y * p.x, 0.0f);  // in the sheared plane of this ray, (x, y) as is
   Hit h;
-  EXPECT_TRUE(raycast::intersect_triangle(ray, Prim{p, 0, q, 0, r}, 0, h));
+  EXPECT_TRUE(raycast::intersect_triangle(ray, Prim{p, 0, q, 0, r, 0}, 0, h));
   const std::vector<glm::vec3> quad = {p, q, r, s};
   const auto plane = raycast::polygon_plane(quad);
   ASSERT_TRUE(plane);

@@ -76,7 +76,7 @@ int count_hits(const TriangleScene& ts, const raycast::Ray& ray) {
   int n = 0;
   for (const glm::uvec3& tri : ts.triangles) {
     const Prim p{ts.flat.positions[tri.x], 0, ts.flat.positions[tri.y], raycast::kTriangle,
-                 ts.flat.positions[tri.z]};
+                 ts.flat.positions[tri.z], 0};
     Hit h;
     n += raycast::intersect_triangle(ray, p, 0, h);
   }
@@ -234,7 +234,7 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
   tree.nodes[0] = bvh::Node{{0, 0, -1, 1, 1, 1}, 0, 1, 0};  // a leaf holding primitive 0
   tree.order.assign(1, 0u);
   const bvh::WideBvh wide = bvh::collapse(tree);
-  const Prim tri{{0, 0, 0}, 0, {4, 0, 0}, raycast::kTriangle, {0, 4, 0}};
+  const Prim tri{{0, 0, 0}, 0, {4, 0, 0}, raycast::kTriangle, {0, 4, 0}, 0};
   const raycast::PrimTree t{tree.nodes.data(), wide.nodes.data(), &tri, nullptr};
   for (const auto& [name, target] : simd_targets()) {
     SCOPED_TRACE(name);

@@ -233,7 +233,7 @@ bool CsgSolids::add(const Scene& scene, const Object& object, int32_t first_face
       for (size_t t = 0; t < tris.size(); ++t) {
         const glm::uvec3& v = ts.triangles[t];
         const HugeVector<glm::vec3>& at = ts.flat.positions;
-        tris[t] = {at[v.x], ts.tri_face[t], at[v.y], kTriangle, at[v.z]};
+        tris[t] = {at[v.x], ts.tri_face[t], at[v.y], kTriangle, at[v.z], 0};
       }
       const bvh::Bvh binary = bvh::build_bvh(tris.size(), [&](size_t i) {
         bvh::Box tb;

@@ -120,7 +120,7 @@ struct alignas(16) Prim {
   glm::vec3 b;
   uint32_t shape;  // kTriangle or shape_ref(kind, index)
   glm::vec3 c;
-  uint32_t pad = 0;
+  uint32_t pad;  // no initialiser: prims_.resize leaves the array for the parallel fill to touch
 };
 static_assert(sizeof(Prim) == 48);
 

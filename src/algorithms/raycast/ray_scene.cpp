@@ -474,7 +474,7 @@ void RayScene::build(const Scene& scene) {
   planes_begin_ = uint32_t(bvh_.order.size());
   prims_.resize(bvh_.order.size() + planes_.size());
   const auto other = [](int32_t face, uint32_t shape) {
-    return Prim{glm::vec3(0.0f), face, glm::vec3(0.0f), shape, glm::vec3(0.0f)};
+    return Prim{glm::vec3(0.0f), face, glm::vec3(0.0f), shape, glm::vec3(0.0f), 0};
   };
   tbb::parallel_for(size_t(0), size_t(planes_begin_), [&](size_t i) {
     const uint32_t src = bvh_.order[i];
@@ -489,7 +489,7 @@ void RayScene::build(const Scene& scene) {
       prims_[i] = other(polygon_faces[k], shape_ref(Shape::kPolygon, k));
     } else {
       const Tri& t = tris[src];
-      prims_[i] = Prim{world[t.v[0]], t.face, world[t.v[1]], kTriangle, world[t.v[2]]};
+      prims_[i] = Prim{world[t.v[0]], t.face, world[t.v[1]], kTriangle, world[t.v[2]], 0};
     }
   });
   for (size_t k = 0; k < planes_.size(); ++k) {

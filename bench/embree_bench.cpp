@@ -349,7 +349,7 @@ int run(const Args& args) {
     std::printf(
         "vsd raycast median %.3f ms (min %.3f), %.2f Mrays/s, build %.1f ms | embree median %.3f "
         "ms (min %.3f), %.2f Mrays/s, build %.1f ms | throughput vsd/embree = %.3f (target >= "
-        "0.5), build embree/vsd = %.3f (target >= 0.5: vsd build within 2x of embree's)\n",
+        "1), build embree/vsd = %.3f (target >= 0.67: vsd build within 1.5x of embree's)\n",
         v.median, v.min, mrays(v), vsd_build_ms, e.median, e.min, mrays(e), embree_build_ms,
         throughput, build);
   } else {

@@ -3,10 +3,12 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 //                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
+//                  [--city N]
 //
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
 // (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
+// --city N generates a city of N x N blocks (city.hpp) seen from street level.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
 // the read-back of both buffers (llvmpipe renders into its own tiles, so reading them is part of
@@ -24,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.hpp"
+#include "city.hpp"
 #include "compare.hpp"
 #include "core/triangle_scene.hpp"
 #include "mesa_reference.hpp"
@@ -34,7 +37,7 @@
 namespace {
 
 struct Args : vsd::bench::Args {
-  int random = 0, area = 10;
+  int random = 0, area = 10, city = 0;
   bool front_to_back = false, fill = false;
 };
 using vsd::bench::Clock;
@@ -52,6 +55,10 @@ int run(const Args& args) {
   if (args.random > 0) {
     scene = vsd::bench::random_triangles(args.random, args.area, args.width, args.height,
                                          args.front_to_back, view);
+  } else if (args.city > 0) {
+    const vsd::bench::CityLayout layout{.blocks = args.city};
+    scene = vsd::bench::city(layout);
+    view = vsd::bench::city_street_view(layout, args.width, args.height);
   } else {
     scene = vsd::load_scene(args.mesh);
     view.width = args.width;
@@ -114,11 +121,13 @@ int run(const Args& args) {
                md = vsd::bench::summarise(mesa_draw_ms);
   const double ratio = m.median / v.median, draw_ratio = md.median / v.median;
 
-  const std::string what = args.random > 0
-                               ? std::to_string(args.random) + " random triangles of " +
-                                     std::to_string(args.area) + " pixels, " +
-                                     (args.front_to_back ? "front to back" : "back to front")
-                               : args.mesh + (args.fill ? " (filling the picture)" : " (framed)");
+  const std::string what =
+      args.random > 0
+          ? std::to_string(args.random) + " random triangles of " + std::to_string(args.area) +
+                " pixels, " + (args.front_to_back ? "front to back" : "back to front")
+      : args.city > 0 ? "city of " + std::to_string(args.city) + "x" + std::to_string(args.city) +
+                            " blocks (street level)"
+                      : args.mesh + (args.fill ? " (filling the picture)" : " (framed)");
   std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", what.c_str(),
               scene.face_count(), ts.triangles.size(), args.width, args.height, args.frames,
               args.threads, mesa.gl_renderer().c_str());
@@ -152,16 +161,17 @@ int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
-      "[--random-triangles N [--triangle-area A] [--front-to-back]]",
+      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N]",
       [&](Args& args) {
         args.frames = 20;
         args.mesh_optional = true;
-        vsd::bench::parse_args(
-            argc, argv, args,
-            {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
-             {{"--random-triangles", &args.random, 1}, {"--triangle-area", &args.area, 1}}});
-        if (args.mesh.empty() == (args.random == 0)) {
-          throw vsd::Error("give a MESH or --random-triangles N (one of them)");
+        vsd::bench::parse_args(argc, argv, args,
+                               {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
+                                {{"--random-triangles", &args.random, 1},
+                                 {"--triangle-area", &args.area, 1},
+                                 {"--city", &args.city, 1}}});
+        if (int(!args.mesh.empty()) + int(args.random > 0) + int(args.city > 0) != 1) {
+          throw vsd::Error("give a MESH, --random-triangles N or --city N (one of them)");
         }
       },
       run);

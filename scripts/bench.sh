@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same meshes and views, in one run, at
 # 1920x1080, and on the small-triangle fill test; then `vsd bench` on the same mesh; then vsd's
-# ray caster against Embree on armadillo and on a 9x9 grid of bunnies (6.1 million triangles);
+# ray caster against Embree on armadillo, on a 9x9 grid of bunnies (6.1 million triangles) and on
+# a generated city at street level (3.2 million triangles, bench/city.hpp);
 # then BSP and depth sort against the
 # z-buffer, and their fragment growth over real meshes; then a BSP with a moving object; then the
 # peak memory of 8192^2 and 16384^2 renders, whole (zbuffer) and streamed (scanline). Results go to
@@ -27,6 +28,9 @@ for threads in 1 2; do
       --width 1920 --height 1080 --frames 10 --threads "$threads" \
       --json "bench-results/zbuffer_vs_llvmpipe_random${order:+_f2b}_t$threads.json"
   done
+  # The generated city (bench/city.hpp: 8 x 8 blocks, 3.2 million triangles) from street level.
+  "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 \
+    --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_city_t$threads.json"
 done
 "$build/bin/vsd" bench "$meshes/armadillo.off" --algo zbuffer --frames 30 --width 1920 --height 1080 \
   --json bench-results/vsd_bench_armadillo.json
@@ -40,6 +44,10 @@ fi
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_armadillo.json
 "$build/bin/vsd_bench_embree" "$meshes/bunny00.off" --grid 9 --width 1920 --height 1080 --frames 10 \
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_bunny00_grid9.json
+"$build/bin/vsd_bench_embree" --city 8 --width 1920 --height 1080 --frames 10 \
+  "${embree_flags[@]}" --json bench-results/raycast_vs_embree_city.json
+"$build/bin/vsd_bench_embree" --city 8 --width 1920 --height 1080 --frames 10 --threads 1 \
+  "${embree_flags[@]}" --json bench-results/raycast_vs_embree_city_t1.json
 # The list-priority algorithms against the z-buffer on the same view (the BSP's target: a frame
 # within 3x of the z-buffer's), then how their fragments grow with the input (the notes warn of
 # n^2 at worst: where do real meshes sit?).

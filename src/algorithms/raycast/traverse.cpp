@@ -230,6 +230,58 @@ void packet_triangle(PacketRays& p, const Prim& tri, uint32_t index, uint32_t la
   }
 }
 
+// Each lane's own slab test of the box (slab s: box[s], as Node::box), the same arithmetic as
+// hit_box's: the lanes whose rays enter it before their nearest hit, as bits. Their visits
+// (`node`) or their tests (a leaf of `tests` primitives) are counted, in SIMD.
+inline uint32_t packet_enters(PacketRays& p, const float (&box)[6], bool node, uint32_t tests) {
+  const hn::CappedTag<float, kPacket> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const size_t lanes = hn::Lanes(d);
+  const auto widen = hn::Set(d, kSlabWiden);
+  uint32_t bits = 0;
+  for (size_t g = 0; g < kPacket; g += lanes) {
+    auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, std::numeric_limits<float>::infinity());
+    for (int k = 0; k < 3; ++k) {
+      const auto o = hn::Load(d, p.org[k] + g), inv = hn::Load(d, p.inv[k] + g);
+      const auto t0 = hn::Mul(hn::Sub(hn::Set(d, box[k]), o), inv);
+      const auto t1 = hn::Mul(hn::Sub(hn::Set(d, box[3 + k]), o), inv);
+      in = hn::Max(in, hn::Min(t0, t1));
+      out = hn::Min(out, hn::Max(t0, t1));
+    }
+    out = hn::Mul(out, widen);
+    const auto entered = hn::Le(in, hn::Min(out, hn::Load(d, p.t + g)));
+    bits |= mask_bits(d, entered) << g;
+    const auto counted = hn::RebindMask(du, entered);
+    if (node) {
+      const auto visits = hn::Load(du, p.nodes + g);
+      hn::Store(hn::IfThenElse(counted, hn::Add(visits, hn::Set(du, 1u)), visits), du, p.nodes + g);
+    }
+    if (tests != 0) {
+      const auto t = hn::Load(du, p.tests + g);
+      hn::Store(hn::IfThenElse(counted, hn::Add(t, hn::Set(du, tests)), t), du, p.tests + g);
+    }
+  }
+  return bits;
+}
+
+// The leaf primitives [first, end) against the lanes in `lanes_in`.
+template <int KX, int KY, int KZ>
+void packet_leaf(const PrimTree& tree, PacketRays& p, uint32_t first, uint32_t end,
+                 uint32_t lanes_in) {
+  for (uint32_t i = first; i < end; ++i) {
+    const Prim& prim = tree.prims[i];
+    if (prim.shape == kTriangle) {
+      packet_triangle<KX, KY, KZ>(p, prim, i, lanes_in);
+      continue;
+    }
+    for (uint32_t b = lanes_in; b != 0; b &= b - 1) {
+      const int l = std::countr_zero(b);
+      Hit h = p.hit(l);
+      if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
+    }
+  }
+}
+
 // Packet traversal of the binary tree (I. Wald, P. Slusallek, C. Benthin, M. Wagner,
 // "Interactive Rendering with Coherent Ray Tracing", Eurographics 2001; BVH packets as in
 // S. Boulos et al., "Packet-based Whitted and Distribution Ray Tracing", GI 2007): a node is
@@ -238,44 +290,14 @@ void packet_triangle(PacketRays& p, const Prim& tri, uint32_t index, uint32_t la
 // of both slabs per lane, which for each lane equals the near/far choice of hit_box bit for bit.
 template <int KX, int KY, int KZ>
 void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
-  const hn::CappedTag<float, kPacket> d;
-  const hn::RebindToUnsigned<decltype(d)> du;
-  const size_t lanes = hn::Lanes(d);
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const auto widen = hn::Set(d, kSlabWiden);
-  const auto one = hn::Set(du, 1u);
   const bvh::Node* nodes = tree.binary;
-  const Prim* prims = tree.prims;
   const bool neg[3] = {p.dir[0][0] < 0, p.dir[1][0] < 0, p.dir[2][0] < 0};
   uint32_t stack[bvh::kMaxDepth];
   int sp = 0;
   uint32_t index = start;
   for (;;) {
     const bvh::Node& n = nodes[index];
-    uint32_t bits = 0;
-    for (size_t g = 0; g < kPacket; g += lanes) {
-      auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, kInf);
-      for (int k = 0; k < 3; ++k) {
-        const auto o = hn::Load(d, p.org[k] + g), inv = hn::Load(d, p.inv[k] + g);
-        const auto t0 = hn::Mul(hn::Sub(hn::Set(d, n.box[k]), o), inv);
-        const auto t1 = hn::Mul(hn::Sub(hn::Set(d, n.box[3 + k]), o), inv);
-        in = hn::Max(in, hn::Min(t0, t1));
-        out = hn::Min(out, hn::Max(t0, t1));
-      }
-      out = hn::Mul(out, widen);
-      const auto entered = hn::Le(in, hn::Min(out, hn::Load(d, p.t + g)));
-      bits |= mask_bits(d, entered) << g;
-      // Counted in SIMD: a lane's visits go up where its ray entered the box, its tests by the
-      // leaf's primitives.
-      const auto counted = hn::RebindMask(du, entered);
-      const auto visits = hn::Load(du, p.nodes + g);
-      hn::Store(hn::IfThenElse(counted, hn::Add(visits, one), visits), du, p.nodes + g);
-      if (n.count != 0) {
-        const auto tests = hn::Load(du, p.tests + g);
-        hn::Store(hn::IfThenElse(counted, hn::Add(tests, hn::Set(du, uint32_t(n.count))), tests),
-                  du, p.tests + g);
-      }
-    }
+    const uint32_t bits = packet_enters(p, n.box, true, n.count);
     if (bits != 0) {
       if (n.count == 0) {
         uint32_t first = index + 1, second = n.offset;
@@ -284,18 +306,7 @@ void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
         index = first;
         continue;
       }
-      for (uint32_t i = n.offset, end = n.offset + n.count; i < end; ++i) {
-        const Prim& prim = prims[i];
-        if (prim.shape == kTriangle) {
-          packet_triangle<KX, KY, KZ>(p, prim, i, bits);
-          continue;
-        }
-        for (uint32_t b = bits; b != 0; b &= b - 1) {
-          const int l = std::countr_zero(b);
-          Hit h = p.hit(l);
-          if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
-        }
-      }
+      packet_leaf<KX, KY, KZ>(tree, p, n.offset, n.offset + n.count, bits);
     }
     if (sp == 0) break;
     index = stack[--sp];
@@ -320,7 +331,6 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
   // The packet's extremes over the lanes with a ray: the origin coordinate that gives the least
   // near (or the greatest far) slab distance, and the range of the inverse direction.
   const hn::CappedTag<float, kPacket> d;
-  const hn::RebindToUnsigned<decltype(d)> du;
   const size_t lanes = hn::Lanes(d);
   uint32_t active = 0;
   for (size_t g = 0; g < kPacket; g += lanes) {
@@ -354,10 +364,8 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
   const hn::CappedTag<float, bvh::kWidth> d8;
   const size_t lanes8 = hn::Lanes(d8);
   const auto widen8 = hn::Set(d8, kSlabWiden), widen8_negative = hn::Set(d8, kSlabWidenNegative);
-  const auto widen = hn::Set(d, kSlabWiden);
   const auto tnear8 = hn::Set(d8, tnear);
   const bvh::WideNode* nodes = tree.wide;
-  const Prim* prims = tree.prims;
   // The farthest nearest hit of any lane: a box entered beyond it holds nothing for the packet.
   const auto farthest_hit = [&] {
     auto m = hn::Load(d, p.t);
@@ -414,38 +422,13 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
     {
       // A leaf: each lane's own slab test of its box, as traverse_packet's.
       const bvh::WideNode& n = nodes[cur.parent];
-      uint32_t in_bits = 0;
-      for (size_t g = 0; g < kPacket; g += lanes) {
-        auto in = hn::Load(d, p.tnear + g), out = hn::Set(d, kInf);
-        for (int k = 0; k < 3; ++k) {
-          const auto o = hn::Load(d, p.org[k] + g), inv = hn::Load(d, p.inv[k] + g);
-          const auto t0 = hn::Mul(hn::Sub(hn::Set(d, n.box[k][cur.slot]), o), inv);
-          const auto t1 = hn::Mul(hn::Sub(hn::Set(d, n.box[3 + k][cur.slot]), o), inv);
-          in = hn::Max(in, hn::Min(t0, t1));
-          out = hn::Min(out, hn::Max(t0, t1));
-        }
-        out = hn::Mul(out, widen);
-        const auto entered = hn::Le(in, hn::Min(out, hn::Load(d, p.t + g)));
-        in_bits |= mask_bits(d, entered) << g;
-        const auto tests = hn::Load(du, p.tests + g);
-        const auto count = hn::Set(du, bvh::leaf_count(cur.ref));
-        hn::Store(hn::IfThenElse(hn::RebindMask(du, entered), hn::Add(tests, count), tests), du,
-                  p.tests + g);
-      }
+      float box[6];
+      for (int k = 0; k < 6; ++k) box[k] = n.box[k][cur.slot];
+      const uint32_t count = bvh::leaf_count(cur.ref);
+      const uint32_t in_bits = packet_enters(p, box, false, count);
       if (in_bits != 0) {
-        const uint32_t first = bvh::leaf_first(cur.ref), end = first + bvh::leaf_count(cur.ref);
-        for (uint32_t i = first; i < end; ++i) {
-          const Prim& prim = prims[i];
-          if (prim.shape == kTriangle) {
-            packet_triangle<KX, KY, KZ>(p, prim, i, in_bits);
-            continue;
-          }
-          for (uint32_t b = in_bits; b != 0; b &= b - 1) {
-            const int l = std::countr_zero(b);
-            Hit h = p.hit(l);
-            if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
-          }
-        }
+        const uint32_t first = bvh::leaf_first(cur.ref);
+        packet_leaf<KX, KY, KZ>(tree, p, first, first + count, in_bits);
         t_max = farthest_hit();
       }
     }

@@ -223,6 +223,60 @@ TEST(RayCast, PacketsOffGiveTheSameFrame) {
   }
 }
 
+// Where a tile's packets start (tile_entry: the wide tree walked with the tile's corner rays as one
+// frustum) holds everything its rays can hit: every pixel of the frame, packets on and off, is
+// what its ray finds from the root alone. Views: framed, from inside the mesh, close up along an
+// axis (rays with zero components), orthographic, and a wide angle whose tiles straddle axes.
+TEST(RayCast, TilesStartWhereNothingTheirRaysHitIsLost) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
+  const Scene s = load_scene(path);
+  raycast::RayScene rs;
+  rs.build(s);
+  const View framed = test::framed(s, 173, 131);
+  std::vector<View> views = {framed};
+  View inside = framed;
+  inside.camera.eye = s.bounds().center();
+  inside.camera.target = inside.camera.eye + glm::dvec3(1, 0.3, 0.2);
+  inside.camera.near = 1e-4;
+  inside.camera.fovy = 150;
+  views.push_back(inside);
+  View axis = framed;
+  axis.camera.eye = s.bounds().center() + glm::dvec3(0, 0, s.bounds().radius() * 0.6);
+  axis.camera.target = s.bounds().center();
+  views.push_back(axis);
+  View ortho = axis;
+  ortho.camera.projection = Projection::kOrthographic;
+  ortho.camera.ortho = s.bounds().radius() * 0.3;
+  views.push_back(ortho);
+  for (const View& v : views) {
+    for (const char* packets : {"on", "off"}) {
+      SCOPED_TRACE(packets);
+      auto rc = make_algorithm("raycast");
+      rc->build(s);
+      RenderOptions o;
+      o.params["packets"] = packets;
+      const Frame f = rc->render(v, o);
+      const raycast::PixelRays rays(v, rs.space());
+      const auto tnear = float(v.camera.near * rs.space().scale);
+      const float tmax = std::nextafter(float(v.camera.far * rs.space().scale),
+                                        std::numeric_limits<float>::infinity());
+      size_t wrong = 0;
+      for (int y = 0; y < v.height; ++y) {
+        for (int x = 0; x < v.width; ++x) {
+          Hit hit;
+          hit.t = tmax;
+          raycast::RayCounts counts;
+          rs.intersect<false>(rays.ray(x, y, tnear, Cull::kNone), hit, counts, 0);
+          const int32_t face = hit.prim == raycast::kTriangle ? -1 : rs.face_of(hit);
+          wrong += f.face[f.pixel(x, y)] != face;
+        }
+      }
+      EXPECT_EQ(wrong, 0u) << "of " << v.width * v.height << " pixels";
+    }
+  }
+}
+
 // A packet lane whose ray does not enter a leaf's box takes no hit in that leaf, since its ray
 // alone would not reach it. The leaf's box here is deliberately smaller than its triangle (no build
 // makes such a tree, but box and triangle tests round independently, so a lane can miss a box by a

@@ -47,6 +47,14 @@ struct WideBvh {
   double collapse_ms = 0;
 };
 
+constexpr uint32_t kNoNode = kEmptyRef;
+
+// Where a bundle of rays begins its descent in each tree: a node of the wide tree (or kNoNode:
+// none of its rays can enter a box) and a node of the binary tree. The roots by default.
+struct Entry {
+  uint32_t wide = 0, binary = 0;
+};
+
 // Collapses `bvh` (leaf offsets and counts kept: the primitive array's order does not change). A
 // binary root that is a leaf becomes a root with one child.
 WideBvh collapse(const Bvh& bvh);

@@ -1,6 +1,6 @@
 // The camera's rays, one through every pixel centre, cast the fast way: 16 x 16 tiles in parallel
-// (oneTBB, in the caller's task arena), each tile starting at the deepest BVH node its frustum
-// needs (none: the tile is background without a ray), its rays in 4 x 4 packets.
+// (oneTBB, in the caller's task arena), each tile starting at the deepest node of the wide tree its
+// rays need (none: the tile is background without a ray), its rays in 4 x 4 packets.
 #pragma once
 
 #include <algorithm>
@@ -37,17 +37,8 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
   tbb::parallel_for(0, tile_count(view), [&](int tile) {
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
-    // The tile's rays, widened by 1/64 pixel so rounding in the rays cannot leave the frustum.
-    constexpr double kPad = 1.0 / 64;
-    const double cx[4] = {x0 - kPad, x1 - 1 + kPad, x1 - 1 + kPad, x0 - kPad};
-    const double cy[4] = {y0 - kPad, y0 - kPad, y1 - 1 + kPad, y1 - 1 + kPad};
-    glm::dvec3 corner_org[4], corner_dir[4];
-    for (int k = 0; k < 4; ++k) {
-      corner_org[k] = rays.origin(cx[k], cy[k]);
-      corner_dir[k] = rays.direction(cx[k], cy[k]);
-    }
-    const bvh::Entry start =
-        bvh::entry_node(scene.bvh(), scene.wide_bvh(), bvh::make_frustum(corner_org, corner_dir));
+    // The binary tree (for packets whose direction signs differ) always starts at its root.
+    const bvh::Entry start{tile_entry(scene.tree(), rays, x0, y0, x1, y1, tnear, tmax, cull), 0};
     if (start.wide == bvh::kNoNode && scene.planes() == 0) {  // no ray of the tile can hit anything
       const Hit none;
       const RayCounts zero;

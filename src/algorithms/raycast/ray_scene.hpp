@@ -14,7 +14,6 @@
 #include "algorithms/raycast/ray_space.hpp"
 #include "algorithms/raycast/traverse.hpp"
 #include "bvh/bvh.hpp"
-#include "bvh/frustum.hpp"
 #include "bvh/wide_bvh.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
@@ -159,7 +158,7 @@ class RayScene {
 
   // The nearest hit in [ray.tnear, hit.t) (kAnyHit: any hit there, and stop). Leaves hit.prim as
   // kTriangle when there is none.
-  // `start` is the node to begin at: the root (0), or a bvh::entry_node() for a bundle the ray is
+  // `start` is the node to begin at: the root (0), or a tile_entry() for a bundle the ray is
   // in (bvh::kNoNode: none; the planes are tested all the same).
   template <bool kAnyHit>
   bool intersect(const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start = 0) const {

@@ -233,7 +233,7 @@ void packet_triangle(PacketRays& p, const Prim& tri, uint32_t index, uint32_t la
 // Each lane's own slab test of the box (slab s: box[s], as Node::box), the same arithmetic as
 // hit_box's: the lanes whose rays enter it before their nearest hit, as bits. Their visits
 // (`node`) or their tests (a leaf of `tests` primitives) are counted, in SIMD.
-inline uint32_t packet_enters(PacketRays& p, const float (&box)[6], bool node, uint32_t tests) {
+HWY_INLINE uint32_t packet_enters(PacketRays& p, const float (&box)[6], bool node, uint32_t tests) {
   const hn::CappedTag<float, kPacket> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const size_t lanes = hn::Lanes(d);
@@ -313,6 +313,84 @@ void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
   }
 }
 
+// A packet's rays as one frustum for the wide tree's boxes, by interval arithmetic (I. Wald,
+// S. Boulos, P. Shirley, "Ray Tracing Deformable Scenes Using Dynamic Bounding Volume
+// Hierarchies", ACM TOG 26(1), 2007): per axis the origin coordinate that gives the least near (or
+// the greatest far) slab distance over the lanes, and the range of the lanes' inverse directions,
+// which must have one sign. Each float operation rounds monotonically, so the bounds hold for
+// every lane's own float slab test: no box a lane would enter is ever found missed.
+struct PacketFrustum {
+  float o_near[3], o_far[3], inv_lo[3], inv_hi[3], tnear;
+  int near_slab[3], far_slab[3];
+
+  // From the lanes of `active` (not 0); false when a direction's sign differs across them.
+  bool make(const PacketRays& p, uint32_t active) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const hn::CappedTag<float, kPacket> d;
+    const size_t lanes = hn::Lanes(d);
+    // The least and greatest of v over the lanes with a ray.
+    const auto extremes = [&](const float* v, float& lo, float& hi) {
+      auto mn = hn::Set(d, kInf), mx = hn::Set(d, -kInf);
+      for (size_t g = 0; g < kPacket; g += lanes) {
+        const auto m = bits_mask(d, active, g);
+        const auto x = hn::Load(d, v + g);
+        mn = hn::Min(mn, hn::IfThenElse(m, x, hn::Set(d, kInf)));
+        mx = hn::Max(mx, hn::IfThenElse(m, x, hn::Set(d, -kInf)));
+      }
+      lo = hn::GetLane(hn::MinOfLanes(d, mn)), hi = hn::GetLane(hn::MaxOfLanes(d, mx));
+    };
+    for (int k = 0; k < 3; ++k) {
+      float o_min, o_max;
+      extremes(p.org[k], o_min, o_max);
+      extremes(p.inv[k], inv_lo[k], inv_hi[k]);
+      if (!(inv_lo[k] > 0) && !(inv_hi[k] < 0)) return false;  // the signs differ
+      const bool positive = inv_lo[k] > 0;
+      near_slab[k] = positive ? k : 3 + k, far_slab[k] = positive ? 3 + k : k;
+      o_near[k] = positive ? o_max : o_min, o_far[k] = positive ? o_min : o_max;
+    }
+    float unused;
+    extremes(p.tnear, tnear, unused);
+    return true;
+  }
+
+  // The children of n that some lane may enter before t_max, as bits, with their least entry
+  // distances in enter.
+  uint32_t children(const bvh::WideNode& n, float t_max, float* enter) const {
+    const hn::CappedTag<float, bvh::kWidth> d8;
+    const size_t lanes8 = hn::Lanes(d8);
+    const auto widen = hn::Set(d8, kSlabWiden), widen_negative = hn::Set(d8, kSlabWidenNegative);
+    const auto tmax = hn::Set(d8, t_max);
+    uint32_t bits = 0;
+    for (size_t i = 0; i < bvh::kWidth; i += lanes8) {
+      auto in = hn::Set(d8, tnear), out = hn::Set(d8, std::numeric_limits<float>::infinity());
+      for (int k = 0; k < 3; ++k) {
+        const auto lo = hn::Set(d8, inv_lo[k]), hi = hn::Set(d8, inv_hi[k]);
+        const auto xn = hn::Sub(hn::Load(d8, n.box[near_slab[k]] + i), hn::Set(d8, o_near[k]));
+        const auto xf = hn::Sub(hn::Load(d8, n.box[far_slab[k]] + i), hn::Set(d8, o_far[k]));
+        in = hn::Max(in, hn::Min(hn::Mul(xn, lo), hn::Mul(xn, hi)));
+        out = hn::Min(out, hn::Max(hn::Mul(xf, lo), hn::Mul(xf, hi)));
+      }
+      out = hn::Max(hn::Mul(out, widen), hn::Mul(out, widen_negative));
+      hn::Store(in, d8, enter + i);
+      bits |= mask_bits(d8, hn::Le(in, hn::Min(out, tmax))) << i;
+    }
+    return bits;
+  }
+};
+
+// The lanes that hold a ray (t > -inf), as bits.
+inline uint32_t active_lanes(const PacketRays& p) {
+  const hn::CappedTag<float, kPacket> d;
+  const size_t lanes = hn::Lanes(d);
+  uint32_t active = 0;
+  for (size_t g = 0; g < kPacket; g += lanes) {
+    active |= mask_bits(d, hn::Ne(hn::Load(d, p.t + g),
+                                  hn::Set(d, -std::numeric_limits<float>::infinity())))
+              << g;
+  }
+  return active;
+}
+
 // Frustum traversal of the wide tree (A. Reshetov, A. Soupikov, J. Hurley, "Multi-Level Ray
 // Tracing Algorithm", SIGGRAPH 2005; interval arithmetic as in I. Wald, S. Boulos, P. Shirley,
 // "Ray Tracing Deformable Scenes Using Dynamic Bounding Volume Hierarchies", ACM TOG 26(1), 2007):
@@ -327,44 +405,12 @@ void traverse_packet(const PrimTree& tree, PacketRays& p, uint32_t start) {
 template <int KX, int KY, int KZ>
 bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
   if (bvh::is_leaf(start)) return false;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  // The packet's extremes over the lanes with a ray: the origin coordinate that gives the least
-  // near (or the greatest far) slab distance, and the range of the inverse direction.
+  const uint32_t active = active_lanes(p);
+  if (active == 0) return true;
+  PacketFrustum frustum;
+  if (!frustum.make(p, active)) return false;
   const hn::CappedTag<float, kPacket> d;
   const size_t lanes = hn::Lanes(d);
-  uint32_t active = 0;
-  for (size_t g = 0; g < kPacket; g += lanes) {
-    active |= mask_bits(d, hn::Ne(hn::Load(d, p.t + g), hn::Set(d, -kInf))) << g;
-  }
-  if (active == 0) return true;
-  // The least and greatest of v over the lanes with a ray.
-  const auto extremes = [&](const float* v, float& lo, float& hi) {
-    auto mn = hn::Set(d, kInf), mx = hn::Set(d, -kInf);
-    for (size_t g = 0; g < kPacket; g += lanes) {
-      const auto m = bits_mask(d, active, g);
-      const auto x = hn::Load(d, v + g);
-      mn = hn::Min(mn, hn::IfThenElse(m, x, hn::Set(d, kInf)));
-      mx = hn::Max(mx, hn::IfThenElse(m, x, hn::Set(d, -kInf)));
-    }
-    lo = hn::GetLane(hn::MinOfLanes(d, mn)), hi = hn::GetLane(hn::MaxOfLanes(d, mx));
-  };
-  float o_near[3], o_far[3], inv_lo[3], inv_hi[3], tnear, unused;
-  int near_slab[3], far_slab[3];
-  for (int k = 0; k < 3; ++k) {
-    float o_min, o_max;
-    extremes(p.org[k], o_min, o_max);
-    extremes(p.inv[k], inv_lo[k], inv_hi[k]);
-    if (!(inv_lo[k] > 0) && !(inv_hi[k] < 0)) return false;  // the signs differ
-    const bool positive = inv_lo[k] > 0;
-    near_slab[k] = positive ? k : 3 + k, far_slab[k] = positive ? 3 + k : k;
-    o_near[k] = positive ? o_max : o_min, o_far[k] = positive ? o_min : o_max;
-  }
-  extremes(p.tnear, tnear, unused);
-
-  const hn::CappedTag<float, bvh::kWidth> d8;
-  const size_t lanes8 = hn::Lanes(d8);
-  const auto widen8 = hn::Set(d8, kSlabWiden), widen8_negative = hn::Set(d8, kSlabWidenNegative);
-  const auto tnear8 = hn::Set(d8, tnear);
   const bvh::WideNode* nodes = tree.wide;
   // The farthest nearest hit of any lane: a box entered beyond it holds nothing for the packet.
   const auto farthest_hit = [&] {
@@ -378,52 +424,40 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
   struct Entry {
     uint32_t ref;
     float t;
-    uint32_t parent, slot;  // where the child's box is
+    uint32_t box;  // where the child's box is: its parent's index x kWidth + its slot
   };
-  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
+  // Room for a node's children placed on top before the nearest is taken off again.
+  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + bvh::kWidth];
   int sp = 0;
-  Entry cur{start, 0, 0, 0};
+  Entry cur{start, 0, 0};
   for (;;) {
     while (!bvh::is_leaf(cur.ref)) {
       const bvh::WideNode& n = nodes[cur.ref];
       ++visited;
       alignas(64) float enter[bvh::kWidth];
-      uint32_t bits = 0;
-      const auto tmax8 = hn::Set(d8, t_max);
-      for (size_t i = 0; i < bvh::kWidth; i += lanes8) {
-        auto in = tnear8, out = hn::Set(d8, kInf);
-        for (int k = 0; k < 3; ++k) {
-          const auto lo = hn::Set(d8, inv_lo[k]), hi = hn::Set(d8, inv_hi[k]);
-          const auto xn = hn::Sub(hn::Load(d8, n.box[near_slab[k]] + i), hn::Set(d8, o_near[k]));
-          const auto xf = hn::Sub(hn::Load(d8, n.box[far_slab[k]] + i), hn::Set(d8, o_far[k]));
-          in = hn::Max(in, hn::Min(hn::Mul(xn, lo), hn::Mul(xn, hi)));
-          out = hn::Min(out, hn::Max(hn::Mul(xf, lo), hn::Mul(xf, hi)));
-        }
-        out = hn::Max(hn::Mul(out, widen8), hn::Mul(out, widen8_negative));
-        hn::Store(in, d8, enter + i);
-        bits |= mask_bits(d8, hn::Le(in, hn::Min(out, tmax8))) << i;
-      }
+      uint32_t bits = frustum.children(n, t_max, enter);
       if (bits == 0) goto pop;
       {
-        // Nearest bound first: the others are pushed farthest first.
-        Entry hits[bvh::kWidth];
+        // Nearest bound first: the children are sorted on top of the stack, farthest first, and
+        // the nearest is taken off again.
+        Entry* top = stack + sp;
         int m = 0;
         for (; bits != 0; bits &= bits - 1) {
           const int k = std::countr_zero(bits);
-          const Entry e{n.child[k], enter[k], cur.ref, uint32_t(k)};
+          const Entry e{n.child[k], enter[k], cur.ref * bvh::kWidth + uint32_t(k)};
           int j = m++;
-          for (; j > 0 && hits[j - 1].t < e.t; --j) hits[j] = hits[j - 1];
-          hits[j] = e;
+          for (; j > 0 && top[j - 1].t < e.t; --j) top[j] = top[j - 1];
+          top[j] = e;
         }
-        for (int j = 0; j + 1 < m; ++j) stack[sp++] = hits[j];
-        cur = hits[m - 1];
+        sp += m - 1;
+        cur = top[m - 1];
       }
     }
     {
       // A leaf: each lane's own slab test of its box, as traverse_packet's.
-      const bvh::WideNode& n = nodes[cur.parent];
+      const bvh::WideNode& n = nodes[cur.box / bvh::kWidth];
       float box[6];
-      for (int k = 0; k < 6; ++k) box[k] = n.box[k][cur.slot];
+      for (int k = 0; k < 6; ++k) box[k] = n.box[k][cur.box % bvh::kWidth];
       const uint32_t count = bvh::leaf_count(cur.ref);
       const uint32_t in_bits = packet_enters(p, box, false, count);
       if (in_bits != 0) {
@@ -442,6 +476,25 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
 done:
   for (uint32_t b = active; b != 0; b &= b - 1) p.nodes[std::countr_zero(b)] += visited;
   return true;
+}
+
+// The deepest wide node below which lies every box some lane of `corners` may enter, descending
+// while exactly one child's box may be entered (bvh::kNoNode: none may be). The corners' lanes
+// bound a whole tile's rays (tile_entry), so the tile's packets can start there.
+uint32_t TileEntry(const PrimTree& tree, const PacketRays& corners) {
+  PacketFrustum frustum;
+  if (!frustum.make(corners, active_lanes(corners))) return 0;  // signs differ: the root
+  alignas(64) float enter[bvh::kWidth];
+  uint32_t ref = 0;
+  for (;;) {
+    const bvh::WideNode& n = tree.wide[ref];
+    const uint32_t bits = frustum.children(n, corners.t[0], enter);
+    if (bits == 0) return bvh::kNoNode;
+    if ((bits & (bits - 1)) != 0) return ref;
+    const uint32_t child = n.child[std::countr_zero(bits)];
+    if (bvh::is_leaf(child)) return ref;
+    ref = child;
+  }
 }
 
 void TraversePacket(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
@@ -561,6 +614,31 @@ HWY_EXPORT(Traverse);
 HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 HWY_EXPORT(PixelPacket);
+HWY_EXPORT(TileEntry);
+
+uint32_t tile_entry(const PrimTree& tree, const PixelRays& rays, int x0, int y0, int x1, int y1,
+                    float tnear, float tmax, Cull cull) {
+  if (tree.wide == nullptr) return bvh::kNoNode;
+  // Each coordinate of a pixel ray's direction and origin is affine in the pixel's position,
+  // evaluated in double and rounded to float, and each step rounds monotonically, so over the
+  // tile it takes its extremes at the corner pixels; so do the inverse directions.
+  PacketRays corners;
+  const int xs[4] = {x0, x1 - 1, x0, x1 - 1}, ys[4] = {y0, y0, y1 - 1, y1 - 1};
+  Ray r[4];
+  for (int c = 0; c < 4; ++c) {
+    r[c] = rays.ray(xs[c], ys[c], tnear, cull);
+    if (!r[c].valid) return 0;
+  }
+  for (int l = 0; l < kPacket; ++l) {  // the corners, then copies of them without a ray
+    const Ray& c = r[l % 4];
+    for (int k = 0; k < 3; ++k) {
+      corners.org[k][l] = c.org[k], corners.dir[k][l] = c.dir[k], corners.inv[k][l] = c.inv[k];
+    }
+    corners.tnear[l] = tnear;
+    corners.t[l] = l < 4 ? tmax : -std::numeric_limits<float>::infinity();
+  }
+  return HWY_DYNAMIC_DISPATCH(TileEntry)(tree, corners);
+}
 
 void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
   HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);

@@ -9,7 +9,6 @@
 
 #include "algorithms/raycast/intersect.hpp"
 #include "bvh/bvh.hpp"
-#include "bvh/frustum.hpp"
 #include "bvh/wide_bvh.hpp"
 
 namespace vsd::raycast {
@@ -74,6 +73,12 @@ class PixelRays;  // ray_scene.hpp
 // share a direction permutation or one is invalid: then they go one at a time.
 bool pixel_packet(const PixelRays& rays, int x, int y, int w, int h, float tnear, float tmax,
                   Cull cull, PacketRays& packet);
+
+// Where the packets of the tile of pixels [x0, x1) x [y0, y1) begin in the wide tree: the deepest
+// node below which lies every box the tile's pixel rays (up to tmax) may enter; bvh::kNoNode when
+// they can enter none (an empty tree too).
+uint32_t tile_entry(const PrimTree& tree, const PixelRays& rays, int x0, int y0, int x1, int y1,
+                    float tnear, float tmax, Cull cull);
 
 // One ray from `start` (a reference into the wide tree: the root 0, or a bvh::Entry's): the
 // nearest hit with ray.tnear <= t < hit.t, updating hit (any_hit: any such hit, then stop).

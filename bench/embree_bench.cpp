@@ -265,11 +265,14 @@ int run(const Args& args) {
       missing = e.what();
     }
   }
-  double vsd_build_ms = 0;
+  // Each side's build is the median of three: a process's first build pays for fresh memory,
+  // which on a VM can cost as much as the build itself. vsd's second and third come after the
+  // timed frames, which thus run on the memory of the first, as Embree's run on its third.
+  std::vector<double> vsd_builds;
   if (raycast) {
     start = Clock::now();
     arena.execute([&] { raycast->build(scene); });
-    vsd_build_ms = ms_since(start);
+    vsd_builds.push_back(ms_since(start));
   }
 
   EmbreeBench embree(ts, args.threads);
@@ -319,6 +322,12 @@ int run(const Args& args) {
       }
     }
   }
+  for (int i = 0; raycast && i < 2; ++i) {
+    start = Clock::now();
+    arena.execute([&] { raycast->build(scene); });
+    vsd_builds.push_back(ms_since(start));
+  }
+  const double vsd_build_ms = raycast ? vsd::bench::summarise(vsd_builds).median : 0.0;
   const double rays = static_cast<double>(args.width) * args.height;
   auto mrays = [&](const Timing& t) { return rays / (t.median * 1e3); };
   const Timing e = vsd::bench::summarise(embree_ms);
@@ -363,7 +372,10 @@ int run(const Args& args) {
   }
   std::printf("(flattening the scene takes %.1f ms: in vsd's build time, not in embree's",
               flatten_ms);
-  if (vsd_bvh_ms > 0) std::printf("; vsd's BVH build alone: %.1f ms", vsd_bvh_ms);
+  if (vsd_bvh_ms > 0) {
+    std::printf("; vsd's first BVH build alone: %.1f ms, its 8-wide collapse %.1f ms", vsd_bvh_ms,
+                ours.stats.get("bvh_collapse_ms"));
+  }
   std::printf(")\n");
 
   if (!args.json.empty()) {

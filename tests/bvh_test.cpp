@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -16,6 +17,7 @@
 
 #include "bvh/bvh.hpp"
 #include "bvh/walk.hpp"
+#include "bvh/wide_bvh.hpp"
 
 namespace vsd::bvh {
 namespace {
@@ -261,6 +263,60 @@ TEST(Bvh, TreeIsIdenticalForEveryThreadCount) {
     EXPECT_TRUE(std::equal(many.order.begin(), many.order.end(), one.order.begin()))
         << threads << " threads";
     EXPECT_EQ(many.stats.sah_cost, one.stats.sah_cost);
+  }
+}
+
+// The wide tree collapsed from a big binary tree: the same bytes for any thread count; laid out
+// depth first (each node's inner children follow it, each after the whole subtree of the one
+// before); every binary leaf referenced exactly once, with its box; unused slots empty.
+TEST(WideBvh, CollapseIsDepthFirstCompleteAndIdenticalForEveryThreadCount) {
+  const std::vector<Box> boxes = random_boxes(300000, 12);
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  const Bvh tree = build(boxes);
+  WideBvh one;
+  tbb::task_arena(1).execute([&] { one = collapse(tree); });
+  for (int threads : {2, 3, 8}) {
+    WideBvh many;
+    tbb::task_arena(threads).execute([&] { many = collapse(tree); });
+    ASSERT_EQ(many.nodes.size(), one.nodes.size()) << threads << " threads";
+    EXPECT_EQ(0,
+              std::memcmp(many.nodes.data(), one.nodes.data(), one.nodes.size() * sizeof(WideNode)))
+        << threads << " threads";
+  }
+  std::vector<int> leaf_seen(tree.nodes.size(), 0);
+  std::vector<uint32_t> leaf_of(boxes.size(), kEmptyRef);  // first primitive -> binary leaf
+  for (uint32_t i = 0; i < tree.nodes.size(); ++i) {
+    if (tree.nodes[i].count > 0) leaf_of[tree.nodes[i].offset] = i;
+  }
+  // Returns the size of the subtree at `index`, checking it on the way.
+  std::function<uint32_t(uint32_t)> check = [&](uint32_t index) -> uint32_t {
+    const WideNode& n = one.nodes[index];
+    uint32_t size = 1;
+    for (int i = 0; i < kWidth; ++i) {
+      const uint32_t c = n.child[i];
+      if (c == kEmptyRef) {
+        EXPECT_GT(n.box[0][i], n.box[3][i]);
+        continue;
+      }
+      if (is_leaf(c)) {
+        const uint32_t b = leaf_of[leaf_first(c)];
+        EXPECT_NE(b, kEmptyRef);
+        if (b == kEmptyRef) continue;
+        ++leaf_seen[b];
+        EXPECT_EQ(leaf_count(c), tree.nodes[b].count);
+        for (int s = 0; s < 6; ++s) EXPECT_EQ(n.box[s][i], tree.nodes[b].box[s]);
+        continue;
+      }
+      EXPECT_EQ(c, index + size);  // depth first
+      size += check(c);
+    }
+    return size;
+  };
+  EXPECT_EQ(check(0), one.nodes.size());
+  for (uint32_t i = 0; i < tree.nodes.size(); ++i) {
+    if (tree.nodes[i].count > 0) {
+      EXPECT_EQ(leaf_seen[i], 1) << "binary leaf " << i;
+    }
   }
 }
 

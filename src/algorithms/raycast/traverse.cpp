@@ -266,8 +266,8 @@ HWY_INLINE uint32_t packet_enters(PacketRays& p, const float (&box)[6], bool nod
 
 // The leaf primitives [first, end) against the lanes in `lanes_in`.
 template <int KX, int KY, int KZ>
-void packet_leaf(const PrimTree& tree, PacketRays& p, uint32_t first, uint32_t end,
-                 uint32_t lanes_in) {
+HWY_INLINE void packet_leaf(const PrimTree& tree, PacketRays& p, uint32_t first, uint32_t end,
+                            uint32_t lanes_in) {
   for (uint32_t i = first; i < end; ++i) {
     const Prim& prim = tree.prims[i];
     if (prim.shape == kTriangle) {
@@ -355,7 +355,7 @@ struct PacketFrustum {
 
   // The children of n that some lane may enter before t_max, as bits, with their least entry
   // distances in enter.
-  uint32_t children(const bvh::WideNode& n, float t_max, float* enter) const {
+  HWY_INLINE uint32_t children(const bvh::WideNode& n, float t_max, float* enter) const {
     const hn::CappedTag<float, bvh::kWidth> d8;
     const size_t lanes8 = hn::Lanes(d8);
     const auto widen = hn::Set(d8, kSlabWiden), widen_negative = hn::Set(d8, kSlabWidenNegative);

@@ -71,13 +71,13 @@ std::vector<Mask> masks_by_samples(const RasterTriangle& t, int w, int h) {
   return m;
 }
 
-std::vector<RasterTriangle> set_up(const View& v, const glm::dvec3 (&corner)[3]) {
+RasterTriangles set_up(const View& v, const glm::dvec3 (&corner)[3]) {
   const Viewport vp(v, true, true);
   const glm::dmat4 mvp =
       projection_matrix(v.camera, double(v.width) / v.height) * view_matrix(v.camera);
   glm::dvec4 clip[3];
   for (int k = 0; k < 3; ++k) clip[k] = mvp * glm::dvec4(corner[k], 1.0);
-  std::vector<RasterTriangle> out;
+  RasterTriangles out;
   SetupCounts counts;
   setup_triangle(vp, clip, 0, out, counts);
   return out;
@@ -125,7 +125,7 @@ TEST(ABufferMasks, XorOfEdgeMasksIsTheSamplesInside) {
   EXPECT_GT(samples, 10000u);
   // A sliver between pixel centres: no centre covered, but samples are.
   const glm::dvec3 sliver[3] = {{2.1, -2.05, 0}, {2.9, -2.05, 0}, {2.5, -2.3, 0}};
-  const std::vector<RasterTriangle> t = set_up(v, sliver);
+  const RasterTriangles t = set_up(v, sliver);
   ASSERT_EQ(t.size(), 1u);
   EXPECT_NE(masks_of(t[0], w, h)[size_t(2) * w + 2], 0u);
 }

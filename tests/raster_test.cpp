@@ -34,7 +34,7 @@ TEST(TriangleSetup, DepthPlaneIsAnchoredAtTheTriangle) {
     sy[i] = std::round(y * kSubpixel) / (long double)kSubpixel;
     sz[i] = clip[i].z / clip[i].w * 0.5 + 0.5;
   }
-  std::vector<RasterTriangle> out;
+  RasterTriangles out;
   SetupCounts counts;
   setup_triangle(vp, clip, 0, out, counts);
   ASSERT_EQ(out.size(), 1u);
@@ -78,7 +78,7 @@ TEST(TriangleSetup, DepthKeyOfADepthIsTheKeyATriangleThereInterpolates) {
             {-2 * h, -2 * h, -d}, {3 * h, -2 * h, -d}, {-2 * h, 3 * h, -d}};
         glm::dvec4 clip[3];
         for (int k = 0; k < 3; ++k) clip[k] = mvp * glm::dvec4(world[k], 1.0);
-        std::vector<RasterTriangle> out;
+        RasterTriangles out;
         SetupCounts counts;
         setup_triangle(vp, clip, 0, out, counts);
         ASSERT_FALSE(out.empty());

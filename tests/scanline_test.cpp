@@ -23,7 +23,7 @@ namespace {
 // algorithm gets them from the rasteriser.
 struct Soup {
   View view;
-  std::vector<RasterTriangle> tris;
+  RasterTriangles tris;
 };
 
 Soup make_soup(int w, int h, const std::vector<std::array<glm::dvec3, 3>>& corners) {

@@ -18,6 +18,26 @@ constexpr size_t kVertexBlock = 16384;
 
 }  // namespace
 
+namespace {
+
+// n / d for 0 <= n < `limit`, as (n m) >> 42 with m = ceil(2^42 / d) when n, d < 2^21: exact,
+// since m d - 2^42 < d keeps the error below n / 2^42 < 1 / d, less than the distance from n / d
+// to the next integer. Pictures 2^21 pixels wide or high divide.
+struct ExactDivider {
+  ExactDivider(uint32_t divisor, uint32_t limit)
+      : d(divisor),
+        m(((uint64_t(1) << 42) + d - 1) / d),
+        fast(d < (1u << 21) && limit <= (1u << 21)) {}
+  int operator()(int n) const {
+    return fast ? int((uint64_t(uint32_t(n)) * m) >> 42) : int(uint32_t(n) / d);
+  }
+  uint32_t d;
+  uint64_t m;
+  bool fast;
+};
+
+}  // namespace
+
 void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
                        bool reversed_z, bool area_bounds, int bin_margin) {
   counts_ = SetupCounts{};
@@ -25,6 +45,10 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   tile_w_ = std::clamp(tile_width, 1, width_), tile_h_ = std::clamp(tile_height, 1, height_);
   tiles_x_ = (width_ + tile_w_ - 1) / tile_w_, tiles_y_ = (height_ + tile_h_ - 1) / tile_h_;
   const int tiles = tiles_x_ * tiles_y_;
+  // A pixel's tile row and column: divisions by the tile's size, as a multiplication (binning
+  // divided four times per triangle and pass, a tenth of a small-triangle frame).
+  const ExactDivider by_row{uint32_t(tile_h_), uint32_t(height_)},
+      by_column{uint32_t(tile_w_), uint32_t(width_)};
   const Viewport vp(view, reversed_z, area_bounds);
   const glm::dmat4 mvp =
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
@@ -87,10 +111,10 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     }
     // Counting sort by tile keeps the drawing order within each tile.
     const auto tiles_of = [&](const RasterTriangle& r, auto&& fn) {
-      const int ty0 = std::max(0, r.ymin - bin_margin) / tile_h_,
-                ty1 = std::min(height_ - 1, r.ymax + bin_margin) / tile_h_;
-      const int tx0 = std::max(0, r.xmin - bin_margin) / tile_w_,
-                tx1 = std::min(width_ - 1, r.xmax + bin_margin) / tile_w_;
+      const int ty0 = by_row(std::max(0, r.ymin - bin_margin)),
+                ty1 = by_row(std::min(height_ - 1, r.ymax + bin_margin));
+      const int tx0 = by_column(std::max(0, r.xmin - bin_margin)),
+                tx1 = by_column(std::min(width_ - 1, r.xmax + bin_margin));
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) fn(ty * tiles_x_ + tx);
       }

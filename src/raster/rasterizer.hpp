@@ -187,7 +187,7 @@ class Rasterizer {
  private:
   // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
   struct Chunk {
-    std::vector<RasterTriangle> triangles;
+    RasterTriangles triangles;
     std::vector<uint32_t> tile_begin;  // tiles + 1 offsets into `order`
     std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
   };

@@ -51,7 +51,7 @@ int64_t floor_div(int64_t n, int64_t d) {  // d > 0
 }
 
 void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t prim,
-                           std::vector<RasterTriangle>& out, SetupCounts& counts) {
+                           RasterTriangles& out, SetupCounts& counts) {
   int64_t area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
   if (area == 0) {
     ++counts.degenerate;
@@ -59,7 +59,6 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
   }
   if (area < 0) std::swap(s[1], s[2]);  // wind so that the inside is E >= 0 for every edge
 
-  RasterTriangle t;
   const int64_t min_x = std::min({s[0].x, s[1].x, s[2].x}),
                 max_x = std::max({s[0].x, s[1].x, s[2].x});
   const int64_t min_y = std::min({s[0].y, s[1].y, s[2].y}),
@@ -73,14 +72,17 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     x0 = ceil_div(min_x - half, kSubpixel), x1 = floor_div(max_x - half, kSubpixel);
     y0 = ceil_div(min_y - half, kSubpixel), y1 = floor_div(max_y - half, kSubpixel);
   }
-  t.xmin = int32_t(std::max<int64_t>(0, x0));
-  t.xmax = int32_t(std::min<int64_t>(vp.width - 1, x1));
-  t.ymin = int32_t(std::max<int64_t>(0, y0));
-  t.ymax = int32_t(std::min<int64_t>(vp.height - 1, y1));
-  if (t.xmin > t.xmax || t.ymin > t.ymax) {
+  const auto xmin = int32_t(std::max<int64_t>(0, x0));
+  const auto xmax = int32_t(std::min<int64_t>(vp.width - 1, x1));
+  const auto ymin = int32_t(std::max<int64_t>(0, y0));
+  const auto ymax = int32_t(std::min<int64_t>(vp.height - 1, y1));
+  if (xmin > xmax || ymin > ymax) {
     ++counts.degenerate;
     return;
   }
+  // Written in place: building it on the stack and copying its 120 bytes was a fifth of the setup.
+  RasterTriangle& t = out.emplace_back();
+  t.xmin = xmin, t.xmax = xmax, t.ymin = ymin, t.ymax = ymax;
   // Window z is anchored at the centre of pixel (xmin, ymin), where the exact integer edge
   // functions give it as barycentric weights E_i / area of the corners' z: its error is a few ulps
   // wherever the triangle lies, and stepping from there adds only the distance within the triangle.
@@ -104,20 +106,19 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     t.z.c += double(t.ea[i] * anchor_x + t.eb[i] * anchor_y + ec) * z;
   }
   t.prim = prim;
-  out.push_back(t);
   ++counts.rasterized;
 }
 
 }  // namespace
 
 void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,
-                              std::vector<RasterTriangle>& out, SetupCounts& counts) {
+                              RasterTriangles& out, SetupCounts& counts) {
   ScreenVertex s[3] = {corner[0], corner[1], corner[2]};
   setup_screen_triangle(vp, s, prim, out, counts);
 }
 
 void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
-                    std::vector<RasterTriangle>& out, SetupCounts& counts) {
+                    RasterTriangles& out, SetupCounts& counts) {
   unsigned all = ~0u, any = 0;
   for (const glm::dvec4& c : clip) {
     const unsigned code = outcode(c, vp.planes);

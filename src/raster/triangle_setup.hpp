@@ -14,6 +14,7 @@
 #include <glm/glm.hpp>
 
 #include "core/clip.hpp"
+#include "core/huge_pages.hpp"
 #include "vsd/camera.hpp"
 
 namespace vsd {
@@ -43,6 +44,10 @@ struct RasterTriangle {
   // Window z at the centre of pixel (x, y).
   double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }
 };
+
+// Set-up triangles. A HugeVector, whose emplace_back() leaves the record unwritten for the set-up
+// to fill (a std::vector zeroes it first).
+using RasterTriangles = HugeVector<RasterTriangle>;
 
 // Per-view constants of the viewport transform.
 struct Viewport {
@@ -78,7 +83,7 @@ struct SetupCounts {
 
 // Sets up one clip-space triangle (corners in their original order); appends 0..7 RasterTriangles.
 void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t prim,
-                    std::vector<RasterTriangle>& out, SetupCounts& counts);
+                    RasterTriangles& out, SetupCounts& counts);
 
 // A vertex inside the view volume (with its guard band) projected to the image: what
 // setup_triangle computes per corner, done once per vertex when many triangles share it.
@@ -90,6 +95,6 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
 // setup_triangle for a triangle whose corners (in their original order) all lie inside the view
 // volume: no clipping; appends 0 or 1 RasterTriangle.
 void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,
-                              std::vector<RasterTriangle>& out, SetupCounts& counts);
+                              RasterTriangles& out, SetupCounts& counts);
 
 }  // namespace vsd

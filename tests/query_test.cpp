@@ -320,6 +320,60 @@ TEST(RayCastQuery, BatchesEqualSingleQueriesForAnyThreadCount) {
   for (size_t i = 0; i < n; ++i) EXPECT_EQ(t[i], q.first_hit(rays[i]).t);
 }
 
+// Coherent batches (which go down the tree in packets) answer exactly as single queries: rays
+// through the pixels of a camera, parallel rays on a grid, shadow rays from the points a camera
+// sees towards a light, each in image order, on a real mesh; plus the same rays shuffled (one at
+// a time) and runs that break coherence part way (tnear < 0, a reversed direction).
+TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
+  const Scene s = load_scene(path);
+  const SceneQuery q(s);
+  const Bounds b = s.bounds();
+  const glm::dvec3 c = b.center();
+  const double r = b.radius();
+  std::vector<std::vector<Ray>> batches;
+  std::vector<Ray> camera, grid, shadow;
+  const glm::dvec3 eye = c + glm::dvec3(0.3, 0.4, 2.5) * r;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const glm::dvec3 target = c + glm::dvec3(x / 32.0 - 1, 1 - y / 32.0, 0) * r;
+      camera.push_back({eye, target - eye, 0, 10});
+      grid.push_back({c + glm::dvec3(x / 32.0 - 1, 1 - y / 32.0, 3) * r, {0, 0, -1}, 0, 10 * r});
+    }
+  }
+  for (const Ray& ray : camera) {
+    const RayHit h = q.first_hit(ray);
+    if (h.hit()) shadow.push_back({h.point + h.normal * (1e-4 * r), {-0.3, 1, 0.2}, 0, 10 * r});
+  }
+  batches = {camera, grid, shadow};
+  std::vector<Ray> shuffled = camera;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+  batches.push_back(shuffled);
+  std::vector<Ray> broken = grid;
+  for (size_t i = 5; i < broken.size(); i += 37) broken[i].tnear = -1;
+  for (size_t i = 9; i < broken.size(); i += 41) broken[i].direction = -broken[i].direction;
+  batches.push_back(broken);
+  for (const std::vector<Ray>& rays : batches) {
+    const size_t n = rays.size();
+    std::vector<int32_t> face(n);
+    std::vector<double> t(n);
+    std::vector<glm::dvec3> point(n);
+    std::vector<uint8_t> occ(n);
+    q.first_hit(rays, {.face = face, .t = t, .point = point}, 2);
+    q.occluded(rays, occ, 2);
+    size_t hits = 0, wrong = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const RayHit one = q.first_hit(rays[i]);
+      wrong += face[i] != one.face || t[i] != one.t || point[i] != one.point ||
+               (occ[i] != 0) != q.occluded(rays[i]);
+      hits += one.hit();
+    }
+    EXPECT_EQ(wrong, 0u) << "of " << n << " rays";
+    EXPECT_GT(hits, 0u);
+  }
+}
+
 // Counts the worker threads that join an arena's work.
 struct WorkerJoins : tbb::task_scheduler_observer {
   explicit WorkerJoins(tbb::task_arena& a) : tbb::task_scheduler_observer(a) { observe(true); }

@@ -103,11 +103,43 @@ struct SceneQuery::Impl {
     arena->execute(f);
   }
 
+  // Rays [first, first + n) of a batch, n <= kPacket, prepared as one packet (hits at their
+  // bounds) when they are coherent enough to go down the tree together: tnear >= 0, directions
+  // within about 2.5 degrees of the first's and origins within 1/64 of the scene's extent of each
+  // other, so their frustum stays tight. False for rays that should go one at a time.
+  bool packet(std::span<const Ray> rays, size_t first, size_t n, raycast::Packet& packet) const {
+    const glm::dvec3 d0 = glm::normalize(rays[first].direction);
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    packet.size = int(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Ray& r = rays[first + i];
+      const Prepared p = prepared(r);
+      // Packets need tnear >= 0 (their slab test does not widen a negative far distance).
+      if (!p.ray.valid || !(p.ray.tnear >= 0) ||
+          !(glm::dot(glm::normalize(r.direction), d0) >= 0.999)) {
+        return false;
+      }
+      lo = glm::min(lo, glm::dvec3(p.ray.org)), hi = glm::max(hi, glm::dvec3(p.ray.org));
+      packet.ray[i] = p.ray;
+      packet.hit[i] = Hit{};
+      packet.hit[i].t = p.tmax;
+      packet.counts[i] = RayCounts{};
+    }
+    const bvh::Box& box = scene.wide_bvh().root_box;
+    const double extent = glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo));
+    return glm::length(hi - lo) <= extent / 64;
+  }
+
+  // body(first, count) over [0, n) in runs of kPacket (the last maybe shorter), in parallel.
   template <class F>
-  void parallel(size_t n, int threads, F&& body) const {
+  void chunked(size_t n, int threads, F&& body) const {
+    const size_t runs = (n + raycast::kPacket - 1) / raycast::kPacket;
     run(threads, [&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const auto& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) body(i);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, runs, 16), [&](const auto& r) {
+        for (size_t c = r.begin(); c != r.end(); ++c) {
+          const size_t first = c * raycast::kPacket;
+          body(first, std::min(n - first, size_t(raycast::kPacket)));
+        }
       });
     });
   }
@@ -203,10 +235,9 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
   check_size(out.normal, rays.size(), "normal");
   check_size(out.barycentric, rays.size(), "barycentric");
   const raycast::RayScene& scene = impl_->scene;
-  impl_->parallel(rays.size(), threads, [&](size_t i) {
-    const Prepared p = impl_->prepared(rays[i]);
-    Hit h;
-    if (!impl_->intersect<false>(p, h)) {
+  // Ray i's answer: found is whether hit h (by the prepared ray) is one.
+  const auto write = [&](size_t i, const raycast::Ray& ray, const Hit& h, bool found) {
+    if (!found) {
       if (!out.face.empty()) out.face[i] = -1;
       if (!out.object.empty()) out.object[i] = -1;
       if (!out.t.empty()) out.t[i] = std::numeric_limits<double>::infinity();
@@ -221,11 +252,29 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
     if (!out.object.empty()) out.object[i] = scene.object_of(face);
     if (!out.t.empty()) out.t[i] = impl_->world_t(h);
     if (!out.point.empty() || !out.normal.empty()) {
-      const raycast::SurfacePoint s = scene.surface_point(p.ray, h);
+      const raycast::SurfacePoint s = scene.surface_point(ray, h);
       if (!out.point.empty()) out.point[i] = scene.space().to_world(s.point);
       if (!out.normal.empty()) out.normal[i] = s.normal;
     }
     if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);
+  };
+  // Coherent runs of kPacket rays go down the tree together (the same hits: a packet lane finds
+  // what its ray finds alone); the runs are fixed by index, so nothing depends on the threads.
+  impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
+    raycast::Packet packet;
+    if (impl_->packet(rays, first, n, packet)) {
+      scene.intersect(packet, bvh::Entry{});
+      for (size_t k = 0; k < n; ++k) {
+        write(first + k, packet.ray[k], packet.hit[k], packet.hit[k].prim != raycast::kTriangle);
+      }
+      return;
+    }
+    for (size_t i = first; i < first + n; ++i) {
+      const Prepared p = impl_->prepared(rays[i]);
+      Hit h;
+      const bool found = impl_->intersect<false>(p, h);
+      write(i, p.ray, h, found);
+    }
   });
 }
 
@@ -234,7 +283,14 @@ void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int
     throw Error("SceneQuery: output span has " + std::to_string(out.size()) + " elements for " +
                 std::to_string(rays.size()) + " rays");
   }
-  impl_->parallel(rays.size(), threads, [&](size_t i) { out[i] = occluded(rays[i]) ? 1 : 0; });
+  impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
+    raycast::Packet packet;
+    if (impl_->packet(rays, first, n, packet) && impl_->scene.occluded(packet)) {
+      for (size_t k = 0; k < n; ++k) out[first + k] = packet.hit[k].prim != raycast::kTriangle;
+      return;
+    }
+    for (size_t i = first; i < first + n; ++i) out[i] = occluded(rays[i]) ? 1 : 0;
+  });
 }
 
 }  // namespace vsd

@@ -212,6 +212,20 @@ void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
   traverse_packet(tree(), packet, start);
 }
 
+bool RayScene::occluded(Packet& packet) const {
+  if (!planes_.empty() || packet.size == 0) return false;
+  const Ray& r0 = packet.ray[0];
+  for (int l = 0; l < packet.size; ++l) {
+    const Ray& r = packet.ray[l];
+    if (!r.valid || r.kx != r0.kx || r.ky != r0.ky || r.keep_sign != r0.keep_sign ||
+        !(r.tnear >= 0)) {
+      return false;
+    }
+  }
+  if (wide_.nodes.empty()) return true;  // nothing to hit: every hit stays kTriangle
+  return occluded_packet(tree(), packet, 0);
+}
+
 void RayScene::intersect_all(const Ray& ray, float tmax, std::vector<Hit>& out,
                              RayCounts& counts) const {
   if (!ray.valid) return;

@@ -175,6 +175,11 @@ class RayScene {
   void intersect(Packet& packet, const bvh::Entry& start) const;
   // The same for a packet made ready (pixel_packet): its rays always go down together.
   void intersect(PacketRays& packet, const bvh::Entry& start) const;
+  // Any hit of each of the packet's rays, as intersect<true> finds it (packet.hit[l].prim is not
+  // kTriangle for a ray with one), when they can go down the wide tree together: valid rays with
+  // one axis permutation, culling mode and sign per direction component, tnear >= 0, and no
+  // infinite planes in the scene. False (nothing done) otherwise.
+  bool occluded(Packet& packet) const;
 
   // Every hit with ray.tnear <= t < tmax (traverse_all's, and the planes'), appended to `out` in
   // no particular order.

@@ -400,9 +400,10 @@ inline uint32_t active_lanes(const PacketRays& p) {
 // (every float operation rounds monotonically, so the extremes' results bound every lane's), so
 // no child a lane would enter is skipped. Children are visited nearest bound first; at a leaf each
 // lane takes the exact slab test of the leaf's box, and the lanes that enter it test its
-// primitives, as in traverse_packet. False (nothing done) when the signs differ across the packet
-// or the start is a leaf.
-template <int KX, int KY, int KZ>
+// primitives, as in traverse_packet. kAnyHit: a lane that finds a hit (its prim set) stops there
+// (its t becomes -inf), and the packet stops when all have. False (nothing done) when the signs
+// differ across the packet or the start is a leaf.
+template <int KX, int KY, int KZ, bool kAnyHit = false>
 bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
   if (bvh::is_leaf(start)) return false;
   const uint32_t active = active_lanes(p);
@@ -463,6 +464,15 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
       if (in_bits != 0) {
         const uint32_t first = bvh::leaf_first(cur.ref);
         packet_leaf<KX, KY, KZ>(tree, p, first, first + count, in_bits);
+        if constexpr (kAnyHit) {
+          bool all = true;
+          for (uint32_t b = active; b != 0; b &= b - 1) {
+            const int l = std::countr_zero(b);
+            if (p.prim[l] != kTriangle) p.t[l] = -std::numeric_limits<float>::infinity();
+            all = all && p.prim[l] != kTriangle;
+          }
+          if (all) goto done;
+        }
         t_max = farthest_hit();
       }
     }
@@ -503,6 +513,14 @@ void TraversePacket(const PrimTree& tree, PacketRays& packet, const bvh::Entry& 
   with_permutation(permutation, [&]<int KX, int KY, int KZ>() {
     if (tree.wide == nullptr || !traverse_frustum<KX, KY, KZ>(tree, packet, start.wide))
       traverse_packet<KX, KY, KZ>(tree, packet, start.binary);
+  });
+}
+
+bool OccludedPacket(const PrimTree& tree, PacketRays& packet, uint32_t start) {
+  Ray permutation;
+  permutation.kx = packet.kx, permutation.ky = packet.ky, permutation.kz = packet.kz;
+  return with_permutation(permutation, [&]<int KX, int KY, int KZ>() {
+    return tree.wide != nullptr && traverse_frustum<KX, KY, KZ, true>(tree, packet, start);
   });
 }
 
@@ -615,6 +633,7 @@ HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 HWY_EXPORT(PixelPacket);
 HWY_EXPORT(TileEntry);
+HWY_EXPORT(OccludedPacket);
 
 uint32_t tile_entry(const PrimTree& tree, const PixelRays& rays, int x0, int y0, int x1, int y1,
                     float tnear, float tmax, Cull cull) {
@@ -644,7 +663,10 @@ void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry&
   HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
 }
 
-void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start) {
+namespace {
+
+// A packet given ray by ray as the traversal reads it; lanes without a valid ray have t = -inf.
+PacketRays packed(const Packet& packet) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   PacketRays p;
   const Ray& r0 = packet.ray[0];
@@ -661,13 +683,32 @@ void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& sta
     if (!in) p.t[l] = -kInf;
     p.nodes[l] = p.tests[l] = 0;
   }
-  traverse_packet(tree, p, start);
+  return p;
+}
+
+// The packet's hits (as PacketRays found them) and counts back into `packet`.
+void unpack(const PacketRays& p, Packet& packet) {
   for (int l = 0; l < packet.size; ++l) {
     if (!packet.ray[l].valid) continue;
     packet.hit[l] = p.hit(l);
     packet.counts[l].nodes += p.nodes[l];
     packet.counts[l].tests += p.tests[l];
   }
+}
+
+}  // namespace
+
+void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start) {
+  PacketRays p = packed(packet);
+  traverse_packet(tree, p, start);
+  unpack(p, packet);
+}
+
+bool occluded_packet(const PrimTree& tree, Packet& packet, uint32_t start) {
+  PacketRays p = packed(packet);
+  if (!HWY_DYNAMIC_DISPATCH(OccludedPacket)(tree, p, start)) return false;
+  unpack(p, packet);
+  return true;
 }
 
 bool pixel_packet(const PixelRays& rays, int x, int y, int w, int h, float tnear, float tmax,

@@ -100,5 +100,9 @@ void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry&
 // The same for up to kPacket rays given one by one, which must share an axis permutation and a
 // culling mode.
 void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start);
+// Any hit of each lane's ray (a lane with one gets its hit's prim, and t -inf), the rays down the
+// wide tree from `start` together, by their frustum; they must share an axis permutation and a
+// culling mode, and have tnear >= 0. False (nothing done) when their direction signs differ.
+bool occluded_packet(const PrimTree& tree, Packet& packet, uint32_t start);
 
 }  // namespace vsd::raycast

@@ -41,7 +41,8 @@ constexpr Rgba8 kLevel[kExplainLevels] = {{255, 255, 255, 255}, {255, 220, 60, 2
                                           {150, 80, 230, 255},  {60, 170, 255, 255}};
 constexpr Rgba8 kBvhBackground{12, 14, 20, 255};
 
-struct TileCounts {
+// A cache line each: neighbouring tiles run on different threads.
+struct alignas(64) TileCounts {
   uint64_t hits = 0, nodes = 0, tests = 0;
 };
 
@@ -81,22 +82,29 @@ class RayCast final : public Algorithm {
     const double to_depth = 1.0 / scene_.space().scale;  // exact: the scale is a power of two
     const Cull cull = to_cull(options.cull);
     tbb::task_arena arena(arena_threads(options.threads));
+    // Plain pointers, so the per-pixel writes do not reload them through the captures.
+    int32_t* const face = frame.face.data();
+    float* const depth = frame.depth.data();
+    uint32_t* const visited = visited_.data();
+    TileCounts* const tile_counts = tile_counts_.data();
+    const raycast::RayScene& scene = scene_;
     arena.execute([&] {
       raycast::cast_primary(
-          scene_, view, cull,
-          [&](int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
-            TileCounts& tc = tile_counts_[size_t(tile)];
-            const size_t p = frame.pixel(x, y);
+          scene, view, cull,
+          [&scene, face, depth, visited, tile_counts, w, to_depth, count](
+              int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
+            TileCounts& tc = tile_counts[tile];
+            const size_t p = size_t(y) * size_t(w) + size_t(x);
             if (hit.prim != raycast::kTriangle) {
-              frame.face[p] = scene_.face_of(hit);
-              frame.depth[p] = float(double(hit.t) * to_depth);
+              face[p] = scene.face_of(hit);
+              depth[p] = float(double(hit.t) * to_depth);
               ++tc.hits;
             } else {
-              frame.face[p] = -1;
-              frame.depth[p] = std::numeric_limits<float>::infinity();
+              face[p] = -1;
+              depth[p] = std::numeric_limits<float>::infinity();
             }
             if (count) {
-              visited_[p] = counts.nodes;
+              visited[p] = counts.nodes;
               tc.nodes += counts.nodes;
               tc.tests += counts.tests;
             }

@@ -15,6 +15,7 @@
 #include <tbb/task_scheduler_observer.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "algorithms/raycast/query_rays.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
@@ -320,57 +321,80 @@ TEST(RayCastQuery, BatchesEqualSingleQueriesForAnyThreadCount) {
   for (size_t i = 0; i < n; ++i) EXPECT_EQ(t[i], q.first_hit(rays[i]).t);
 }
 
-// Coherent batches (which go down the tree in packets) answer exactly as single queries: rays
-// through the pixels of a camera, parallel rays on a grid, shadow rays from the points a camera
-// sees towards a light, each in image order, on a real mesh; plus the same rays shuffled (one at
-// a time) and runs that break coherence part way (tnear < 0, a reversed direction).
+// Coherent batches (whose runs of 16 go down the tree as packets) answer as single queries: rays
+// from a camera through a fine grid, parallel rays on a fine grid, and shadow rays from the points
+// the camera rays hit towards a light, each in image order, on a real mesh; the same rays
+// shuffled; and runs broken part way (tnear < 0, a reversed direction). Most runs of the coherent
+// batches do form packets (query_packet), and no shuffled one does. (Two faces exactly tied in t
+// could resolve either way; bunny00 has none along these rays.)
 TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
   const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
   ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
   const Scene s = load_scene(path);
   const SceneQuery q(s);
+  raycast::RayScene rs;
+  rs.build(s);
   const Bounds b = s.bounds();
   const glm::dvec3 c = b.center();
   const double r = b.radius();
-  std::vector<std::vector<Ray>> batches;
+  // 256 x 256 rays over the middle of the mesh: neighbours 1/512 of its radius apart.
+  constexpr int kSide = 256;
+  const auto at = [&](int x, int y, double z) {
+    return c + glm::dvec3((x - kSide / 2) * r / 512, (kSide / 2 - y) * r / 512, z * r);
+  };
+  const glm::dvec3 eye = c + glm::dvec3(0.05, 0.1, 2.5) * r;
   std::vector<Ray> camera, grid, shadow;
-  const glm::dvec3 eye = c + glm::dvec3(0.3, 0.4, 2.5) * r;
-  for (int y = 0; y < 64; ++y) {
-    for (int x = 0; x < 64; ++x) {
-      const glm::dvec3 target = c + glm::dvec3(x / 32.0 - 1, 1 - y / 32.0, 0) * r;
-      camera.push_back({eye, target - eye, 0, 10});
-      grid.push_back({c + glm::dvec3(x / 32.0 - 1, 1 - y / 32.0, 3) * r, {0, 0, -1}, 0, 10 * r});
+  for (int y = 0; y < kSide; ++y) {
+    for (int x = 0; x < kSide; ++x) {
+      camera.push_back({eye, at(x, y, 0) - eye, 0, 10});
+      grid.push_back({at(x, y, 3), {0, 0, -1}, 0, 10 * r});
     }
   }
   for (const Ray& ray : camera) {
     const RayHit h = q.first_hit(ray);
     if (h.hit()) shadow.push_back({h.point + h.normal * (1e-4 * r), {-0.3, 1, 0.2}, 0, 10 * r});
   }
-  batches = {camera, grid, shadow};
   std::vector<Ray> shuffled = camera;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
-  batches.push_back(shuffled);
   std::vector<Ray> broken = grid;
   for (size_t i = 5; i < broken.size(); i += 37) broken[i].tnear = -1;
   for (size_t i = 9; i < broken.size(); i += 41) broken[i].direction = -broken[i].direction;
-  batches.push_back(broken);
-  for (const std::vector<Ray>& rays : batches) {
+  struct Batch {
+    const char* name;
+    const std::vector<Ray>& rays;
+    double packed_at_least, packed_at_most;  // shares of the runs that form packets
+  };
+  for (const Batch& batch : {Batch{"camera", camera, 0.9, 1.0}, Batch{"grid", grid, 0.9, 1.0},
+                             Batch{"shadow", shadow, 0.5, 1.0}, Batch{"shuffled", shuffled, 0, 0},
+                             Batch{"broken", broken, 0.3, 0.9}}) {
+    SCOPED_TRACE(batch.name);
+    const std::vector<Ray>& rays = batch.rays;
     const size_t n = rays.size();
+    size_t runs = 0, packed = 0;
+    for (size_t first = 0; first < n; first += raycast::kPacket, ++runs) {
+      raycast::Packet packet;
+      packed += raycast::query_packet(rs, rays, first, std::min(n - first, size_t(16)), packet);
+    }
+    EXPECT_GE(double(packed), batch.packed_at_least * double(runs));
+    EXPECT_LE(double(packed), batch.packed_at_most * double(runs));
     std::vector<int32_t> face(n);
     std::vector<double> t(n);
     std::vector<glm::dvec3> point(n);
     std::vector<uint8_t> occ(n);
     q.first_hit(rays, {.face = face, .t = t, .point = point}, 2);
     q.occluded(rays, occ, 2);
-    size_t hits = 0, wrong = 0;
+    size_t hits = 0, occluded = 0, wrong = 0;
     for (size_t i = 0; i < n; ++i) {
       const RayHit one = q.first_hit(rays[i]);
-      wrong += face[i] != one.face || t[i] != one.t || point[i] != one.point ||
-               (occ[i] != 0) != q.occluded(rays[i]);
+      const bool blocked = q.occluded(rays[i]);
+      wrong +=
+          face[i] != one.face || t[i] != one.t || point[i] != one.point || (occ[i] != 0) != blocked;
       hits += one.hit();
+      occluded += blocked;
     }
     EXPECT_EQ(wrong, 0u) << "of " << n << " rays";
     EXPECT_GT(hits, 0u);
+    EXPECT_GT(occluded, 0u);
   }
 }
 

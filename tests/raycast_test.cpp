@@ -225,8 +225,8 @@ TEST(RayCast, PacketsOffGiveTheSameFrame) {
 
 // Where a tile's packets start (tile_entry: the wide tree walked with the tile's corner rays as one
 // frustum) holds everything its rays can hit: every pixel of the frame, packets on and off, is
-// what its ray finds from the root alone. Views: framed, from inside the mesh, close up along an
-// axis (rays with zero components), orthographic, and a wide angle whose tiles straddle axes.
+// what its ray finds from the root alone. Four views: framed; from inside the mesh at a wide angle
+// (tiles straddle axes); close up along an axis (rays with zero components); orthographic.
 TEST(RayCast, TilesStartWhereNothingTheirRaysHitIsLost) {
   const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
   ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <utility>
 #include <vector>
@@ -19,8 +20,37 @@
 
 namespace vsd {
 
+// construct() without arguments default-initialises: a trivial element is left unwritten for the
+// code that fills it (std::allocator would zero it first).
+struct DefaultInitConstruct {
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      ::new (static_cast<void*>(p)) U;
+    } else {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+  }
+};
+
+// std::allocator's memory with default-initialising construct(): for arrays of any size that are
+// filled right after they grow, where whole huge pages would waste memory (many per-chunk
+// arrays of a megabyte or so).
 template <class T>
-struct HugePageAllocator {
+struct DefaultInitAllocator : std::allocator<T>, DefaultInitConstruct {
+  using value_type = T;
+  DefaultInitAllocator() = default;
+  template <class U>
+  explicit DefaultInitAllocator(const DefaultInitAllocator<U>&) {}
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using DefaultInitConstruct::construct;
+};
+
+template <class T>
+struct HugePageAllocator : DefaultInitConstruct {
   using value_type = T;
   static constexpr size_t kHuge = size_t(1) << 21;
   static constexpr size_t kThreshold = size_t(1) << 18;
@@ -40,14 +70,6 @@ struct HugePageAllocator {
     madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
 #endif
     return static_cast<T*>(p);
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    if constexpr (sizeof...(Args) == 0) {
-      ::new (static_cast<void*>(p)) U;
-    } else {
-      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    }
   }
   void deallocate(T* p, size_t n) {
     if (n * sizeof(T) < kThreshold) {

@@ -45,9 +45,10 @@ struct RasterTriangle {
   double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }
 };
 
-// Set-up triangles. A HugeVector, whose emplace_back() leaves the record unwritten for the set-up
-// to fill (a std::vector zeroes it first).
-using RasterTriangles = HugeVector<RasterTriangle>;
+// Set-up triangles, whose emplace_back() leaves the record unwritten for the set-up to fill (a
+// plain std::vector zeroes it first). Not a HugeVector: the rasteriser keeps one per chunk of
+// 8192 primitives, about a megabyte each, and huge pages would double that.
+using RasterTriangles = std::vector<RasterTriangle, DefaultInitAllocator<RasterTriangle>>;
 
 // Per-view constants of the viewport transform.
 struct Viewport {

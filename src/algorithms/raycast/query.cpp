@@ -13,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "algorithms/raycast/primary.hpp"
+#include "algorithms/raycast/query_rays.hpp"
 #include "core/threads.hpp"
 #include "vsd/error.hpp"
 
@@ -26,30 +27,50 @@ using raycast::RayCounts;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// The ray for the float tests and its bounds: tnear rounded down, hit.t just above tmax rounded
-// up (the traversal keeps t < hit.t, so tmax stays inclusive). Invalid (no hit) for a NaN bound
-// or tnear > tmax.
-struct Prepared {
-  raycast::Ray ray;
-  float tmax;
-};
+using Prepared = raycast::QueryRay;
 
-// `space`: the ray caster's (RayScene::space), which the origin moves into before rounding; its
-// distances are the world's times its scale.
-Prepared prepare(const Ray& r, const raycast::RaySpace& space) {
+}  // namespace
+
+namespace raycast {
+
+QueryRay prepare_query(const vsd::Ray& r, const RaySpace& space) {
   const double near = r.tnear * space.scale, far = r.tmax * space.scale;
   float tnear = static_cast<float>(near);
   if (double(tnear) > near) tnear = std::nextafter(tnear, -kInf);
   float tmax = static_cast<float>(far);
   if (double(tmax) < far) tmax = std::nextafter(tmax, kInf);
-  Prepared p{raycast::make_ray(glm::vec3(space.to_ray(r.origin)), glm::vec3(r.direction), tnear,
-                               Cull::kNone),
-             std::nextafter(tmax, kInf)};
+  QueryRay p{
+      make_ray(glm::vec3(space.to_ray(r.origin)), glm::vec3(r.direction), tnear, Cull::kNone),
+      std::nextafter(tmax, kInf)};
   if (!(r.tnear <= r.tmax)) p.ray.valid = false;
   return p;
 }
 
-}  // namespace
+bool query_packet(const RayScene& scene, std::span<const vsd::Ray> rays, size_t first, size_t n,
+                  Packet& packet) {
+  const glm::dvec3 d0 = glm::normalize(rays[first].direction);
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  packet.size = int(n);
+  for (size_t i = 0; i < n; ++i) {
+    const vsd::Ray& r = rays[first + i];
+    const QueryRay p = prepare_query(r, scene.space());
+    // Packets need tnear >= 0 (their slab test does not widen a negative far distance).
+    if (!p.ray.valid || !(p.ray.tnear >= 0) ||
+        !(glm::dot(glm::normalize(r.direction), d0) >= 0.999)) {
+      return false;
+    }
+    lo = glm::min(lo, glm::dvec3(p.ray.org)), hi = glm::max(hi, glm::dvec3(p.ray.org));
+    packet.ray[i] = p.ray;
+    packet.hit[i] = Hit{};
+    packet.hit[i].t = p.tmax;
+    packet.counts[i] = RayCounts{};
+  }
+  const bvh::Box& box = scene.wide_bvh().root_box;
+  const double extent = glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo));
+  return glm::length(hi - lo) <= extent / 64;
+}
+
+}  // namespace raycast
 
 struct SceneQuery::Impl {
   raycast::RayScene scene;
@@ -61,7 +82,7 @@ struct SceneQuery::Impl {
 
   // A query ray prepared for the ray caster's space (RayScene::space), and its nearest (kAnyHit:
   // any) hit within its bounds.
-  Prepared prepared(const Ray& ray) const { return prepare(ray, scene.space()); }
+  Prepared prepared(const Ray& ray) const { return raycast::prepare_query(ray, scene.space()); }
   // A hit's t along the caller's ray.
   double world_t(const Hit& h) const { return double(h.t) / scene.space().scale; }
   template <bool kAnyHit>
@@ -101,33 +122,6 @@ struct SceneQuery::Impl {
       arena = &arenas.try_emplace(n, n).first->second;
     }
     arena->execute(f);
-  }
-
-  // Rays [first, first + n) of a batch, n <= kPacket, prepared as one packet (hits at their
-  // bounds) when they are coherent enough to go down the tree together: tnear >= 0, directions
-  // within about 2.5 degrees of the first's and origins within 1/64 of the scene's extent of each
-  // other, so their frustum stays tight. False for rays that should go one at a time.
-  bool packet(std::span<const Ray> rays, size_t first, size_t n, raycast::Packet& packet) const {
-    const glm::dvec3 d0 = glm::normalize(rays[first].direction);
-    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-    packet.size = int(n);
-    for (size_t i = 0; i < n; ++i) {
-      const Ray& r = rays[first + i];
-      const Prepared p = prepared(r);
-      // Packets need tnear >= 0 (their slab test does not widen a negative far distance).
-      if (!p.ray.valid || !(p.ray.tnear >= 0) ||
-          !(glm::dot(glm::normalize(r.direction), d0) >= 0.999)) {
-        return false;
-      }
-      lo = glm::min(lo, glm::dvec3(p.ray.org)), hi = glm::max(hi, glm::dvec3(p.ray.org));
-      packet.ray[i] = p.ray;
-      packet.hit[i] = Hit{};
-      packet.hit[i].t = p.tmax;
-      packet.counts[i] = RayCounts{};
-    }
-    const bvh::Box& box = scene.wide_bvh().root_box;
-    const double extent = glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo));
-    return glm::length(hi - lo) <= extent / 64;
   }
 
   // body(first, count) over [0, n) in runs of kPacket (the last maybe shorter), in parallel.
@@ -262,7 +256,7 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
   // what its ray finds alone); the runs are fixed by index, so nothing depends on the threads.
   impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
     raycast::Packet packet;
-    if (impl_->packet(rays, first, n, packet)) {
+    if (raycast::query_packet(impl_->scene, rays, first, n, packet)) {
       scene.intersect(packet, bvh::Entry{});
       for (size_t k = 0; k < n; ++k) {
         write(first + k, packet.ray[k], packet.hit[k], packet.hit[k].prim != raycast::kTriangle);
@@ -285,7 +279,8 @@ void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int
   }
   impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
     raycast::Packet packet;
-    if (impl_->packet(rays, first, n, packet) && impl_->scene.occluded(packet)) {
+    if (raycast::query_packet(impl_->scene, rays, first, n, packet) &&
+        impl_->scene.occluded(packet)) {
       for (size_t k = 0; k < n; ++k) out[first + k] = packet.hit[k].prim != raycast::kTriangle;
       return;
     }

@@ -550,7 +550,8 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
     }
   }
   // The permutation of lane 0's ray (make_ray's); every lane must have it.
-  const Ray r0 = p.ray(0);
+  const Ray r0 = make_ray({p.org[0][0], p.org[1][0], p.org[2][0]},
+                          {p.dir[0][0], p.dir[1][0], p.dir[2][0]}, tnear, cull);
   if (!r0.valid) return false;
   p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz;
   p.keep_sign = static_cast<int8_t>(static_cast<int>(cull) * kFrontSign);

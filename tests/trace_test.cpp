@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <thread>
 #include <vector>
 
@@ -327,6 +328,42 @@ TEST(RayTrace, ColourDoesNotDependOnThreads) {
       ASSERT_EQ(one.color[p].b, many.color[p].b) << p;
     }
     EXPECT_EQ(one.stats.get("trace_rays"), many.stats.get("trace_rays"));
+  }
+}
+
+// With one sample per pixel the camera's rays go in 4 x 4 packets and the sun's shadow rays from
+// their hits too: the same colours, bit for bit, and the same ray counts as one ray at a time
+// (packets=off), at depth 0 and 3, for opaque scenes (packet shadow rays), a scene with glass
+// (shadows filtered one at a time), one with an infinite plane (no packet shadows), culled, and
+// on a picture whose size is not a multiple of 4; and on armadillo's shadow on itself.
+TEST(RayTrace, PacketsGiveTheSameColoursAndCounts) {
+  const std::string dir = std::string(VSD_SOURCE_DIR) + "/scenes/";
+  const std::string mesh = std::string(VSD_MESH_DIR) + "/armadillo.off";
+  ASSERT_TRUE(std::filesystem::exists(mesh)) << "run `make deps` to fetch CGAL's meshes";
+  std::vector<Scene> scenes = {load_scene(dir + "mirror_and_glass.json"),
+                               load_scene(dir + "plane_and_spheres.json"),
+                               load_scene(dir + "village.json"), load_scene(mesh), default_scene()};
+  for (const Scene& s : scenes) {
+    for (const int depth : {0, 3}) {
+      for (const CullMode cull : {CullMode::kNone, CullMode::kBack}) {
+        SCOPED_TRACE(testing::Message() << "depth " << depth << " cull " << int(cull));
+        const View v = test::framed(s, 141, 87);
+        RenderOptions o = traced(1, depth, 2);
+        o.cull = cull;
+        const Frame packets = render(s, v, o);
+        o.params["packets"] = "off";
+        const Frame single = render(s, v, o);
+        ASSERT_EQ(packets.color.size(), single.color.size());
+        size_t differ = 0;
+        for (size_t p = 0; p < packets.color.size(); ++p) {
+          differ += packets.color[p].r != single.color[p].r ||
+                    packets.color[p].g != single.color[p].g ||
+                    packets.color[p].b != single.color[p].b;
+        }
+        EXPECT_EQ(differ, 0u);
+        EXPECT_EQ(packets.stats.get("trace_rays"), single.stats.get("trace_rays"));
+      }
+    }
   }
 }
 

@@ -144,7 +144,8 @@ class RayCast final : public Algorithm {
     }
     if (options.samples > 1 || options.max_depth > 0) {
       const auto start = std::chrono::steady_clock::now();
-      s.set("trace_rays", double(tracer_.render(scene_, view, options, cull, frame)));
+      s.set("trace_rays", double(tracer_.render(scene_, view, options, cull,
+                                                option(options, "packets") == "on", frame)));
       s.set("trace_ms",
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
@@ -287,7 +288,8 @@ const AlgorithmInfo& raycast_info() {
     // The frame's; with counts (--stats, --explain) 4 more, the nodes visited per pixel.
     c.bytes_per_pixel = 12;
     c.options = {{"packets",
-                  "primary rays in 4 x 4 SIMD packets down the binary tree, or one at a time down "
+                  "primary rays in 4 x 4 SIMD packets down the 8-wide tree by their frustum, or "
+                  "one at a time down "
                   "the 8-wide tree (the frame is the same; the statistics differ)",
                   {"on", "off"},
                   "on"}};

@@ -129,7 +129,7 @@ void Tracer::build(const Scene& scene) {
 }
 
 glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
-                         const glm::dvec3& n) const {
+                         const glm::dvec3& n, double sun) const {
   const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
   // Shadow rays leave from off the surface (by its error bound, offset_origin), so they cannot
   // shadow it themselves: the origin is the same for every light, on n's side.
@@ -160,7 +160,10 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const Surface
   if (len > 0) {
     const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
     const double cos = glm::dot(n, to_light);
-    if (cos > 0) light += glm::dvec3(light_.color) * (1 - ambient) * cos * visible(to_light, kFar);
+    if (cos > 0) {
+      light += glm::dvec3(light_.color) * (1 - ambient) * cos *
+               (sun >= 0 ? sun : visible(to_light, kFar));
+    }
   }
   for (const PointLight& l : point_lights_) {
     // Light positions are in the world; the tracer works in the ray space (RayScene::space), whose
@@ -183,7 +186,13 @@ glm::dvec3 Tracer::radiance(const Context& c, const Ray& ray, float tmax, int de
   Hit hit;
   hit.t = tmax;
   RayCounts counts;
-  if (!c.rays.intersect<false>(ray, hit, counts)) return background_;
+  c.rays.intersect<false>(ray, hit, counts);
+  return shade(c, ray, hit, depth, -1);
+}
+
+glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int depth,
+                         double sun) const {
+  if (hit.prim == kTriangle) return background_;
   const SurfacePoint s = c.rays.surface_point(ray, hit);
   const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
   const bool entering = glm::dot(s.normal, d) < 0;
@@ -192,9 +201,9 @@ glm::dvec3 Tracer::radiance(const Context& c, const Ray& ray, float tmax, int de
   const double kr = m.kr, kt = m.kt, kd = 1.0 - kr - kt;
   // At the depth limit the mirror and refracted shares fall back to the Lambert colour, so
   // max_depth 0 gives the flat shading with shadows.
-  if (depth >= c.max_depth || kd == 1) return local(c, m.base, s, nf);
+  if (depth >= c.max_depth || kd == 1) return local(c, m.base, s, nf, sun);
   glm::dvec3 color(0.0);
-  if (kd > 0) color += kd * local(c, m.base, s, nf);
+  if (kd > 0) color += kd * local(c, m.base, s, nf, sun);
   // Culling applies to the camera's rays only: a mirror or a lens sees every face.
   const auto spawn = [&](const glm::dvec3& w) {
     return make_ray(offset_origin(s, w), glm::vec3(w), kLeaving, Cull::kNone);
@@ -218,8 +227,57 @@ glm::dvec3 Tracer::radiance(const Context& c, const Ray& ray, float tmax, int de
   return color;
 }
 
+bool Tracer::sun_ray(const Context& c, const Ray& ray, const Hit& hit, Ray& shadow) const {
+  const double len = glm::length(glm::dvec3(light_.direction));
+  if (hit.prim == kTriangle || any_transmissive_ || !(len > 0)) return false;
+  // shade()'s way to local() at depth 0, and local()'s to the sun's shadow ray.
+  const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
+  const double kd = 1.0 - m.kr - m.kt;
+  if (!(0 >= c.max_depth || kd == 1 || kd > 0)) return false;
+  const SurfacePoint s = c.rays.surface_point(ray, hit);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
+  const glm::dvec3 nf = glm::dot(s.normal, d) < 0 ? s.normal : -s.normal;
+  const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
+  if (!(glm::dot(nf, to_light) > 0)) return false;
+  shadow = make_ray(offset_origin(s, nf), glm::vec3(to_light), kLeaving, Cull::kNone);
+  return true;
+}
+
+bool Tracer::trace_block(const Context& c, const PixelRays& pixel, int x, int y, int w, int h,
+                         float tnear, float tmax, Cull cull, Frame& frame) const {
+  PacketRays p;
+  if (!pixel_packet(pixel, x, y, w, h, tnear, tmax, cull, p)) return false;
+  c.rays.intersect(p, bvh::Entry{});
+  c.count += uint64_t(w) * uint64_t(h);
+  // The sun's shadow rays from the hits, together: they share a direction and start close.
+  double sun[kPacket];
+  Packet shadow;
+  int lane_of[kPacket];
+  for (int l = 0; l < kPacket; ++l) {
+    sun[l] = -1;
+    Ray r;
+    if (l % 4 < w && l / 4 < h && sun_ray(c, p.ray(l), p.hit(l), r)) {
+      lane_of[shadow.size] = l;
+      shadow.ray[shadow.size] = r;
+      shadow.hit[shadow.size].t = kFar;
+      ++shadow.size;
+    }
+  }
+  if (shadow.size > 0 && c.rays.occluded(shadow)) {
+    c.count += uint64_t(shadow.size);
+    for (int k = 0; k < shadow.size; ++k)
+      sun[lane_of[k]] = shadow.hit[k].prim != kTriangle ? 0.0 : 1.0;
+  }
+  for (int l = 0; l < kPacket; ++l) {
+    if (l % 4 >= w || l / 4 >= h) continue;
+    frame.color[frame.pixel(x + l % 4, y + l / 4)] =
+        encode_srgb(shade(c, p.ray(l), p.hit(l), 0, sun[l]));
+  }
+  return true;
+}
+
 uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOptions& options,
-                        Cull cull, Frame& frame) const {
+                        Cull cull, bool packets, Frame& frame) const {
   const int w = view.width, h = view.height;
   const int n = std::max(1, options.samples);
   const PixelRays pixel(view, rays.space());
@@ -229,6 +287,28 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
   std::vector<uint64_t> row_rays(size_t(h), 0);
   ProgressReporter progress(options.progress, h);
   tbb::task_arena arena(arena_threads(options.threads));
+  if (packets && n == 1) {  // strips of four rows, in 4 x 4 blocks
+    arena.execute([&] {
+      tbb::parallel_for(0, (h + 3) / 4, [&](int strip) {
+        const int y = strip * 4, bh = std::min(4, h - y);
+        const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
+        for (int x = 0; x < w; x += 4) {
+          const int bw = std::min(4, w - x);
+          if (trace_block(c, pixel, x, y, bw, bh, tnear, tmax, cull, frame)) continue;
+          for (int yy = y; yy < y + bh; ++yy) {
+            for (int xx = x; xx < x + bw; ++xx) {
+              frame.color[frame.pixel(xx, yy)] =
+                  encode_srgb(radiance(c, pixel.ray(xx, yy, tnear, cull), tmax, 0));
+            }
+          }
+        }
+        for (int k = 0; k < bh; ++k) progress.step();
+      });
+    });
+    uint64_t total = 0;
+    for (uint64_t r : row_rays) total += r;
+    return total;
+  }
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
       const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};

@@ -34,18 +34,31 @@ class Tracer {
   // Fills frame.color (frame already has the view's size) with options.samples^2 rays per pixel
   // traced to options.max_depth bounces, sRGB-encoded. Returns the number of rays cast (primary,
   // secondary and shadow rays).
-  // `cull` applies to the camera's rays.
+  // `cull` applies to the camera's rays. With `packets` and one sample per pixel, the camera's
+  // rays go in 4 x 4 packets, and so do the directional light's shadow rays from their hits (the
+  // same colours and ray counts as one at a time).
   uint64_t render(const RayScene& rays, const View& view, const RenderOptions& options, Cull cull,
-                  Frame& frame) const;
+                  bool packets, Frame& frame) const;
 
  private:
   struct Context;
   // The colour seen along `ray` (prepared with its culling and tnear) up to tmax.
   glm::dvec3 radiance(const Context& c, const Ray& ray, float tmax, int depth) const;
+  // The colour at `hit`, which `ray` found (prim kTriangle: none, the background). `sun` >= 0 is
+  // the directional light's visibility from the hit, already found (in a packet); < 0 casts its
+  // shadow ray here.
+  glm::dvec3 shade(const Context& c, const Ray& ray, const Hit& hit, int depth, double sun) const;
   // The Lambert colour at surface point s, lit from the side `n` (s's normal or its negation)
-  // faces.
+  // faces; `sun` as for shade().
   glm::dvec3 local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
-                   const glm::dvec3& n) const;
+                   const glm::dvec3& n, double sun) const;
+  // Where the directional light's shadow ray from `hit` starts and goes, and whether local()
+  // casts it at all (shade() at depth 0 calls local() there, and the light faces the surface).
+  bool sun_ray(const Context& c, const Ray& ray, const Hit& hit, Ray& shadow) const;
+  // The camera's rays of the 4 x 4 pixels at (x, y) (w x h of them inside the picture), one
+  // sample each, into frame.color; false when they cannot go as one packet.
+  bool trace_block(const Context& c, const PixelRays& pixel, int x, int y, int w, int h,
+                   float tnear, float tmax, Cull cull, Frame& frame) const;
 
   // A material as the tracer uses it, weights clamped to a valid split.
   struct Surface {

@@ -3,7 +3,7 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 //                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
-//                  [--city N]
+//                  [--city N] [--png OUT]
 //
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
@@ -33,6 +33,7 @@
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
+#include "vsd/shade.hpp"
 
 namespace {
 
@@ -104,6 +105,11 @@ int run(const Args& args) {
   }
   mesa.read(theirs);
   const vsd::Agreement agreement = vsd::compare(ours, theirs, 1e-3);
+  if (!args.png.empty()) {  // vsd's picture of what was timed
+    vsd::Frame picture = ours;
+    vsd::shade(picture, scene, view, vsd::ShadeMode::kLambert);
+    vsd::write_png(args.png, picture);
+  }
 
   for (int i = 0; i < args.frames; ++i) {
     // Alternate who goes first, so neither always runs on a cache the other warmed.
@@ -161,7 +167,7 @@ int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
-      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N]",
+      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--png OUT]",
       [&](Args& args) {
         args.frames = 20;
         args.mesh_optional = true;

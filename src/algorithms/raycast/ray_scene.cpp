@@ -176,6 +176,21 @@ SurfacePoint RayScene::surface_point(const Ray& ray, const Hit& hit) const {
   return {point, error, normal(hit, point)};
 }
 
+namespace {
+
+// Whether the packet's rays can go down the tree together: valid, with one axis permutation and
+// culling mode.
+bool together(const Packet& packet) {
+  const Ray& r0 = packet.ray[0];
+  for (int l = 0; l < packet.size; ++l) {
+    const Ray& r = packet.ray[l];
+    if (!r.valid || r.kx != r0.kx || r.ky != r0.ky || r.keep_sign != r0.keep_sign) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   if (!planes_.empty()) {
     for (int l = 0; l < packet.size; ++l) {
@@ -184,13 +199,7 @@ void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
     }
   }
   if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
-  bool together = true;
-  const Ray& r0 = packet.ray[0];
-  for (int l = 0; l < packet.size; ++l) {
-    const Ray& r = packet.ray[l];
-    together = together && r.valid && r.kx == r0.kx && r.ky == r0.ky && r.keep_sign == r0.keep_sign;
-  }
-  if (together) return traverse_packet(tree(), packet, start);
+  if (together(packet)) return traverse_packet(tree(), packet, start);
   for (int l = 0; l < packet.size; ++l) {
     if (packet.ray[l].valid)
       traverse(tree(), packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
@@ -213,14 +222,9 @@ void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
 }
 
 bool RayScene::occluded(Packet& packet) const {
-  if (!planes_.empty() || packet.size == 0) return false;
-  const Ray& r0 = packet.ray[0];
+  if (!planes_.empty() || packet.size == 0 || !together(packet)) return false;
   for (int l = 0; l < packet.size; ++l) {
-    const Ray& r = packet.ray[l];
-    if (!r.valid || r.kx != r0.kx || r.ky != r0.ky || r.keep_sign != r0.keep_sign ||
-        !(r.tnear >= 0)) {
-      return false;
-    }
+    if (!(packet.ray[l].tnear >= 0)) return false;
   }
   if (wide_.nodes.empty()) return true;  // nothing to hit: every hit stays kTriangle
   return occluded_packet(tree(), packet, 0);

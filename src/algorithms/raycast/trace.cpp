@@ -50,6 +50,11 @@ constexpr float kLeaving = std::numeric_limits<float>::denorm_min();
 // Transmissive surfaces a shadow ray passes before the light counts as blocked.
 constexpr int kMaxShadowCrossings = 16;
 
+// The surface's normal on the side a ray along `dir` arrives from.
+glm::dvec3 facing(const glm::dvec3& normal, const glm::dvec3& dir) {
+  return glm::dot(normal, dir) < 0 ? normal : -normal;
+}
+
 }  // namespace
 
 double schlick_fresnel(double cos_i, double n1, double n2) {
@@ -196,12 +201,10 @@ glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int d
   const SurfacePoint s = c.rays.surface_point(ray, hit);
   const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
   const bool entering = glm::dot(s.normal, d) < 0;
-  const glm::dvec3 nf = entering ? s.normal : -s.normal;  // the side the ray arrives from
+  const glm::dvec3 nf = facing(s.normal, d);
   const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
-  const double kr = m.kr, kt = m.kt, kd = 1.0 - kr - kt;
-  // At the depth limit the mirror and refracted shares fall back to the Lambert colour, so
-  // max_depth 0 gives the flat shading with shadows.
-  if (depth >= c.max_depth || kd == 1) return local(c, m.base, s, nf, sun);
+  const double kr = m.kr, kt = m.kt, kd = m.diffuse();
+  if (m.local_only(depth, c.max_depth)) return local(c, m.base, s, nf, sun);
   glm::dvec3 color(0.0);
   if (kd > 0) color += kd * local(c, m.base, s, nf, sun);
   // Culling applies to the camera's rays only: a mirror or a lens sees every face.
@@ -232,11 +235,9 @@ bool Tracer::sun_ray(const Context& c, const Ray& ray, const Hit& hit, Ray& shad
   if (hit.prim == kTriangle || any_transmissive_ || !(len > 0)) return false;
   // shade()'s way to local() at depth 0, and local()'s to the sun's shadow ray.
   const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
-  const double kd = 1.0 - m.kr - m.kt;
-  if (!(0 >= c.max_depth || kd == 1 || kd > 0)) return false;
+  if (!m.local_only(0, c.max_depth) && !(m.diffuse() > 0)) return false;
   const SurfacePoint s = c.rays.surface_point(ray, hit);
-  const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
-  const glm::dvec3 nf = glm::dot(s.normal, d) < 0 ? s.normal : -s.normal;
+  const glm::dvec3 nf = facing(s.normal, glm::normalize(glm::dvec3(ray.dir)));
   const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
   if (!(glm::dot(nf, to_light) > 0)) return false;
   shadow = make_ray(offset_origin(s, nf), glm::vec3(to_light), kLeaving, Cull::kNone);
@@ -305,30 +306,28 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
         for (int k = 0; k < bh; ++k) progress.step();
       });
     });
-    uint64_t total = 0;
-    for (uint64_t r : row_rays) total += r;
-    return total;
-  }
-  arena.execute([&] {
-    tbb::parallel_for(0, h, [&](int y) {
-      const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
-      for (int x = 0; x < w; ++x) {
-        glm::dvec3 sum(0.0);
-        for (int j = 0; j < n; ++j) {
-          for (int i = 0; i < n; ++i) {
-            // PixelRays puts pixel centres at integer coordinates.
-            const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
-            const Ray ray = make_ray(glm::vec3(pixel.origin(sx, sy)),
-                                     glm::vec3(pixel.direction(sx, sy)), tnear, cull);
-            sum += radiance(c, ray, tmax, 0);
+  } else {
+    arena.execute([&] {
+      tbb::parallel_for(0, h, [&](int y) {
+        const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
+        for (int x = 0; x < w; ++x) {
+          glm::dvec3 sum(0.0);
+          for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+              // PixelRays puts pixel centres at integer coordinates.
+              const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
+              const Ray ray = make_ray(glm::vec3(pixel.origin(sx, sy)),
+                                       glm::vec3(pixel.direction(sx, sy)), tnear, cull);
+              sum += radiance(c, ray, tmax, 0);
+            }
           }
+          sum /= double(n * n);
+          frame.color[frame.pixel(x, y)] = encode_srgb(sum);
         }
-        sum /= double(n * n);
-        frame.color[frame.pixel(x, y)] = encode_srgb(sum);
-      }
-      progress.step();
+        progress.step();
+      });
     });
-  });
+  }
   uint64_t total = 0;
   for (uint64_t r : row_rays) total += r;
   return total;

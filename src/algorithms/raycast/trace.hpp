@@ -64,6 +64,10 @@ class Tracer {
   struct Surface {
     glm::dvec3 base;
     double kr, kt, ior;
+    double diffuse() const { return 1.0 - kr - kt; }
+    // Whether a hit at `depth` takes the Lambert colour alone: at the depth limit the mirror and
+    // refracted shares fall back to it (so max_depth 0 gives the flat shading with shadows).
+    bool local_only(int depth, int max_depth) const { return depth >= max_depth || diffuse() == 1; }
   };
   // Per face id, its surface: an index per face (4 bytes where a Surface takes 48, and the table
   // is made for every scene the ray caster builds, traced or not) into one Surface per material.

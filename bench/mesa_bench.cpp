@@ -3,12 +3,14 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 //                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
-//                  [--city N] [--png OUT]
+//                  [--city N] [--png OUT] [--profile-frames N]
 //
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
 // (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
 // --city N generates a city of N x N blocks (city.hpp) seen from street level.
+// --profile-frames N renders N more vsd frames alone after the race, untimed, so that a profiler
+// (perf record) sees vsd's frame rather than the set-up and llvmpipe.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
 // the read-back of both buffers (llvmpipe renders into its own tiles, so reading them is part of
@@ -38,7 +40,7 @@
 namespace {
 
 struct Args : vsd::bench::Args {
-  int random = 0, area = 10, city = 0;
+  int random = 0, area = 10, city = 0, profile_frames = 0;
   bool front_to_back = false, fill = false;
 };
 using vsd::bench::Clock;
@@ -123,6 +125,7 @@ int run(const Args& args) {
       }
     }
   }
+  for (int i = 0; i < args.profile_frames; ++i) zbuffer->render(view, options, ours);
   const Timing v = vsd::bench::summarise(vsd_ms), m = vsd::bench::summarise(mesa_ms),
                md = vsd::bench::summarise(mesa_draw_ms);
   const double ratio = m.median / v.median, draw_ratio = md.median / v.median;
@@ -167,7 +170,8 @@ int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
-      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--png OUT]",
+      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--png OUT] "
+      "[--profile-frames N]",
       [&](Args& args) {
         args.frames = 20;
         args.mesh_optional = true;
@@ -175,7 +179,8 @@ int main(int argc, char** argv) {
                                {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
                                 {{"--random-triangles", &args.random, 1},
                                  {"--triangle-area", &args.area, 1},
-                                 {"--city", &args.city, 1}}});
+                                 {"--city", &args.city, 1},
+                                 {"--profile-frames", &args.profile_frames, 0}}});
         if (int(!args.mesh.empty()) + int(args.random > 0) + int(args.city > 0) != 1) {
           throw vsd::Error("give a MESH, --random-triangles N or --city N (one of them)");
         }

@@ -3,11 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <vector>
+
+#include <hwy/targets.h>
 
 #include "core/ray_generator.hpp"
 #include "raster/rasterizer.hpp"
 #include "raster/triangle_setup.hpp"
+#include "raster/vertex_simd.hpp"
+#include "simd_targets.hpp"
 #include "test_util.hpp"
 
 namespace vsd {
@@ -121,6 +127,66 @@ std::vector<glm::vec3> pixels_to_world(std::initializer_list<glm::vec2> pixels) 
   std::vector<glm::vec3> w;
   for (const glm::vec2& p : pixels) w.emplace_back(p.x, -p.y, 0.0f);
   return w;
+}
+
+// The per-vertex stage in SIMD gives project_vertex's clip position, outcode and (where the
+// outcode is 0) projection bit for bit, on every target and every kind of view: vertices inside,
+// behind the eye, on and beyond every plane, far outside the guard band, and counts that leave a
+// tail shorter than a vector.
+TEST(Rasterizer, SimdVerticesEqualProjectVertexOnEveryTarget) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::vector<glm::vec3> positions;
+  for (int i = 0; i < 3000; ++i) {
+    const float scale = i % 7 == 0 ? 1e6f : (i % 5 == 0 ? 40.0f : 3.0f);
+    positions.emplace_back(unit(rng) * scale, unit(rng) * scale, unit(rng) * scale);
+  }
+  positions.emplace_back(0.0f, 0.0f, 5.0f);  // at the eye
+  positions.emplace_back(0.0f, 0.0f, 4.9f);  // on the near plane's side
+  std::vector<View> views;
+  for (const bool ortho : {false, true}) {
+    View v = test::pixel_view(1920, 1080);
+    v.camera.eye = {0, 0, 5}, v.camera.target = {0, 0, 0}, v.camera.up = {0, 1, 0};
+    v.camera.near = 0.1, v.camera.far = 20;
+    v.camera.projection = ortho ? Projection::kOrthographic : Projection::kPerspective;
+    v.camera.ortho = 2.5, v.camera.fovy = 50;
+    views.push_back(v);
+  }
+  size_t inside = 0, outside = 0;
+  for (const View& v : views) {
+    const glm::dmat4 mvp =
+        projection_matrix(v.camera, double(v.width) / v.height) * view_matrix(v.camera);
+    for (const bool reversed : {false, true}) {
+      const Viewport vp(v, reversed);
+      for (const size_t n : {positions.size(), positions.size() - 5, size_t{3}}) {
+        const std::span<const glm::vec3> in(positions.data(), n);
+        std::vector<glm::dvec4> clip(n);
+        std::vector<uint8_t> code(n);
+        std::vector<ScreenVertex> screen(n);
+        for (size_t i = 0; i < n; ++i) project_vertex(vp, mvp, in[i], clip[i], code[i], screen[i]);
+        for (size_t i = 0; i < n; ++i) (code[i] ? outside : inside) += 1;
+        for (const auto& [name, target] : test::simd_targets()) {
+          SCOPED_TRACE(name);
+          hwy::SetSupportedTargetsForTest(target);
+          std::vector<glm::dvec4> got_clip(n, glm::dvec4(7.0));
+          std::vector<uint8_t> got_code(n, 0xee);
+          std::vector<ScreenVertex> got_screen(n);
+          project_vertices_simd(vp, mvp, in, got_clip.data(), got_code.data(), got_screen.data());
+          for (size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(std::memcmp(&got_clip[i], &clip[i], sizeof(glm::dvec4)), 0) << i;
+            ASSERT_EQ(got_code[i], code[i]) << i;
+            if (code[i]) continue;
+            ASSERT_EQ(got_screen[i].x, screen[i].x) << i;
+            ASSERT_EQ(got_screen[i].y, screen[i].y) << i;
+            ASSERT_EQ(std::memcmp(&got_screen[i].z, &screen[i].z, sizeof(double)), 0) << i;
+          }
+        }
+        hwy::SetSupportedTargetsForTest(0);
+      }
+    }
+  }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_GT(outside, 1000u);
 }
 
 TEST(Rasterizer, DrawsInTheGivenOrderInEveryTile) {

@@ -8,6 +8,7 @@
 
 #include "core/ray_generator.hpp"
 #include "raster/resolve_simd.hpp"
+#include "raster/vertex_simd.hpp"
 
 namespace vsd {
 
@@ -65,11 +66,9 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   outcode_.resize(clip_.size());
   screen_.resize(clip_.size());
   tbb::parallel_for(size_t{0}, clip_.size(), kVertexBlock, [&](size_t begin) {
-    for (size_t i = begin, end = std::min(clip_.size(), begin + kVertexBlock); i < end; ++i) {
-      clip_[i] = mvp * glm::dvec4(glm::dvec3(input.positions[i]), 1.0);
-      outcode_[i] = uint8_t(outcode(clip_[i], vp.planes));
-      if (!outcode_[i]) screen_[i] = to_screen(vp, clip_[i]);
-    }
+    const size_t count = std::min(kVertexBlock, clip_.size() - begin);
+    project_vertices_simd(vp, mvp, input.positions.subspan(begin, count), &clip_[begin],
+                          &outcode_[begin], &screen_[begin]);
   });
 
   const size_t n = input.order.empty() ? input.primitives() : input.order.size();

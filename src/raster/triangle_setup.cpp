@@ -41,6 +41,13 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
   return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0)};
 }
 
+void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
+                    glm::dvec4& clip, uint8_t& code, ScreenVertex& screen) {
+  clip = mvp * glm::dvec4(glm::dvec3(position), 1.0);
+  code = uint8_t(outcode(clip, vp.planes));
+  if (!code) screen = to_screen(vp, clip);
+}
+
 namespace {
 
 int64_t ceil_div(int64_t n, int64_t d) {  // d > 0

@@ -93,6 +93,11 @@ struct ScreenVertex {
   double z;      // the depth key (Viewport::reversed)
 };
 ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
+// What the rasteriser computes once per vertex: its clip-space position (mvp times the world
+// position), its outcode against the view volume (vp.planes) and, only where that is 0, its
+// projection (to_screen). The scalar reference of raster/vertex_simd.
+void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
+                    glm::dvec4& clip, uint8_t& code, ScreenVertex& screen);
 // setup_triangle for a triangle whose corners (in their original order) all lie inside the view
 // volume: no clipping; appends 0 or 1 RasterTriangle.
 void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,

@@ -236,6 +236,15 @@ Scene depth_test_triangles(int w, int h) {
     }
     b.face({c[0], c[1], c[2]});
   }
+  // Triangles inside one pixel with a corner on its centre, both windings: the centre is on two
+  // of their edges, where the top-left rule decides.
+  for (int n = 0; n < 400; ++n) {
+    const double x = std::floor(w * u(rng)) + 0.5, y = std::floor(h * u(rng)) + 0.5;
+    const double dx = (n % 2 ? 0.4 : -0.4) * u(rng), dy = (n % 4 < 2 ? 0.4 : -0.4) * u(rng);
+    const double z = -5 - 80 * u(rng);
+    const uint32_t a = b.vertex(x, y, z), p = b.vertex(x + dx, y, z), q = b.vertex(x, y + dy, z);
+    b.face({a, p, q});
+  }
   Scene s;
   test::add_mesh_object(s, b.mesh);
   return s;
@@ -298,6 +307,16 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
           }
         }
         ASSERT_GT(scalar.counts.written, 10000u);
+        // Every path of the SIMD test is taken: one-pixel bounds, small and large triangles.
+        size_t one_pixel = 0, large = 0;
+        for (int t = 0; t < raster.tiles(); ++t) {
+          raster.for_each_triangle(t, [&](const RasterTriangle& tri) {
+            one_pixel += tri.xmin == tri.xmax && tri.ymin == tri.ymax;
+            large += tri.xmax - tri.xmin > kSmallExtent;
+          });
+        }
+        ASSERT_GT(one_pixel, 50u);
+        ASSERT_GT(large, 50u);
         for (const auto& [name, target] : test::simd_targets()) {
           SCOPED_TRACE(name + (reversed ? " reversed" : " float32") + " tile " +
                        std::to_string(tile));

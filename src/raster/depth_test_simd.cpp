@@ -112,33 +112,69 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
   }
 }
 
+// A triangle that can cover one pixel centre only (its bounds are one pixel, inside the tile),
+// as most are in a mesh seen whole: that centre tested alone, without vectors. The same edge
+// functions and depth as test_small's lane would compute.
+template <bool kReversed>
+HWY_INLINE void test_pixel(const RasterTriangle& t, const DepthBuffers<float>& b,
+                           DepthTestCounts& counts) {
+  const int x = t.xmin, y = t.ymin;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t e = t.ea[i] * (int64_t(x) * kSubpixel + kSubpixel / 2) +
+                      t.eb[i] * (int64_t(y) * kSubpixel + kSubpixel / 2) + t.ec[i];
+    if (e < 0) return;
+  }
+  const size_t at = b.at(x, y);
+  ++counts.tested;
+  if (b.tested) ++b.tested[at];
+  const float v = float(t.z_at(x, y));
+  if (kReversed ? v > b.depth[at] : v < b.depth[at]) {
+    b.depth[at] = v, b.winner[at] = int32_t(t.prim);
+    ++counts.written;
+  }
+}
+
 template <bool kReversed>
 void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
-                DepthTestCounts& counts) {
+                DepthTestCounts& counts, const ResolveSources& sources) {
   const DI di;
   const int n = int(hn::Lanes(di));
   raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
+    const uint64_t written = counts.written;
+    if (t.xmin == t.xmax && t.ymin == t.ymax) {
+      if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1) {
+        test_pixel<kReversed>(t, b, counts);
+        if (counts.written != written) sources.prefetch(t.prim);
+      }
+      return;
+    }
     bool small = true;
     for (int i = 0; i < 3; ++i) {
       small = small && std::abs(t.ea[i]) <= kSmallExtent * kSubpixel &&
               std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
     }
-    if (small) return test_small<kReversed>(t, r, b, counts);
-    Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
-      for (int x = x0; x <= x1; x += n) {
-        test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), b, counts);
-      }
-    });
+    if (small) {
+      test_small<kReversed>(t, r, b, counts);
+    } else {
+      Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
+        for (int x = x0; x <= x1; x += n) {
+          test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), b, counts);
+        }
+      });
+    }
+    if (counts.written != written) sources.prefetch(t.prim);
   });
 }
 
 void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,
-                       const DepthBuffers<float>& b, DepthTestCounts& counts) {
-  depth_test<true>(raster, tile, r, b, counts);
+                       const DepthBuffers<float>& b, DepthTestCounts& counts,
+                       const ResolveSources& sources) {
+  depth_test<true>(raster, tile, r, b, counts, sources);
 }
 void DepthTestFloat(const Rasterizer& raster, int tile, const TileRect& r,
-                    const DepthBuffers<float>& b, DepthTestCounts& counts) {
-  depth_test<false>(raster, tile, r, b, counts);
+                    const DepthBuffers<float>& b, DepthTestCounts& counts,
+                    const ResolveSources& sources) {
+  depth_test<false>(raster, tile, r, b, counts, sources);
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -151,11 +187,12 @@ HWY_EXPORT(DepthTestReversed);
 HWY_EXPORT(DepthTestFloat);
 
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
-                          const DepthBuffers<float>& b, DepthTestCounts& counts) {
+                          const DepthBuffers<float>& b, DepthTestCounts& counts,
+                          const ResolveSources& sources) {
   if (reversed) {
-    HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts);
+    HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts, sources);
   } else {
-    HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts);
+    HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts, sources);
   }
 }
 

@@ -17,8 +17,10 @@ namespace vsd {
 // edge functions relative to a pixel inside their bounds stay below 2^30, in 32-bit lanes.
 inline constexpr int64_t kSmallExtent = 64;
 
-// depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`.
+// depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`;
+// what the resolve will read of each primitive that wins a pixel is fetched into the cache.
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
-                          const DepthBuffers<float>& b, DepthTestCounts& counts);
+                          const DepthBuffers<float>& b, DepthTestCounts& counts,
+                          const ResolveSources& sources = {});
 
 }  // namespace vsd

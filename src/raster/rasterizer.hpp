@@ -104,6 +104,23 @@ size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
   return covered;
 }
 
+// Where the resolve reads a primitive's plane, depth range and face id. A depth test that sees a
+// primitive win pixels fetches these into the cache then, well before the resolve gathers them by
+// primitive: in a scene whose order has no locality (the small-triangle fill test) each gather
+// missed the cache otherwise.
+struct ResolveSources {
+  const WorldPlane* planes = nullptr;
+  const glm::vec2* range = nullptr;
+  const int32_t* face = nullptr;
+
+  void prefetch(uint32_t prim) const {
+    if (!planes) return;
+    __builtin_prefetch(planes + prim);
+    __builtin_prefetch(range + prim);
+    __builtin_prefetch(face + prim);
+  }
+};
+
 // A tile: pixels [x0, x1) x [y0, y1).
 struct TileRect {
   int x0, y0, x1, y1;
@@ -127,6 +144,11 @@ class Rasterizer {
     return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
   }
   const SetupCounts& counts() const { return counts_; }
+  // What resolve() with these `planes` and `input` (that of the last setup()) reads.
+  ResolveSources resolve_sources(std::span<const WorldPlane> planes,
+                                 const RasterInput& input) const {
+    return {planes.data(), range_.data(), input.face.data()};
+  }
   // A set-up primitive's view-axis depth range within near and far (of the last setup()).
   glm::vec2 depth_range(uint32_t prim) const { return range_[prim]; }
   // The set-up triangles overlapping tile `t` (a tile with none can be skipped).

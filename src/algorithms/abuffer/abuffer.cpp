@@ -170,7 +170,8 @@ class ABuffer final : public Algorithm {
       // buffers of the tile's own.
       const DepthBuffers<float> centre = centres.local().reset(r, Depth::kClear, false);
       DepthTestCounts tested;
-      depth_test_tile_simd(true, raster_, t, r, centre, tested);
+      depth_test_tile_simd(true, raster_, t, r, centre, tested,
+                           raster_.resolve_sources(scene_.planes, input));
       counts.covered = raster_.resolve(view, input, scene_.planes, r, centre.winner,
                                        size_t(centre.stride), frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'

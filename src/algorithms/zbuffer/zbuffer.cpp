@@ -104,7 +104,8 @@ class ZBuffer final : public Algorithm {
         const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count);
         if (raster.tile_triangles(tile) > 0) {
           if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
-            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth);
+            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth,
+                                 raster.resolve_sources(scene_.planes, input));
           } else {
             depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
           }

@@ -129,10 +129,10 @@ std::vector<glm::vec3> pixels_to_world(std::initializer_list<glm::vec2> pixels) 
   return w;
 }
 
-// The per-vertex stage in SIMD gives project_vertex's clip position, outcode and (where the
-// outcode is 0) projection bit for bit, on every target and every kind of view: vertices inside,
-// behind the eye, on and beyond every plane, far outside the guard band, and counts that leave a
-// tail shorter than a vector.
+// The per-vertex stage in SIMD gives project_vertex's clip position, outcode, view-axis depth and
+// (where the outcode is 0) projection bit for bit, on every target and every kind of view: vertices
+// inside, behind the eye, on and beyond every plane, far outside the guard band, and counts that
+// leave a tail shorter than a vector.
 TEST(Rasterizer, SimdVerticesEqualProjectVertexOnEveryTarget) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
@@ -175,6 +175,7 @@ TEST(Rasterizer, SimdVerticesEqualProjectVertexOnEveryTarget) {
           for (size_t i = 0; i < n; ++i) {
             ASSERT_EQ(std::memcmp(&got_clip[i], &clip[i], sizeof(glm::dvec4)), 0) << i;
             ASSERT_EQ(got_code[i], code[i]) << i;
+            ASSERT_EQ(std::memcmp(&got_screen[i].depth, &screen[i].depth, sizeof(double)), 0);
             if (code[i]) continue;
             ASSERT_EQ(got_screen[i].x, screen[i].x) << i;
             ASSERT_EQ(got_screen[i].y, screen[i].y) << i;

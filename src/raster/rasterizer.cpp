@@ -54,11 +54,6 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   const glm::dmat4 mvp =
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
   const Camera& cam = view.camera;
-  const bool perspective = cam.projection == Projection::kPerspective;
-  // View-axis depth of a clip-space vertex: w under perspective; from z (linear) orthographically.
-  const auto depth_of = [&](const glm::dvec4& c) {
-    return perspective ? c.w : 0.5 * (c.z * (cam.far - cam.near) + (cam.far + cam.near));
-  };
 
   // Every vertex once: to clip space, its outcode against the view volume, and where it is
   // inside, its projection to the image (shared by the triangles around it).
@@ -82,15 +77,28 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     const size_t begin = c * kChunkPrimitives, end = std::min(n, begin + kChunkPrimitives);
     chunk.triangles.clear();
     chunk.triangles.reserve(end - begin);
+    const uint32_t* corner = input.corners.data();
+    const auto primitive = [&](size_t s) {
+      return uint32_t(input.order.empty() ? s : input.order[s]);
+    };
+    const auto first_corner = [&](uint32_t prim) {
+      return input.offsets.empty() ? 3 * prim : input.offsets[prim];
+    };
+    // A mesh's faces reach its vertices in no order the cache foresees: fetch them a few
+    // primitives ahead (a triangle's three, a polygon's first three).
+    constexpr size_t kAhead = 8;
     for (size_t s = begin; s < end; ++s) {
-      const auto prim = uint32_t(input.order.empty() ? s : input.order[s]);
+      if (s + kAhead < end) {
+        const uint32_t ahead = first_corner(primitive(s + kAhead));
+        for (uint32_t k = 0; k < 3; ++k) __builtin_prefetch(&screen_[corner[ahead + k]]);
+      }
+      const uint32_t prim = primitive(s);
       if (!input.drawn.empty() && !input.drawn[size_t(input.face[prim])]) continue;
-      const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
+      const uint32_t first = first_corner(prim);
       const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
-      const uint32_t* corner = input.corners.data();
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (uint32_t k = first; k < last; ++k) {
-        const double d = depth_of(clip_[corner[k]]);
+        const double d = screen_[corner[k]].depth;
         lo = std::min(lo, d), hi = std::max(hi, d);
       }
       for (uint32_t k = first + 1; k + 1 < last; ++k) {

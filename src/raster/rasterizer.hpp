@@ -222,7 +222,7 @@ class Rasterizer {
   std::vector<Chunk> chunks_;
   std::vector<glm::dvec4> clip_;      // clip-space positions of the input's vertices
   std::vector<uint8_t> outcode_;      // each vertex's outcode against the view volume
-  std::vector<ScreenVertex> screen_;  // the projection of each vertex inside it
+  std::vector<ScreenVertex> screen_;  // each vertex's depth and, inside, its projection
   std::vector<glm::vec2> range_;      // per primitive set up: its view-axis depth range
   SetupCounts counts_;
   int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;

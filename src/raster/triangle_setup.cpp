@@ -38,14 +38,19 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
   const double z = !vp.reversed     ? c.z * inv_w * 0.5 + 0.5
                    : vp.perspective ? vp.near * (vp.far - c.w) / ((vp.far - vp.near) * c.w)
                                     : 0.5 - c.z * inv_w * 0.5;
-  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0)};
+  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0),
+          vp.depth_of(c)};
 }
 
 void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
                     glm::dvec4& clip, uint8_t& code, ScreenVertex& screen) {
   clip = mvp * glm::dvec4(glm::dvec3(position), 1.0);
   code = uint8_t(outcode(clip, vp.planes));
-  if (!code) screen = to_screen(vp, clip);
+  if (code) {
+    screen.depth = vp.depth_of(clip);
+  } else {
+    screen = to_screen(vp, clip);
+  }
 }
 
 namespace {

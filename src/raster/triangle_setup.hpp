@@ -67,6 +67,10 @@ struct Viewport {
 
   // The depth key of the view-axis depth d (near <= d <= far): what a triangle at that depth
   // interpolates, for a pass that depth-tests against depths another pass left.
+  // The view-axis depth of a clip-space position.
+  double depth_of(const glm::dvec4& c) const {
+    return perspective ? c.w : 0.5 * (c.z * (far - near) + (far + near));
+  }
   double depth_key(double d) const {
     const double z = perspective
                          ? (reversed ? near * (far - d) : far * (d - near)) / ((far - near) * d)
@@ -91,11 +95,14 @@ void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t pr
 struct ScreenVertex {
   int64_t x, y;  // fixed point, 1/256 pixel, y down
   double z;      // the depth key (Viewport::reversed)
+  // Its view-axis depth (w in perspective, from z orthographically), beside the rest so that a
+  // primitive's depth range costs no further cache miss; kept for vertices outside too.
+  double depth;
 };
 ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
 // What the rasteriser computes once per vertex: its clip-space position (mvp times the world
-// position), its outcode against the view volume (vp.planes) and, only where that is 0, its
-// projection (to_screen). The scalar reference of raster/vertex_simd.
+// position), its outcode against the view volume (vp.planes), its view-axis depth and, only where
+// the outcode is 0, its projection (to_screen). The scalar reference of raster/vertex_simd.
 void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
                     glm::dvec4& clip, uint8_t& code, ScreenVertex& screen);
 // setup_triangle for a triangle whose corners (in their original order) all lie inside the view

@@ -1,6 +1,6 @@
 // See raster/vertex_simd.hpp. Compiled, like the whole project, without floating-point
-// contraction: every product and sum here is project_vertex's (glm's matrix product and dot, and
-// to_screen), in its order.
+// contraction: every product and sum here is project_vertex's (glm's matrix product and dot,
+// to_screen and Viewport::depth_of), in its order.
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "raster/vertex_simd.cpp"
@@ -38,7 +38,7 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
                      std::span<const glm::vec3> positions, glm::dvec4* clip, uint8_t* code,
                      ScreenVertex* screen) {
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float) && sizeof(glm::dvec4) == 4 * sizeof(double));
-  static_assert(sizeof(ScreenVertex) == 3 * sizeof(int64_t));
+  static_assert(sizeof(ScreenVertex) == 4 * sizeof(int64_t));
   const DD dd;
   const DL dl;
   const DF df;
@@ -49,7 +49,7 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
   const auto subpixel = hn::Set(dd, double(kSubpixel));
   const auto width = hn::Set(dd, double(vp.width)), height = hn::Set(dd, double(vp.height));
   const auto near = hn::Set(dd, vp.near), far = hn::Set(dd, vp.far),
-             depth = hn::Set(dd, vp.far - vp.near);
+             depth = hn::Set(dd, vp.far - vp.near), far_near = hn::Set(dd, vp.far + vp.near);
   size_t i = 0;
   for (; i + n <= positions.size(); i += n) {
     hn::Vec<DF> fx, fy, fz;
@@ -82,8 +82,11 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
                : vp.perspective ? hn::Div(hn::Mul(near, hn::Sub(far, c[3])), hn::Mul(depth, c[3]))
                                 : hn::Sub(half, zw);
     key = hn::IfThenElse(hn::Lt(key, zero), zero, hn::IfThenElse(hn::Lt(one, key), one, key));
-    hn::StoreInterleaved3(round_to_int(hn::Mul(sx, subpixel)), round_to_int(hn::Mul(sy, subpixel)),
-                          hn::BitCast(dl, key), dl, &screen[i].x);
+    // Viewport::depth_of.
+    const auto view_depth =
+        vp.perspective ? c[3] : hn::Mul(half, hn::Add(hn::Mul(c[2], depth), far_near));
+    hn::StoreInterleaved4(round_to_int(hn::Mul(sx, subpixel)), round_to_int(hn::Mul(sy, subpixel)),
+                          hn::BitCast(dl, key), hn::BitCast(dl, view_depth), dl, &screen[i].x);
   }
   for (; i < positions.size(); ++i)
     project_vertex(vp, mvp, positions[i], clip[i], code[i], screen[i]);

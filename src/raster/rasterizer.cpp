@@ -103,9 +103,12 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       }
       for (uint32_t k = first + 1; k + 1 < last; ++k) {
         const uint32_t a = corner[first], b = corner[k], c3 = corner[k + 1];
-        if (!(outcode_[a] | outcode_[b] | outcode_[c3])) {  // inside: projected already
+        const unsigned code_a = outcode_[a], code_b = outcode_[b], code_c = outcode_[c3];
+        if (!(code_a | code_b | code_c)) {  // inside: projected already
           const ScreenVertex s3[3] = {screen_[a], screen_[b], screen_[c3]};
           setup_projected_triangle(vp, s3, prim, chunk.triangles, counts);
+        } else if (code_a & code_b & code_c) {  // wholly outside one plane
+          ++counts.rejected;
         } else {
           const glm::dvec4 fan[3] = {clip_[a], clip_[b], clip_[c3]};
           setup_triangle(vp, fan, prim, chunk.triangles, counts);

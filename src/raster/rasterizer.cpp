@@ -1,6 +1,7 @@
 #include "raster/rasterizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -75,8 +76,10 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     Chunk& chunk = chunks_[c];
     SetupCounts& counts = chunk_counts[c];
     const size_t begin = c * kChunkPrimitives, end = std::min(n, begin + kChunkPrimitives);
-    chunk.triangles.clear();
-    chunk.triangles.reserve(end - begin);
+    // Set up in drawing order into this thread's scratch, then stored by tile below.
+    RasterTriangles& triangles = scratch_.local();
+    triangles.clear();
+    triangles.reserve(end - begin);
     const uint32_t* corner = input.corners.data();
     const auto primitive = [&](size_t s) {
       return uint32_t(input.order.empty() ? s : input.order[s]);
@@ -106,12 +109,12 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
         const unsigned code_a = outcode_[a], code_b = outcode_[b], code_c = outcode_[c3];
         if (!(code_a | code_b | code_c)) {  // inside: projected already
           const ScreenVertex s3[3] = {screen_[a], screen_[b], screen_[c3]};
-          setup_projected_triangle(vp, s3, prim, chunk.triangles, counts);
+          setup_projected_triangle(vp, s3, prim, triangles, counts);
         } else if (code_a & code_b & code_c) {  // wholly outside one plane
           ++counts.rejected;
         } else {
           const glm::dvec4 fan[3] = {clip_[a], clip_[b], clip_[c3]};
-          setup_triangle(vp, fan, prim, chunk.triangles, counts);
+          setup_triangle(vp, fan, prim, triangles, counts);
         }
       }
       // Within near and far (so positive), widened by a few float ulps so that the float range
@@ -119,25 +122,40 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       range_[prim] = {float(std::max(lo, cam.near) * (1 - 0x1p-22)),
                       float(std::min(hi, cam.far) * (1 + 0x1p-22))};
     }
-    // Counting sort by tile keeps the drawing order within each tile.
-    const auto tiles_of = [&](const RasterTriangle& r, auto&& fn) {
-      const int ty0 = by_row(std::max(0, r.ymin - bin_margin)),
-                ty1 = by_row(std::min(height_ - 1, r.ymax + bin_margin));
-      const int tx0 = by_column(std::max(0, r.xmin - bin_margin)),
-                tx1 = by_column(std::min(width_ - 1, r.xmax + bin_margin));
-      for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) fn(ty * tiles_x_ + tx);
+    // Counting sort by tile keeps the drawing order within each tile. The records themselves are
+    // stored grouped by their first tile, so that a tile's depth test reads them nearly in
+    // sequence (in drawing order they are scattered over the chunk, in a scene with no order
+    // all of it): each is copied once, and a triangle over several tiles is referred to by each.
+    const auto tile_range = [&](const RasterTriangle& r) {
+      return std::array<int, 4>{by_column(std::max(0, r.xmin - bin_margin)),
+                                by_row(std::max(0, r.ymin - bin_margin)),
+                                by_column(std::min(width_ - 1, r.xmax + bin_margin)),
+                                by_row(std::min(height_ - 1, r.ymax + bin_margin))};
+    };
+    const auto tiles_of = [&](const std::array<int, 4>& b, auto&& fn) {
+      for (int ty = b[1]; ty <= b[3]; ++ty) {
+        for (int tx = b[0]; tx <= b[2]; ++tx) fn(ty * tiles_x_ + tx);
       }
     };
     chunk.tile_begin.assign(size_t(tiles) + 1, 0);
-    for (const RasterTriangle& r : chunk.triangles) {
-      tiles_of(r, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
+    chunk.first_begin.assign(size_t(tiles) + 1, 0);
+    for (const RasterTriangle& r : triangles) {
+      const std::array<int, 4> b = tile_range(r);
+      ++chunk.first_begin[size_t(b[1] * tiles_x_ + b[0]) + 1];
+      tiles_of(b, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
     }
-    for (int t = 0; t < tiles; ++t) chunk.tile_begin[size_t(t) + 1] += chunk.tile_begin[size_t(t)];
+    for (int t = 0; t < tiles; ++t) {
+      chunk.tile_begin[size_t(t) + 1] += chunk.tile_begin[size_t(t)];
+      chunk.first_begin[size_t(t) + 1] += chunk.first_begin[size_t(t)];
+    }
+    chunk.triangles.resize(triangles.size());
     chunk.order.resize(chunk.tile_begin[size_t(tiles)]);
     // tile_begin[t] runs up to tile t's end while filling, then shifts back by one tile.
-    for (uint32_t i = 0; i < chunk.triangles.size(); ++i) {
-      tiles_of(chunk.triangles[i], [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = i; });
+    for (const RasterTriangle& r : triangles) {
+      const std::array<int, 4> b = tile_range(r);
+      const uint32_t at = chunk.first_begin[size_t(b[1] * tiles_x_ + b[0])]++;
+      chunk.triangles[at] = r;
+      tiles_of(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
     }
     for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];
     chunk.tile_begin[0] = 0;

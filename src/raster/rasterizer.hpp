@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <glm/glm.hpp>
 
 #include "core/ray_generator.hpp"
@@ -209,9 +210,10 @@ class Rasterizer {
  private:
   // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
   struct Chunk {
-    RasterTriangles triangles;
-    std::vector<uint32_t> tile_begin;  // tiles + 1 offsets into `order`
-    std::vector<uint32_t> order;       // indices into `triangles`, grouped by tile, drawing order
+    RasterTriangles triangles;          // grouped by their first tile (in drawing order in each)
+    std::vector<uint32_t> tile_begin;   // tiles + 1 offsets into `order`
+    std::vector<uint32_t> order;        // indices into `triangles`, grouped by tile, drawing order
+    std::vector<uint32_t> first_begin;  // tiles + 1 offsets into `triangles` (while binning)
   };
   // resolve_pixels of row y's [x0, x1) (raster/resolve_simd); pixels without a primitive become
   // -1 and +inf with `fill_empty`, else stay.
@@ -220,6 +222,7 @@ class Rasterizer {
                       const int32_t* winner, int32_t* face, float* depth, bool fill_empty) const;
 
   std::vector<Chunk> chunks_;
+  tbb::enumerable_thread_specific<RasterTriangles> scratch_;  // a chunk's set-up, before binning
   std::vector<glm::dvec4> clip_;      // clip-space positions of the input's vertices
   std::vector<uint8_t> outcode_;      // each vertex's outcode against the view volume
   std::vector<ScreenVertex> screen_;  // each vertex's depth and, inside, its projection

@@ -47,7 +47,7 @@ PaintCounts Painter::paint(const View& world_view, std::span<const uint32_t> ord
     std::fill(frame.depth.begin(), frame.depth.end(), std::numeric_limits<float>::infinity());
     return counts;
   }
-  // Bands of 16 scan lines, as the z-buffer's default.
+  // Bands of 16 scan lines.
   raster_.setup(view, input, view.width, 16);
   std::vector<PaintCounts> tile_counts(size_t(raster_.tiles()));
   const int w = view.width;

@@ -37,8 +37,9 @@ namespace vsd {
 
 namespace {
 
-// Bands of 16 scan lines, or 64 x 64 tiles.
-constexpr int kBandHeight = 16, kTileSize = 64;
+// Bands of 32 scan lines (fewer triangles over two bands than with 16, and the band's buffers
+// still in the cache: 400k random triangles 78 -> 67 ms), or 64 x 64 tiles.
+constexpr int kBandHeight = 32, kTileSize = 64;
 
 struct TileCounts {
   DepthTestCounts depth;
@@ -206,7 +207,7 @@ const AlgorithmInfo& zbuffer_info() {
     // whole picture's, 8 bytes a pixel).
     i.capabilities.bytes_per_pixel = 12;
     i.capabilities.options = {{"bins",
-                               "how the picture is cut for the threads: bands of 16 scan lines, or "
+                               "how the picture is cut for the threads: bands of 32 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",
                                {"bands", "tiles"},
                                "bands"}};

@@ -64,13 +64,8 @@ int64_t floor_div(int64_t n, int64_t d) {  // d > 0
 
 void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t prim,
                            RasterTriangles& out, SetupCounts& counts) {
-  int64_t area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
-  if (area == 0) {
-    ++counts.degenerate;
-    return;
-  }
-  if (area < 0) std::swap(s[1], s[2]);  // wind so that the inside is E >= 0 for every edge
-
+  // The bounds first: most triangles that are dropped cover no pixel centre (small and far, or
+  // off the picture in the guard band), and the bounds find that without the area.
   const int64_t min_x = std::min({s[0].x, s[1].x, s[2].x}),
                 max_x = std::max({s[0].x, s[1].x, s[2].x});
   const int64_t min_y = std::min({s[0].y, s[1].y, s[2].y}),
@@ -92,6 +87,13 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     ++counts.degenerate;
     return;
   }
+  const int64_t area =
+      (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
+  if (area == 0) {
+    ++counts.degenerate;
+    return;
+  }
+  if (area < 0) std::swap(s[1], s[2]);  // wind so that the inside is E >= 0 for every edge
   // Written in place: building it on the stack and copying its 120 bytes was a fifth of the setup.
   RasterTriangle& t = out.emplace_back();
   t.xmin = xmin, t.xmax = xmax, t.ymin = ymin, t.ymax = ymax;

@@ -1,6 +1,6 @@
 // What the side-by-side benchmarks share: timing, medians and their command line
-// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] [--png OUT] plus a
-// program's own flags).
+// (MESH [--width W] [--height H] [--frames N] [--threads N] [--json OUT] [--png OUT]
+// [--profile-frames N] plus a program's own flags).
 #pragma once
 
 #include <algorithm>
@@ -46,6 +46,9 @@ inline Timing summarise(std::vector<double> ms) {
 struct Args {
   std::string mesh, json, png;  // png: the first vsd frame, to see what was timed
   int width = 1920, height = 1080, frames = 10, threads = 0;
+  // --profile-frames N: N more vsd frames alone after the race, untimed, so that a profiler
+  // (perf record) sees vsd's frame rather than the set-up and the peer.
+  int profile_frames = 0;
   bool mesh_optional = false;  // a program that can make its scene instead
 };
 
@@ -77,6 +80,7 @@ inline void parse_args(int argc, char** argv, Args& args, const ExtraFlags& extr
   ints.push_back({"--height", &args.height, 1});
   ints.push_back({"--frames", &args.frames, 1});
   ints.push_back({"--threads", &args.threads, 1});
+  ints.push_back({"--profile-frames", &args.profile_frames, 0});
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--", 0) != 0) {

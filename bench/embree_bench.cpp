@@ -5,12 +5,14 @@
 //
 //   vsd_bench_embree MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N]
 //                         [--grid K] [--embree-only] [--json OUT] [--png OUT]
+//                         [--profile-frames N]
 //
 // --grid K places K x K copies of the scene side by side in the world x-z plane (objects that share
 // the mesh, translated by 1.1x the scene's extent in x and z), so a real mesh becomes a large
 // scene: bunny00.off (75 408 triangles) with --grid 9 has 81 copies, 6.1 million triangles.
 // --city N generates a city of N x N blocks instead (city.hpp; N = 8: 3.4 million triangles), seen
 // from street level.
+// --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 // --embree-only runs only the Embree half. Without it, a vsd that has no "raycast" algorithm yet
 // still gets the Embree half measured and reported, but the exit status is 1.
 #include <algorithm>
@@ -322,6 +324,9 @@ int run(const Args& args) {
       }
     }
   }
+  for (int i = 0; raycast && i < args.profile_frames; ++i) {
+    arena.execute([&] { raycast->render(view, options, ours); });
+  }
   for (int i = 0; raycast && i < 2; ++i) {
     start = Clock::now();
     arena.execute([&] { raycast->build(scene); });
@@ -416,7 +421,7 @@ int main(int argc, char** argv) {
       "vsd_bench_embree",
       "MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K] "
       "[--embree-only] "
-      "[--json OUT] [--png OUT]",
+      "[--json OUT] [--png OUT] [--profile-frames N]",
       [&](Args& args) {
         args.mesh_optional = true;
         vsd::bench::parse_args(argc, argv, args,

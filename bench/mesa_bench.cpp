@@ -9,8 +9,7 @@
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
 // (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
 // --city N generates a city of N x N blocks (city.hpp) seen from street level.
-// --profile-frames N renders N more vsd frames alone after the race, untimed, so that a profiler
-// (perf record) sees vsd's frame rather than the set-up and llvmpipe.
+// --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
 // the read-back of both buffers (llvmpipe renders into its own tiles, so reading them is part of
@@ -40,7 +39,7 @@
 namespace {
 
 struct Args : vsd::bench::Args {
-  int random = 0, area = 10, city = 0, profile_frames = 0;
+  int random = 0, area = 10, city = 0;
   bool front_to_back = false, fill = false;
 };
 using vsd::bench::Clock;
@@ -179,8 +178,7 @@ int main(int argc, char** argv) {
                                {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
                                 {{"--random-triangles", &args.random, 1},
                                  {"--triangle-area", &args.area, 1},
-                                 {"--city", &args.city, 1},
-                                 {"--profile-frames", &args.profile_frames, 0}}});
+                                 {"--city", &args.city, 1}}});
         if (int(!args.mesh.empty()) + int(args.random > 0) + int(args.city > 0) != 1) {
           throw vsd::Error("give a MESH, --random-triangles N or --city N (one of them)");
         }

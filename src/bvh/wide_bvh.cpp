@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -24,29 +25,33 @@ class Collapser {
       : nodes_(bvh.nodes.data()), out_(out), size_(bvh.nodes.size()) {}
 
   void run() {
-    count(0);
+    const auto all = uint32_t(size_.size());
+    count(0, all);
     out_.nodes.resize(size_[0]);
-    write(0, 0);
+    write(0, all, 0);
   }
 
  private:
+  // A wide node's children: binary nodes, each with the end of its subtree (a subtree's nodes are
+  // consecutive, depth first: [node, end)).
   struct Kids {
-    uint32_t node[kWidth];
+    uint32_t node[kWidth], end[kWidth];
     int n = 0;
   };
 
   // The binary nodes that become the children of the wide node for binary node `b` (an inner
-  // node, or the leaf root): open the inner child of largest surface area until all eight slots
-  // are used, since it is the child most rays reach, so its children are the ones worth testing
-  // together.
-  Kids kids(uint32_t b) const {
+  // node, or the leaf root), whose subtree ends at `end`: open the inner child of largest surface
+  // area until all eight slots are used, since it is the child most rays reach, so its children
+  // are the ones worth testing together. The left child of a node ends where its right one
+  // begins, and the right one where the node's subtree ends.
+  Kids kids(uint32_t b, uint32_t end) const {
     Kids k;
     if (nodes_[b].count > 0) {
-      k.node[k.n++] = b;
+      k.node[k.n] = b, k.end[k.n++] = end;
       return k;
     }
-    k.node[k.n++] = b + 1;
-    k.node[k.n++] = nodes_[b].offset;
+    k.node[k.n] = b + 1, k.end[k.n++] = nodes_[b].offset;
+    k.node[k.n] = nodes_[b].offset, k.end[k.n++] = end;
     while (k.n < kWidth) {
       int best = -1;
       float best_area = -1;
@@ -57,51 +62,57 @@ class Collapser {
         if (area > best_area) best = i, best_area = area;
       }
       if (best < 0) break;
-      const uint32_t opened = k.node[best];
-      k.node[best] = opened + 1;
-      k.node[k.n++] = nodes_[opened].offset;
+      const uint32_t opened = k.node[best], opened_end = k.end[best];
+      k.node[best] = opened + 1, k.end[best] = nodes_[opened].offset;
+      k.node[k.n] = nodes_[opened].offset, k.end[k.n++] = opened_end;
     }
     return k;
   }
 
-  // The binary nodes of b's subtree (its nodes are consecutive: depth first, right child last).
-  uint32_t binary_size(uint32_t b) const {
-    if (nodes_[b].count > 0) return 1;
-    // The right child's subtree ends where b's does; b's is not stored, so find it by the
-    // rightmost path.
-    uint32_t last = b;
-    while (nodes_[last].count == 0) last = nodes_[last].offset;
-    return last - b + 1;
-  }
-
-  // Fills size_[b] with the number of wide nodes in the wide subtree rooted at binary node b.
-  uint32_t count(uint32_t b) {
-    const Kids k = kids(b);
-    uint32_t total = 1;
-    tbb::task_group tasks;
+  // Fills size_[b] with the number of wide nodes in the wide subtree rooted at binary node b
+  // (whose binary subtree ends at `end`). A task group only where a child's subtree is big:
+  // making one costs more than counting a small subtree.
+  uint32_t count(uint32_t b, uint32_t end) {
+    const Kids k = kids(b, end);
     uint32_t sizes[kWidth] = {};
-    for (int i = 0; i < k.n; ++i) {
-      const uint32_t c = k.node[i];
-      if (nodes_[c].count > 0) continue;
-      if (binary_size(c) >= kTaskBinary) {
-        tasks.run([this, c, &sizes, i] { sizes[i] = count(c); });
-      } else {
-        sizes[i] = count(c);
+    const auto inner = [&](int i) { return nodes_[k.node[i]].count == 0; };
+    const auto big = [&](int i) { return k.end[i] - k.node[i] >= kTaskBinary; };
+    bool spawn = false;
+    for (int i = 0; i < k.n; ++i) spawn = spawn || (inner(i) && big(i));
+    if (spawn) {
+      tbb::task_group tasks;
+      for (int i = 0; i < k.n; ++i) {
+        if (!inner(i)) continue;
+        if (big(i)) {
+          tasks.run([this, &k, &sizes, i] { sizes[i] = count(k.node[i], k.end[i]); });
+        } else {
+          sizes[i] = count(k.node[i], k.end[i]);
+        }
+      }
+      tasks.wait();
+    } else {
+      for (int i = 0; i < k.n; ++i) {
+        if (inner(i)) sizes[i] = count(k.node[i], k.end[i]);
       }
     }
-    tasks.wait();
+    uint32_t total = 1;
     for (int i = 0; i < k.n; ++i) total += sizes[i];
     size_[b] = total;
     return total;
   }
 
-  // Writes the wide subtree rooted at binary node b from index `at` on.
-  void write(uint32_t b, uint32_t at) {
-    const Kids k = kids(b);
+  // Writes the wide subtree rooted at binary node b (ending at `end`) from index `at` on.
+  void write(uint32_t b, uint32_t end, uint32_t at) {
+    const Kids k = kids(b, end);
     constexpr float kInf = std::numeric_limits<float>::infinity();
     WideNode& w = out_.nodes[at];
     uint32_t next = at + 1;
-    tbb::task_group tasks;
+    bool spawn = false;
+    for (int i = 0; i < k.n; ++i) {
+      spawn = spawn || (nodes_[k.node[i]].count == 0 && size_[k.node[i]] >= kTaskWide);
+    }
+    std::optional<tbb::task_group> tasks;  // as in count(): only where a subtree is big
+    if (spawn) tasks.emplace();
     for (int i = 0; i < kWidth; ++i) {
       w.pad[i] = 0;
       if (i >= k.n) {
@@ -118,14 +129,15 @@ class Collapser {
         continue;
       }
       w.child[i] = next;
+      const uint32_t c_end = k.end[i];
       if (size_[c] >= kTaskWide) {
-        tasks.run([this, c, next] { write(c, next); });
+        tasks->run([this, c, c_end, next] { write(c, c_end, next); });
       } else {
-        write(c, next);
+        write(c, c_end, next);
       }
       next += size_[c];
     }
-    tasks.wait();
+    if (tasks) tasks->wait();
   }
 
   const Node* nodes_;

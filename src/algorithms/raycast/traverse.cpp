@@ -43,6 +43,20 @@ void intersect_prim_all(const PrimTree& tree, const Ray& ray, uint32_t i, float 
   tree.shapes->intersect_all<KX, KY, KZ>(ray, p, i, tmax, out);
 }
 
+// A child about to be stacked: its node's four cache lines, or its leaf's primitives, fetched now,
+// while its siblings are visited. On scenes bigger than the cache the traversal otherwise waited on
+// a node or leaf miss at almost every step.
+HWY_INLINE void prefetch_child(const PrimTree& tree, uint32_t ref) {
+  if (bvh::is_leaf(ref)) {
+    const char* p = reinterpret_cast<const char*>(tree.prims + bvh::leaf_first(ref));
+    for (uint32_t b = 0; b < bvh::leaf_count(ref) * sizeof(Prim); b += 64)
+      __builtin_prefetch(p + b);
+  } else {
+    const char* p = reinterpret_cast<const char*>(tree.wide + ref);
+    for (size_t b = 0; b < sizeof(bvh::WideNode); b += 64) __builtin_prefetch(p + b);
+  }
+}
+
 // One ray down the wide tree. kNearest: the nearest hit before hit.t, into hit; kAny: any, then
 // stop; kAll: every hit before hit.t, appended to *all (the children's order does not matter then,
 // so they are not sorted).
@@ -104,6 +118,7 @@ bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<H
         ref = n.child[k];
         for (; bits != 0; bits &= bits - 1) {
           const int j = std::countr_zero(bits);
+          prefetch_child(tree, n.child[j]);
           stack[sp++] = {n.child[j], enter[j]};
         }
         continue;
@@ -121,7 +136,10 @@ bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<H
         k = std::countr_zero(bits);
         bits &= bits - 1;
       }
-      for (int j = 0; j + 1 < m; ++j) stack[sp++] = hits[j];
+      for (int j = 0; j + 1 < m; ++j) {
+        prefetch_child(tree, hits[j].ref);
+        stack[sp++] = hits[j];
+      }
       ref = hits[m - 1].ref;
     }
     {
@@ -446,6 +464,7 @@ bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
         for (; bits != 0; bits &= bits - 1) {
           const int k = std::countr_zero(bits);
           const Entry e{n.child[k], enter[k], cur.ref * bvh::kWidth + uint32_t(k)};
+          prefetch_child(tree, e.ref);
           int j = m++;
           for (; j > 0 && top[j - 1].t < e.t; --j) top[j] = top[j - 1];
           top[j] = e;

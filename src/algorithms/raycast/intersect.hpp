@@ -67,20 +67,31 @@ struct Ray {
 // points against the ray, i.e. for a front face.
 constexpr int8_t kFrontSign = 1;
 
+// Whether a ray can hit anything: a finite origin, and a finite direction that is not zero.
+inline bool ray_valid(const glm::vec3& org, const glm::vec3& dir) {
+  const glm::vec3 a = glm::abs(dir);
+  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z) && std::isfinite(org.x) &&
+         std::isfinite(org.y) && std::isfinite(org.z) && (a.x > 0 || a.y > 0 || a.z > 0);
+}
+
+// The watertight test's axis permutation of a direction: kz its largest component, kx and ky
+// the next two, swapped where dir[kz] < 0 (which keeps the winding).
+inline void ray_permutation(const glm::vec3& dir, int& kx, int& ky, int& kz) {
+  const glm::vec3 a = glm::abs(dir);
+  kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+  kx = (kz + 1) % 3;
+  ky = (kx + 1) % 3;
+  if (dir[kz] < 0) std::swap(kx, ky);
+}
+
 inline Ray make_ray(const glm::vec3& org, const glm::vec3& dir, float tnear, Cull cull) {
   Ray r;
   r.org = org;
   r.dir = dir;
   r.tnear = tnear;
-  const glm::vec3 a = glm::abs(dir);
-  r.valid = std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z) &&
-            std::isfinite(org.x) && std::isfinite(org.y) && std::isfinite(org.z) &&
-            (a.x > 0 || a.y > 0 || a.z > 0);
+  r.valid = ray_valid(org, dir);
   if (!r.valid) return r;
-  r.kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
-  r.kx = (r.kz + 1) % 3;
-  r.ky = (r.kx + 1) % 3;
-  if (dir[r.kz] < 0) std::swap(r.kx, r.ky);  // keeps the winding
+  ray_permutation(dir, r.kx, r.ky, r.kz);
   r.sx = dir[r.kx] / dir[r.kz];
   r.sy = dir[r.ky] / dir[r.kz];
   r.sz = 1.0f / dir[r.kz];

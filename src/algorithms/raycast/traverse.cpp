@@ -569,10 +569,12 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
     }
   }
   // The permutation of lane 0's ray (make_ray's); every lane must have it.
-  const Ray r0 = make_ray({p.org[0][0], p.org[1][0], p.org[2][0]},
-                          {p.dir[0][0], p.dir[1][0], p.dir[2][0]}, tnear, cull);
-  if (!r0.valid) return false;
-  p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz;
+  const glm::vec3 o0(p.org[0][0], p.org[1][0], p.org[2][0]);
+  const glm::vec3 d0(p.dir[0][0], p.dir[1][0], p.dir[2][0]);
+  if (!ray_valid(o0, d0)) return false;
+  int kx, ky, kz;
+  ray_permutation(d0, kx, ky, kz);
+  p.kx = kx, p.ky = ky, p.kz = kz;
   p.keep_sign = static_cast<int8_t>(static_cast<int>(cull) * kFrontSign);
   const hn::CappedTag<float, kPacket> d;
   const size_t fl = hn::Lanes(d);
@@ -590,19 +592,19 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
     // make_ray's kz: x if |x| > |y| and |x| > |z|; else y if |y| > |z|; else z.
     const auto x_most = hn::And(hn::Gt(ax, ay), hn::Gt(ax, az));
     const auto y_most = hn::AndNot(hn::Gt(ax, ay), hn::Gt(ay, az));
-    const auto kz = r0.kz == 0 ? x_most : r0.kz == 1 ? y_most : hn::Not(hn::Or(x_most, y_most));
-    const auto dkz = r0.kz == 0 ? dx : r0.kz == 1 ? dy : dz;
-    const auto sign = r0.dir[r0.kz] < 0 ? hn::Lt(dkz, zero) : hn::Not(hn::Lt(dkz, zero));
-    together = together && hn::AllTrue(d, hn::And(ok, hn::And(kz, sign)));
-    const auto dkx = r0.kx == 0 ? dx : r0.kx == 1 ? dy : dz;
-    const auto dky = r0.ky == 0 ? dx : r0.ky == 1 ? dy : dz;
+    const auto same_kz = kz == 0 ? x_most : kz == 1 ? y_most : hn::Not(hn::Or(x_most, y_most));
+    const auto dkz = kz == 0 ? dx : kz == 1 ? dy : dz;
+    const auto sign = d0[kz] < 0 ? hn::Lt(dkz, zero) : hn::Not(hn::Lt(dkz, zero));
+    together = together && hn::AllTrue(d, hn::And(ok, hn::And(same_kz, sign)));
+    const auto dkx = kx == 0 ? dx : kx == 1 ? dy : dz;
+    const auto dky = ky == 0 ? dx : ky == 1 ? dy : dz;
     hn::Store(hn::Div(dkx, dkz), d, p.s[0] + g);
     hn::Store(hn::Div(dky, dkz), d, p.s[1] + g);
     hn::Store(hn::Div(hn::Set(d, 1.0f), dkz), d, p.s[2] + g);
     const hn::Vec<decltype(d)> dirs[3] = {dx, dy, dz};
     for (int k = 0; k < 3; ++k) {
       // make_ray's replacement of a zero or tiny component, then 1 / it.
-      const auto zero_as = hn::Set(d, k == r0.ky ? -1e-30f : 1e-30f);
+      const auto zero_as = hn::Set(d, k == ky ? -1e-30f : 1e-30f);
       const auto c = dirs[k];
       const auto small = hn::IfThenElse(hn::Eq(c, zero), zero_as, hn::CopySign(tiny, c));
       const auto safe = hn::IfThenElse(hn::Gt(hn::Abs(c), tiny), c, small);

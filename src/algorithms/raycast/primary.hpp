@@ -20,7 +20,9 @@ inline int tile_count(const View& view) {
 }
 
 // Calls on_pixel(tile, x, y, hit, counts) once for every pixel, from one task per tile (tile in
-// [0, tile_count(view))); hit.prim == kTriangle for the background. Hits are kept for
+// [0, tile_count(view))); hit.prim == kTriangle for the background. An on_pixel with a member
+// packet(tile, x, y, w, h, packet) gets each packet's w x h pixels at (x, y) at once instead
+// (lane i: pixel (x + i % 4, y + i / 4)). Hits are kept for
 // near <= t <= far, t being view-axis depth in the scene's ray space (times its scale). With
 // `packets` false each ray goes down the wide tree alone (the same hits: a packet lane finds what
 // its ray finds alone).
@@ -53,9 +55,13 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
         PacketRays packet;
         if (packets && pixel_packet(rays, bx, by, bw, bh, tnear, tmax, cull, packet)) {
           scene.intersect(packet, start);
-          for (int l = 0; l < kPacket; ++l) {
-            if ((l & 3) < bw && (l >> 2) < bh)
-              on_pixel(tile, bx + (l & 3), by + (l >> 2), packet.hit(l), packet.counts(l));
+          if constexpr (requires { on_pixel.packet(tile, bx, by, bw, bh, packet); }) {
+            on_pixel.packet(tile, bx, by, bw, bh, packet);
+          } else {
+            for (int l = 0; l < kPacket; ++l) {
+              if ((l & 3) < bw && (l >> 2) < bh)
+                on_pixel(tile, bx + (l & 3), by + (l >> 2), packet.hit(l), packet.counts(l));
+            }
           }
           continue;
         }

@@ -46,6 +46,52 @@ struct alignas(64) TileCounts {
   uint64_t hits = 0, nodes = 0, tests = 0;
 };
 
+// Writes the primary rays' hits into the frame: face id and view-axis depth per pixel, and with
+// `count` the nodes visited. Plain pointers, so the writes do not reload them through a frame;
+// a packet is written a row at a time from its lanes in place (a Hit built per pixel and the
+// lane-in-block test cost 2.5% of a big scene's frame).
+struct PixelWriter {
+  const raycast::RayScene& scene;
+  int32_t* face;
+  float* depth;
+  uint32_t* visited;
+  TileCounts* tile_counts;
+  size_t width;
+  double to_depth;  // exact: the ray space's scale is a power of two
+  bool count;
+
+  void write(TileCounts& tc, size_t p, uint32_t prim, float t, const Hit& hit,
+             const RayCounts& counts) const {
+    if (prim != raycast::kTriangle) {
+      face[p] = scene.face_of(hit);
+      depth[p] = float(double(t) * to_depth);
+      ++tc.hits;
+    } else {
+      face[p] = -1;
+      depth[p] = std::numeric_limits<float>::infinity();
+    }
+    if (count) {
+      visited[p] = counts.nodes;
+      tc.nodes += counts.nodes;
+      tc.tests += counts.tests;
+    }
+  }
+  void operator()(int tile, int x, int y, const Hit& hit, const RayCounts& counts) const {
+    write(tile_counts[tile], size_t(y) * width + size_t(x), hit.prim, hit.t, hit, counts);
+  }
+  // A packet's pixels a row at a time, its lanes read in place.
+  void packet(int tile, int x, int y, int w, int h, const raycast::PacketRays& p) const {
+    TileCounts& tc = tile_counts[tile];
+    for (int r = 0; r < h; ++r) {
+      const size_t row = size_t(y + r) * width + size_t(x);
+      for (int c = 0; c < w; ++c) {
+        const int l = 4 * r + c;
+        write(tc, row + size_t(c), p.prim[l], p.t[l], p.hit(l), p.counts(l));
+      }
+    }
+  }
+};
+
 Cull to_cull(CullMode mode) {
   switch (mode) {
     case CullMode::kNone:
@@ -79,37 +125,18 @@ class RayCast final : public Algorithm {
     const bool count = options.pixel_counts || !options.explain_dir.empty();
     if (count) visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
-    const double to_depth = 1.0 / scene_.space().scale;  // exact: the scale is a power of two
     const Cull cull = to_cull(options.cull);
     tbb::task_arena arena(arena_threads(options.threads));
-    // Plain pointers, so the per-pixel writes do not reload them through the captures.
-    int32_t* const face = frame.face.data();
-    float* const depth = frame.depth.data();
-    uint32_t* const visited = visited_.data();
-    TileCounts* const tile_counts = tile_counts_.data();
-    const raycast::RayScene& scene = scene_;
+    const PixelWriter writer{scene_,
+                             frame.face.data(),
+                             frame.depth.data(),
+                             visited_.data(),
+                             tile_counts_.data(),
+                             size_t(w),
+                             1.0 / scene_.space().scale,
+                             count};
     arena.execute([&] {
-      raycast::cast_primary(
-          scene, view, cull,
-          [&scene, face, depth, visited, tile_counts, w, to_depth, count](
-              int tile, int x, int y, const Hit& hit, const RayCounts& counts) {
-            TileCounts& tc = tile_counts[tile];
-            const size_t p = size_t(y) * size_t(w) + size_t(x);
-            if (hit.prim != raycast::kTriangle) {
-              face[p] = scene.face_of(hit);
-              depth[p] = float(double(hit.t) * to_depth);
-              ++tc.hits;
-            } else {
-              face[p] = -1;
-              depth[p] = std::numeric_limits<float>::infinity();
-            }
-            if (count) {
-              visited[p] = counts.nodes;
-              tc.nodes += counts.nodes;
-              tc.tests += counts.tests;
-            }
-          },
-          option(options, "packets") == "on");
+      raycast::cast_primary(scene_, view, cull, writer, option(options, "packets") == "on");
     });
 
     TileCounts total;

@@ -90,8 +90,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
   int32_t step_x[3], step_y[3];
   hn::Vec<DI> lane_step[3];
   for (int i = 0; i < 3; ++i) {
-    row[i] = t.ea[i] * (int64_t(x0) * kSubpixel + kSubpixel / 2) +
-             t.eb[i] * (int64_t(y0) * kSubpixel + kSubpixel / 2) + t.ec[i];
+    row[i] = t.edge_at(i, x0, y0);
     step_x[i] = int32_t(t.ea[i] * kSubpixel);
     step_y[i] = int32_t(t.eb[i] * kSubpixel);
     lane_step[i] = hn::Mul(hn::Set(di, step_x[i]), hn::Iota(di, 0));
@@ -120,9 +119,7 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, const DepthBuffers<float>& b
                            DepthTestCounts& counts) {
   const int x = t.xmin, y = t.ymin;
   for (int i = 0; i < 3; ++i) {
-    const int64_t e = t.ea[i] * (int64_t(x) * kSubpixel + kSubpixel / 2) +
-                      t.eb[i] * (int64_t(y) * kSubpixel + kSubpixel / 2) + t.ec[i];
-    if (e < 0) return;
+    if (t.edge_at(i, x, y) < 0) return;
   }
   const size_t at = b.at(x, y);
   ++counts.tested;
@@ -141,19 +138,18 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
   const int n = int(hn::Lanes(di));
   raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
     const uint64_t written = counts.written;
-    if (t.xmin == t.xmax && t.ymin == t.ymax) {
-      if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1) {
-        test_pixel<kReversed>(t, b, counts);
-        if (counts.written != written) sources.prefetch(t.prim);
+    const auto small = [&] {
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(t.ea[i]) > kSmallExtent * kSubpixel ||
+            std::abs(t.eb[i]) > kSmallExtent * kSubpixel)
+          return false;
       }
-      return;
-    }
-    bool small = true;
-    for (int i = 0; i < 3; ++i) {
-      small = small && std::abs(t.ea[i]) <= kSmallExtent * kSubpixel &&
-              std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
-    }
-    if (small) {
+      return true;
+    };
+    if (t.xmin == t.xmax && t.ymin == t.ymax) {
+      if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1)
+        test_pixel<kReversed>(t, b, counts);
+    } else if (small()) {
       test_small<kReversed>(t, r, b, counts);
     } else {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {

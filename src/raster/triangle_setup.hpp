@@ -43,6 +43,11 @@ struct RasterTriangle {
 
   // Window z at the centre of pixel (x, y).
   double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }
+  // Edge i's function at the centre of pixel (x, y): inside when >= 0.
+  int64_t edge_at(int i, int x, int y) const {
+    return ea[i] * (int64_t(x) * kSubpixel + kSubpixel / 2) +
+           eb[i] * (int64_t(y) * kSubpixel + kSubpixel / 2) + ec[i];
+  }
 };
 
 // Set-up triangles, whose emplace_back() leaves the record unwritten for the set-up to fill (a

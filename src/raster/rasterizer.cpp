@@ -1,7 +1,6 @@
 #include "raster/rasterizer.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -126,23 +125,27 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     // stored grouped by their first tile, so that a tile's depth test reads them nearly in
     // sequence (in drawing order they are scattered over the chunk, in a scene with no order
     // all of it): each is copied once, and a triangle over several tiles is referred to by each.
-    const auto tile_range = [&](const RasterTriangle& r) {
-      return std::array<int, 4>{by_column(std::max(0, r.xmin - bin_margin)),
-                                by_row(std::max(0, r.ymin - bin_margin)),
-                                by_column(std::min(width_ - 1, r.xmax + bin_margin)),
-                                by_row(std::min(height_ - 1, r.ymax + bin_margin))};
+    struct Tiles {  // the tiles a triangle overlaps, inclusive; the first is (x0, y0)
+      int x0, y0, x1, y1;
     };
-    const auto tiles_of = [&](const std::array<int, 4>& b, auto&& fn) {
-      for (int ty = b[1]; ty <= b[3]; ++ty) {
-        for (int tx = b[0]; tx <= b[2]; ++tx) fn(ty * tiles_x_ + tx);
+    const auto tiles_under = [&](const RasterTriangle& r) {
+      return Tiles{by_column(std::max(0, r.xmin - bin_margin)),
+                   by_row(std::max(0, r.ymin - bin_margin)),
+                   by_column(std::min(width_ - 1, r.xmax + bin_margin)),
+                   by_row(std::min(height_ - 1, r.ymax + bin_margin))};
+    };
+    const auto first_tile = [&](const Tiles& b) { return size_t(b.y0 * tiles_x_ + b.x0); };
+    const auto each_tile = [&](const Tiles& b, auto&& fn) {
+      for (int ty = b.y0; ty <= b.y1; ++ty) {
+        for (int tx = b.x0; tx <= b.x1; ++tx) fn(ty * tiles_x_ + tx);
       }
     };
     chunk.tile_begin.assign(size_t(tiles) + 1, 0);
     chunk.first_begin.assign(size_t(tiles) + 1, 0);
     for (const RasterTriangle& r : triangles) {
-      const std::array<int, 4> b = tile_range(r);
-      ++chunk.first_begin[size_t(b[1] * tiles_x_ + b[0]) + 1];
-      tiles_of(b, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
+      const Tiles b = tiles_under(r);
+      ++chunk.first_begin[first_tile(b) + 1];
+      each_tile(b, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
     }
     for (int t = 0; t < tiles; ++t) {
       chunk.tile_begin[size_t(t) + 1] += chunk.tile_begin[size_t(t)];
@@ -152,10 +155,10 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     chunk.order.resize(chunk.tile_begin[size_t(tiles)]);
     // tile_begin[t] runs up to tile t's end while filling, then shifts back by one tile.
     for (const RasterTriangle& r : triangles) {
-      const std::array<int, 4> b = tile_range(r);
-      const uint32_t at = chunk.first_begin[size_t(b[1] * tiles_x_ + b[0])]++;
+      const Tiles b = tiles_under(r);
+      const uint32_t at = chunk.first_begin[first_tile(b)]++;
       chunk.triangles[at] = r;
-      tiles_of(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
+      each_tile(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
     }
     for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];
     chunk.tile_begin[0] = 0;

@@ -48,8 +48,8 @@ struct alignas(64) TileCounts {
 
 // Writes the primary rays' hits into the frame: face id and view-axis depth per pixel, and with
 // `count` the nodes visited. Plain pointers, so the writes do not reload them through a frame;
-// a packet is written a row at a time from its lanes in place (a Hit built per pixel and the
-// lane-in-block test cost 2.5% of a big scene's frame).
+// a packet is written a row at a time, without the lane-in-block test of every lane (2.5% of a
+// big scene's frame).
 struct PixelWriter {
   const raycast::RayScene& scene;
   int32_t* face;
@@ -60,11 +60,10 @@ struct PixelWriter {
   double to_depth;  // exact: the ray space's scale is a power of two
   bool count;
 
-  void write(TileCounts& tc, size_t p, uint32_t prim, float t, const Hit& hit,
-             const RayCounts& counts) const {
-    if (prim != raycast::kTriangle) {
+  void write(TileCounts& tc, size_t p, const Hit& hit, const RayCounts& counts) const {
+    if (hit.prim != raycast::kTriangle) {
       face[p] = scene.face_of(hit);
-      depth[p] = float(double(t) * to_depth);
+      depth[p] = float(double(hit.t) * to_depth);
       ++tc.hits;
     } else {
       face[p] = -1;
@@ -77,7 +76,7 @@ struct PixelWriter {
     }
   }
   void operator()(int tile, int x, int y, const Hit& hit, const RayCounts& counts) const {
-    write(tile_counts[tile], size_t(y) * width + size_t(x), hit.prim, hit.t, hit, counts);
+    write(tile_counts[tile], size_t(y) * width + size_t(x), hit, counts);
   }
   // A packet's pixels a row at a time, its lanes read in place.
   void packet(int tile, int x, int y, int w, int h, const raycast::PacketRays& p) const {
@@ -86,7 +85,7 @@ struct PixelWriter {
       const size_t row = size_t(y + r) * width + size_t(x);
       for (int c = 0; c < w; ++c) {
         const int l = 4 * r + c;
-        write(tc, row + size_t(c), p.prim[l], p.t[l], p.hit(l), p.counts(l));
+        write(tc, row + size_t(c), p.hit(l), p.counts(l));
       }
     }
   }

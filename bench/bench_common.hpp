@@ -158,6 +158,22 @@ inline Scene random_triangles(int n, double area, int width, int height, bool fr
   return s;
 }
 
+// The close view of the benches: `bounds` seen from 0.55 of frame_bounds' distance, so that
+// their bounding sphere's height about fills the picture. Near and far are fitted again from the
+// new eye: frame_bounds' own hug the bounds from its farther eye, and kept they cut the front of
+// the mesh away (the close views measured a mesh cut open until they were fitted).
+inline View close_view(const Bounds& bounds, int width, int height) {
+  View view;
+  view.width = width, view.height = height;
+  Camera& c = view.camera;
+  c = frame_bounds(bounds, static_cast<double>(width) / height);
+  c.eye = c.target + (c.eye - c.target) * 0.55;
+  const double dist = glm::length(c.eye - c.target), radius = bounds.radius() * 1.1;
+  c.near = std::max(dist - radius, dist * 1e-3);
+  c.far = dist + radius;
+  return view;
+}
+
 // One side's entry in a benchmark's JSON "results" array.
 inline nlohmann::ordered_json result_json(const Args& args, const char* algo, size_t faces,
                                           const Timing& t, double build_ms) {

@@ -63,11 +63,13 @@ int run(const Args& args) {
     view = vsd::bench::city_street_view(layout, args.width, args.height);
   } else {
     scene = vsd::load_scene(args.mesh);
-    view.width = args.width;
-    view.height = args.height;
-    view.camera = vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
-    if (args.fill) {  // the bounding sphere's height fills the picture, not its whole sphere
-      view.camera.eye = view.camera.target + (view.camera.eye - view.camera.target) * 0.55;
+    if (args.fill) {
+      view = vsd::bench::close_view(scene.bounds(), args.width, args.height);
+    } else {
+      view.width = args.width;
+      view.height = args.height;
+      view.camera =
+          vsd::frame_bounds(scene.bounds(), static_cast<double>(args.width) / args.height);
     }
   }
   const vsd::TriangleScene ts = vsd::triangulate(scene);

@@ -363,7 +363,7 @@ TEST(ZBuffer, FramesEqualTheScalarTestAndThePlaneResolve) {
         } else {
           depth_test_tile<DepthTraits<DepthFormat::kFloat32>>(raster, t, raster.tile(t), b, counts);
         }
-        raster.resolve(v, rs.input, rs.planes, raster.tile(t), want);
+        raster.resolve(v, rs.planes, raster.tile(t), want);
       }
       for (const auto& [name, target] : test::simd_targets()) {
         for (const char* bins : {"bands", "tiles"}) {
@@ -400,16 +400,19 @@ TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
           raster, t, raster.tile(t), {depth.data(), winner.data(), nullptr, 0, 0, w, pixels},
           counts);
     }
-    std::vector<glm::vec2> range(rs.input.primitives());
-    for (uint32_t p = 0; p < range.size(); ++p) range[p] = raster.depth_range(p);
+    // Face ids unlike the primitive indices and depths, so that a gather from the wrong lane of
+    // a record shows.
+    std::vector<ResolvePrimitive> prims(rs.input.primitives());
+    for (uint32_t p = 0; p < prims.size(); ++p)
+      prims[p] = {raster.depth_range(p), rs.input.face[p] * 3 + 1};
     const RayGenerator rays(v);
     std::vector<int32_t> face(pixels);
     std::vector<float> want(pixels);
     size_t covered = 0;
     for (int y = 0; y < h; ++y) {
       const size_t row = size_t(y) * w;
-      covered += resolve_pixels(row_rays(rays, y), rs.planes, range, rs.input.face, 0, w,
-                                &winner[row], &face[row], &want[row], [&](int x) {
+      covered += resolve_pixels(row_rays(rays, y), rs.planes, prims, 0, w, &winner[row], &face[row],
+                                &want[row], [&](int x) {
                                   face[row + size_t(x)] = -1;
                                   want[row + size_t(x)] = std::numeric_limits<float>::infinity();
                                 });
@@ -425,8 +428,8 @@ TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {
         for (int y = 0; y < h; ++y) {
           const size_t row = size_t(y) * w;
           // From x = 3, so that chunks do not start at the row's start.
-          n += resolve_row_simd(row_rays(rays, y), rs.planes, range, rs.input.face, 3, w,
-                                &winner[row + 3], &got_face[row], &got[row], fill);
+          n += resolve_row_simd(row_rays(rays, y), rs.planes, prims, 3, w, &winner[row + 3],
+                                &got_face[row], &got[row], fill);
         }
         for (size_t p = 0; p < pixels; ++p) {
           if (p % size_t(w) < 3) continue;

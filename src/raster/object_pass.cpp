@@ -57,7 +57,7 @@ ObjectPassCounts ObjectPass::draw(const View& view, CullMode cull, Frame& frame,
         if (shown) (*shown)[p] = -2;
       }
     }
-    c.shown = raster_.resolve_over(view, input, scene_.planes, r, winner_.data(), frame);
+    c.shown = raster_.resolve_over(view, scene_.planes, r, winner_.data(), frame);
   });
   for (const ObjectPassCounts& c : tile_counts)
     counts.shown += c.shown, counts.uncovered += c.uncovered;

@@ -77,7 +77,7 @@ PaintCounts Painter::paint(const View& world_view, std::span<const uint32_t> ord
                   winners->data() + size_t(y) * w + r.x0);
       }
     }
-    c.covered = raster_.resolve(view, input, planes_, r, frame);
+    c.covered = raster_.resolve(view, planes_, r, frame);
   });
   for (const PaintCounts& c : tile_counts) counts.painted += c.painted, counts.covered += c.covered;
   counts.setup = raster_.counts();

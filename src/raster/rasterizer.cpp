@@ -67,7 +67,7 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   });
 
   const size_t n = input.order.empty() ? input.primitives() : input.order.size();
-  range_.resize(input.primitives());
+  prims_.resize(input.primitives());
   const size_t n_chunks = (n + kChunkPrimitives - 1) / kChunkPrimitives;
   chunks_.resize(n_chunks);
   std::vector<SetupCounts> chunk_counts(n_chunks);
@@ -118,8 +118,9 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       }
       // Within near and far (so positive), widened by a few float ulps so that the float range
       // holds every depth the primitive has.
-      range_[prim] = {float(std::max(lo, cam.near) * (1 - 0x1p-22)),
-                      float(std::min(hi, cam.far) * (1 + 0x1p-22))};
+      prims_[prim] = {{float(std::max(lo, cam.near) * (1 - 0x1p-22)),
+                       float(std::min(hi, cam.far) * (1 + 0x1p-22))},
+                      input.face.empty() ? -1 : input.face[prim]};
     }
     // Counting sort by tile keeps the drawing order within each tile. The records themselves are
     // stored grouped by their first tile, so that a tile's depth test reads them nearly in
@@ -171,52 +172,47 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-size_t Rasterizer::resolve_span(const RayGenerator& rays, const RasterInput& input,
-                                std::span<const WorldPlane> planes, int y, int x0, int x1,
-                                const int32_t* winner, int32_t* face, float* depth,
+size_t Rasterizer::resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes, int y,
+                                int x0, int x1, const int32_t* winner, int32_t* face, float* depth,
                                 bool fill_empty) const {
-  return resolve_row_simd(row_rays(rays, y), planes, range_, input.face, x0, x1, winner, face,
-                          depth, fill_empty);
+  return resolve_row_simd(row_rays(rays, y), planes, prims_, x0, x1, winner, face, depth,
+                          fill_empty);
 }
 
-size_t Rasterizer::resolve(const View& view, const RasterInput& input,
-                           std::span<const WorldPlane> planes, const TileRect& r,
+size_t Rasterizer::resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
                            Frame& frame) const {
   // The winners are frame.face itself: each row's are read before its ids are written.
-  return resolve(view, input, planes, r, frame.face.data() + frame.pixel(r.x0, r.y0),
-                 size_t(frame.width), frame);
+  return resolve(view, planes, r, frame.face.data() + frame.pixel(r.x0, r.y0), size_t(frame.width),
+                 frame);
 }
 
-size_t Rasterizer::resolve(const View& view, const RasterInput& input,
-                           std::span<const WorldPlane> planes, const TileRect& r,
+size_t Rasterizer::resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
                            const int32_t* winner, size_t stride, Frame& frame) const {
   const RayGenerator rays(view);
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
+    covered += resolve_span(rays, planes, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
                             frame.face.data() + frame.pixel(0, y),
                             frame.depth.data() + frame.pixel(0, y), true);
   }
   return covered;
 }
 
-size_t Rasterizer::resolve_over(const View& view, const RasterInput& input,
-                                std::span<const WorldPlane> planes, const TileRect& r,
-                                const int32_t* winner, Frame& frame) const {
+size_t Rasterizer::resolve_over(const View& view, std::span<const WorldPlane> planes,
+                                const TileRect& r, const int32_t* winner, Frame& frame) const {
   const RayGenerator rays(view);
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
     const size_t row = frame.pixel(0, y);
-    covered += resolve_span(rays, input, planes, y, r.x0, r.x1, winner + row + r.x0,
+    covered += resolve_span(rays, planes, y, r.x0, r.x1, winner + row + r.x0,
                             frame.face.data() + row, frame.depth.data() + row, false);
   }
   return covered;
 }
 
-size_t Rasterizer::resolve_row(const RayGenerator& rays, const RasterInput& input,
-                               std::span<const WorldPlane> planes, int y, int32_t* face,
-                               float* depth) const {
-  return resolve_span(rays, input, planes, y, 0, width_, face, face, depth, true);
+size_t Rasterizer::resolve_row(const RayGenerator& rays, std::span<const WorldPlane> planes, int y,
+                               int32_t* face, float* depth) const {
+  return resolve_span(rays, planes, y, 0, width_, face, face, depth, true);
 }
 
 }  // namespace vsd

@@ -22,6 +22,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <glm/glm.hpp>
 
+#include "core/huge_pages.hpp"
 #include "core/ray_generator.hpp"
 #include "raster/scan.hpp"
 #include "raster/triangle_setup.hpp"
@@ -63,18 +64,27 @@ inline RowRays row_rays(const RayGenerator& rays, int y) {
   return {r00.origin, r10.origin - r00.origin, r00.direction, r10.direction - r00.direction};
 }
 
+// What the resolve reads of a set-up primitive besides its plane, in one 16-byte record (one
+// cache line to gather, where a depth range and a face id held apart took two): its view-axis
+// depth range within near and far, and its face id.
+struct alignas(16) ResolvePrimitive {
+  glm::vec2 range;
+  int32_t face;
+};
+static_assert(sizeof(ResolvePrimitive) == 16);
+
 // The exact-depth resolve of a row's pixels [x0, x1) (DESIGN.md's depth convention): where
-// winner[x - x0] is a primitive index (>= 0), face[x] becomes face_of[primitive] and depth[x] the
-// view-axis depth at which the pixel-centre ray meets planes[primitive], clamped to
-// range[primitive] (a primitive seen nearly edge-on covers pixel centres only through snapping,
-// and there the ray grazes its plane); the other pixels are left to empty(x). `winner` may be
-// `face + x0` itself. Returns the pixels resolved. `rays` is row_rays(RayGenerator(view), y).
-// The scalar reference: the rasteriser's resolves use its SIMD form (raster/resolve_simd), which
-// gives the same bits.
+// winner[x - x0] is a primitive index (>= 0), face[x] becomes prims[primitive].face and depth[x]
+// the view-axis depth at which the pixel-centre ray meets planes[primitive], clamped to
+// prims[primitive].range (a primitive seen nearly edge-on covers pixel centres only through
+// snapping, and there the ray grazes its plane); the other pixels are left to empty(x). `winner`
+// may be `face + x0` itself. Returns the pixels resolved. `rays` is row_rays(RayGenerator(view),
+// y). The scalar reference: the rasteriser's resolves use its SIMD form (raster/resolve_simd),
+// which gives the same bits.
 template <class Empty>
 size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
-                      std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
-                      int x1, const int32_t* winner, int32_t* face, float* depth, Empty&& empty) {
+                      std::span<const ResolvePrimitive> prims, int x0, int x1,
+                      const int32_t* winner, int32_t* face, float* depth, Empty&& empty) {
   size_t covered = 0;
   const auto won = [&](int x) { return winner[x - x0]; };  // the caller's pointer is to pixel x0
   for (int x = x0; x < x1;) {
@@ -92,14 +102,14 @@ size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
     const WorldPlane& pl = planes[size_t(prim)];
     const double num0 = pl.d - glm::dot(pl.n, rays.origin), num_x = -glm::dot(pl.n, rays.origin_x);
     const double den0 = glm::dot(pl.n, rays.direction), den_x = glm::dot(pl.n, rays.direction_x);
-    const float lo = range[size_t(prim)].x, hi = range[size_t(prim)].y;
-    const int32_t id = face_of[size_t(prim)];
+    const ResolvePrimitive& p = prims[size_t(prim)];
+    const float lo = p.range.x, hi = p.range.y;
     covered += size_t(end - x);
     for (; x < end; ++x) {
       const double d = (num0 + num_x * x) / (den0 + den_x * x);
       // NaN (a ray in the plane) and +-inf (parallel to it) take the far end of the range.
       depth[x] = std::isfinite(d) ? float(std::clamp(d, double(lo), double(hi))) : hi;
-      face[x] = id;
+      face[x] = p.face;
     }
   }
   return covered;
@@ -111,14 +121,12 @@ size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
 // missed the cache otherwise.
 struct ResolveSources {
   const WorldPlane* planes = nullptr;
-  const glm::vec2* range = nullptr;
-  const int32_t* face = nullptr;
+  const ResolvePrimitive* prims = nullptr;
 
   void prefetch(uint32_t prim) const {
     if (!planes) return;
     __builtin_prefetch(planes + prim);
-    __builtin_prefetch(range + prim);
-    __builtin_prefetch(face + prim);
+    __builtin_prefetch(prims + prim);
   }
 };
 
@@ -145,13 +153,12 @@ class Rasterizer {
     return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
   }
   const SetupCounts& counts() const { return counts_; }
-  // What resolve() with these `planes` and `input` (that of the last setup()) reads.
-  ResolveSources resolve_sources(std::span<const WorldPlane> planes,
-                                 const RasterInput& input) const {
-    return {planes.data(), range_.data(), input.face.data()};
+  // What resolve() with these `planes` reads.
+  ResolveSources resolve_sources(std::span<const WorldPlane> planes) const {
+    return {planes.data(), prims_.data()};
   }
   // A set-up primitive's view-axis depth range within near and far (of the last setup()).
-  glm::vec2 depth_range(uint32_t prim) const { return range_[prim]; }
+  glm::vec2 depth_range(uint32_t prim) const { return prims_[prim].range; }
   // The set-up triangles overlapping tile `t` (a tile with none can be skipped).
   size_t tile_triangles(int t) const {
     size_t n = 0;
@@ -187,25 +194,24 @@ class Rasterizer {
   // that primitive's face id, and frame.depth the view-axis depth at which the pixel-centre ray
   // meets planes[primitive], clamped to the primitive's depth range (a primitive seen nearly
   // edge-on covers pixel centres only through snapping, and there the ray grazes its plane);
-  // elsewhere face -1 and depth +inf. Returns the pixels covered. `view` and `input` are those
-  // of the last setup().
-  size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
-                 const TileRect& r, Frame& frame) const;
+  // elsewhere face -1 and depth +inf (face ids are those of the last setup()'s input). Returns
+  // the pixels covered. `view` is that of the last setup().
+  size_t resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
+                 Frame& frame) const;
   // The same from primitive indices held apart from the frame, in the tile's own buffer: pixel
   // (x, y)'s at winner[(y - r.y0) * stride + (x - r.x0)].
-  size_t resolve(const View& view, const RasterInput& input, std::span<const WorldPlane> planes,
-                 const TileRect& r, const int32_t* winner, size_t stride, Frame& frame) const;
+  size_t resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
+                 const int32_t* winner, size_t stride, Frame& frame) const;
   // The same for a pass drawn over a frame another pass resolved: only the pixels where
   // `winner` (the whole picture's, as frame.face is laid out) holds a primitive index change;
   // the others keep their face and depth. Returns the pixels changed.
-  size_t resolve_over(const View& view, const RasterInput& input,
-                      std::span<const WorldPlane> planes, const TileRect& r, const int32_t* winner,
-                      Frame& frame) const;
+  size_t resolve_over(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
+                      const int32_t* winner, Frame& frame) const;
   // The resolve of a whole row y held apart from any frame (a streamed row): face[x] holds a
   // primitive index or -1 and becomes the face id, depth[x] its depth (+inf for none). `rays` is
   // RayGenerator(view) of the last setup().
-  size_t resolve_row(const RayGenerator& rays, const RasterInput& input,
-                     std::span<const WorldPlane> planes, int y, int32_t* face, float* depth) const;
+  size_t resolve_row(const RayGenerator& rays, std::span<const WorldPlane> planes, int y,
+                     int32_t* face, float* depth) const;
 
  private:
   // Set-up triangles of a run of the drawing order, cut into fixed-size chunks (not per thread).
@@ -217,16 +223,16 @@ class Rasterizer {
   };
   // resolve_pixels of row y's [x0, x1) (raster/resolve_simd); pixels without a primitive become
   // -1 and +inf with `fill_empty`, else stay.
-  size_t resolve_span(const RayGenerator& rays, const RasterInput& input,
-                      std::span<const WorldPlane> planes, int y, int x0, int x1,
-                      const int32_t* winner, int32_t* face, float* depth, bool fill_empty) const;
+  size_t resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes, int y, int x0,
+                      int x1, const int32_t* winner, int32_t* face, float* depth,
+                      bool fill_empty) const;
 
   std::vector<Chunk> chunks_;
   tbb::enumerable_thread_specific<RasterTriangles> scratch_;  // a chunk's set-up, before binning
-  std::vector<glm::dvec4> clip_;      // clip-space positions of the input's vertices
-  std::vector<uint8_t> outcode_;      // each vertex's outcode against the view volume
-  std::vector<ScreenVertex> screen_;  // each vertex's depth and, inside, its projection
-  std::vector<glm::vec2> range_;      // per primitive set up: its view-axis depth range
+  std::vector<glm::dvec4> clip_;        // clip-space positions of the input's vertices
+  std::vector<uint8_t> outcode_;        // each vertex's outcode against the view volume
+  std::vector<ScreenVertex> screen_;    // each vertex's depth and, inside, its projection
+  HugeVector<ResolvePrimitive> prims_;  // per primitive set up: its depth range and face id
   SetupCounts counts_;
   int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;
 };

@@ -8,6 +8,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <limits>
 
 #include "raster/resolve_simd.hpp"
@@ -22,16 +23,19 @@ using DF = hn::Rebind<float, DD>;
 using DI = hn::Rebind<int32_t, DD>;
 
 size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
-                  std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
-                  int x1, const int32_t* winner, int32_t* face, float* depth, bool fill_empty) {
-  static_assert(sizeof(WorldPlane) == 4 * sizeof(double) && sizeof(glm::vec2) == 2 * sizeof(float));
+                  std::span<const ResolvePrimitive> prims, int x0, int x1, const int32_t* winner,
+                  int32_t* face, float* depth, bool fill_empty) {
+  static_assert(sizeof(WorldPlane) == 4 * sizeof(double) &&
+                sizeof(ResolvePrimitive) == 4 * sizeof(float) &&
+                offsetof(ResolvePrimitive, face) == 2 * sizeof(float));
   const DD dd;
   const DL dl;
   const DF df;
   const DI di;
   const int n = int(hn::Lanes(dd));
-  const double* plane = &planes.data()->n.x;  // n.x, n.y, n.z, d per primitive
-  const float* bounds = &range.data()->x;     // lo, hi per primitive
+  const double* plane = &planes.data()->n.x;     // n.x, n.y, n.z, d per primitive
+  const float* bounds = &prims.data()->range.x;  // lo, hi, face per 4 lanes of a record
+  const int32_t* face_of = &prims.data()->face;
   // glm's dot, (a.x b.x + a.y b.y) + a.z b.z, lane by lane.
   const auto dot = [&](auto nx, auto ny, auto nz, const glm::dvec3& v) {
     return hn::Add(hn::Add(hn::Mul(nx, hn::Set(dd, v.x)), hn::Mul(ny, hn::Set(dd, v.y))),
@@ -62,16 +66,16 @@ size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
     const auto den_x = dot(nx, ny, nz, rays.direction_x);
     const auto px = hn::Add(hn::Set(dd, double(x)), hn::Iota(dd, 0.0));
     const auto q = hn::Div(hn::Add(num0, hn::Mul(num_x, px)), hn::Add(den0, hn::Mul(den_x, px)));
-    const auto i2 = hn::ShiftLeft<1>(safe);
-    const auto lo = hn::GatherIndex(df, bounds, i2);
-    const auto hi = hn::GatherIndex(df, bounds + 1, i2);
+    const auto i4_32 = hn::ShiftLeft<2>(safe);
+    const auto lo = hn::GatherIndex(df, bounds, i4_32);
+    const auto hi = hn::GatherIndex(df, bounds + 1, i4_32);
     // Clamped in double, then rounded: the same float as resolve_pixels' clamp of the rounded
     // value (rounding keeps order, and the bounds are floats), without a value beyond the float
     // range to round. Not finite (a ray in or along the plane): the far end.
     const auto lo_d = hn::PromoteTo(dd, lo), hi_d = hn::PromoteTo(dd, hi);
     const auto kept = hn::IfThenElse(hn::IsFinite(q), hn::Min(hn::Max(q, lo_d), hi_d), hi_d);
     auto d = hn::DemoteTo(df, kept);
-    auto id = hn::GatherIndex(di, face_of.data(), safe);
+    auto id = hn::GatherIndex(di, face_of, i4_32);
     const auto valid_f = hn::RebindMask(df, valid);
     if (fill_empty) {
       d = hn::IfThenElse(valid_f, d, hn::Set(df, std::numeric_limits<float>::infinity()));
@@ -84,13 +88,13 @@ size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
     }
   }
   // The last pixels, fewer than a vector: resolve_pixels itself.
-  return covered + resolve_pixels(rays, planes, range, face_of, x, x1, winner + (x - x0), face,
-                                  depth, [&](int px) {
-                                    if (fill_empty) {
-                                      face[px] = -1;
-                                      depth[px] = std::numeric_limits<float>::infinity();
-                                    }
-                                  });
+  return covered +
+         resolve_pixels(rays, planes, prims, x, x1, winner + (x - x0), face, depth, [&](int px) {
+           if (fill_empty) {
+             face[px] = -1;
+             depth[px] = std::numeric_limits<float>::infinity();
+           }
+         });
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -102,10 +106,9 @@ namespace vsd {
 HWY_EXPORT(ResolveRow);
 
 size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
-                        std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
-                        int x1, const int32_t* winner, int32_t* face, float* depth,
-                        bool fill_empty) {
-  return HWY_DYNAMIC_DISPATCH(ResolveRow)(rays, planes, range, face_of, x0, x1, winner, face, depth,
+                        std::span<const ResolvePrimitive> prims, int x0, int x1,
+                        const int32_t* winner, int32_t* face, float* depth, bool fill_empty) {
+  return HWY_DYNAMIC_DISPATCH(ResolveRow)(rays, planes, prims, x0, x1, winner, face, depth,
                                           fill_empty);
 }
 

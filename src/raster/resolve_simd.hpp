@@ -19,8 +19,7 @@ namespace vsd {
 // face[x] and depth[x] are written where it is an index and, with `fill_empty`, set to -1 and
 // +inf where it is not (else left). Returns the pixels resolved.
 size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
-                        std::span<const glm::vec2> range, std::span<const int32_t> face_of, int x0,
-                        int x1, const int32_t* winner, int32_t* face, float* depth,
-                        bool fill_empty);
+                        std::span<const ResolvePrimitive> prims, int x0, int x1,
+                        const int32_t* winner, int32_t* face, float* depth, bool fill_empty);
 
 }  // namespace vsd

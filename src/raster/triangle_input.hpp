@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/face_table.hpp"
+#include "core/huge_pages.hpp"
 #include "core/triangle_scene.hpp"
 #include "raster/rasterizer.hpp"
 #include "vsd/camera.hpp"
@@ -19,8 +20,8 @@ namespace vsd {
 struct RasterScene {
   TriangleScene triangles;
   FaceTable faces;
-  std::vector<WorldPlane> planes;  // per triangle: the cross product of two edges
-  RasterInput input;               // views `triangles`: scene order, nothing culled
+  HugeVector<WorldPlane> planes;  // per triangle: the cross product of two edges
+  RasterInput input;              // views `triangles`: scene order, nothing culled
 
   RasterScene() = default;
   RasterScene(const RasterScene&) = delete;  // `input` points into `triangles`

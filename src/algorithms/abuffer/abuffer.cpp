@@ -171,9 +171,9 @@ class ABuffer final : public Algorithm {
       const DepthBuffers<float> centre = centres.local().reset(r, Depth::kClear, false);
       DepthTestCounts tested;
       depth_test_tile_simd(true, raster_, t, r, centre, tested,
-                           raster_.resolve_sources(scene_.planes, input));
-      counts.covered = raster_.resolve(view, input, scene_.planes, r, centre.winner,
-                                       size_t(centre.stride), frame);
+                           raster_.resolve_sources(scene_.planes));
+      counts.covered =
+          raster_.resolve(view, scene_.planes, r, centre.winner, size_t(centre.stride), frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.
       const TileRect e{std::max(0, r.x0 - reach), std::max(0, r.y0 - reach),

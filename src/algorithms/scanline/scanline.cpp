@@ -113,7 +113,7 @@ class ScanLine final : public Algorithm {
             explain_text_ = st.describe(scene_.triangles.tri_face);
           }
           band_covered +=
-              raster_.resolve_row(rays, input, scene_.planes, y, row, depth + size_t(y - r.y0) * w);
+              raster_.resolve_row(rays, scene_.planes, y, row, depth + size_t(y - r.y0) * w);
         }
         const std::lock_guard lock(stats_mutex);
         total.add(st.stats());

@@ -351,15 +351,18 @@ class Warnock final : public Algorithm {
     }
     // The exact-depth resolve, from each polygon's fragment's world plane.
     std::vector<WorldPlane> planes(list_.size());
-    for (size_t i = 0; i < list_.size(); ++i) planes[i] = planes_[source_[i]];
+    std::vector<ResolvePrimitive> prims(list_.size());
+    for (size_t i = 0; i < list_.size(); ++i) {
+      planes[i] = planes_[source_[i]];
+      prims[i] = {ranges_[i], list_.face[i]};
+    }
     const RayGenerator rays(view);
     uint64_t covered = 0;
     for (int y = 0; y < h; ++y) {
       int32_t* face = frame.face.data() + frame.pixel(0, y);
       float* depth = frame.depth.data() + frame.pixel(0, y);
-      covered +=
-          resolve_pixels(row_rays(rays, y), planes, ranges_, list_.face, 0, w, face, face, depth,
-                         [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
+      covered += resolve_pixels(row_rays(rays, y), planes, prims, 0, w, face, face, depth,
+                                [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
     }
 
     Stats& s = frame.stats;

@@ -106,7 +106,7 @@ class ZBuffer final : public Algorithm {
         if (raster.tile_triangles(tile) > 0) {
           if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
             depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth,
-                                 raster.resolve_sources(scene_.planes, input));
+                                 raster.resolve_sources(scene_.planes));
           } else {
             depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
           }
@@ -114,7 +114,7 @@ class ZBuffer final : public Algorithm {
         if (count && b.size)
           counts.max_tested = *std::max_element(store.tested.begin(), store.tested.end());
         counts.covered =
-            raster.resolve(view, input, scene_.planes, r, store.winner.data(), size_t(tw), frame);
+            raster.resolve(view, scene_.planes, r, store.winner.data(), size_t(tw), frame);
         if (!pictures) return;
         for (int y = r.y0; y < r.y1; ++y) {
           const size_t from = size_t(y - r.y0) * size_t(tw), to = frame.pixel(r.x0, y);

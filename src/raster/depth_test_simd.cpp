@@ -69,7 +69,9 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> i
     const auto c = hn::MaskedLoad(in_u, du, b.tested + at);
     hn::BlendedStore(hn::Add(c, hn::Set(du, 1u)), in_u, du, b.tested + at);
   }
-  if (hn::AllFalse(df, closer)) return;
+  // No early exit where no lane is closer: whether one is follows no pattern the branch
+  // predictor learns, and a store under an empty mask costs less than its mispredictions (a
+  // close armadillo 11.8 -> 10 ms).
   counts.written += hn::CountTrue(df, closer);
   hn::BlendedStore(key, closer, df, b.depth + at);
   hn::BlendedStore(hn::Set(di, int32_t(t.prim)), hn::RebindMask(di, closer), di, b.winner + at);
@@ -105,7 +107,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
             hn::Add(hn::Set(di, int32_t(row[i] + int64_t(step_x[i]) * dx)), lane_step[i]);
         inside = hn::And(inside, hn::Gt(e, minus_one));
       }
-      if (!hn::AllFalse(di, inside)) test_lanes<kReversed>(t, y, x, inside, b, counts);
+      test_lanes<kReversed>(t, y, x, inside, b, counts);  // even when empty: no branch
     }
     for (int i = 0; i < 3; ++i) row[i] += step_y[i];
   }

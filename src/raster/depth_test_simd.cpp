@@ -115,22 +115,22 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
 
 // A triangle that can cover one pixel centre only (its bounds are one pixel, inside the tile),
 // as most are in a mesh seen whole: that centre tested alone, without vectors. The same edge
-// functions and depth as test_small's lane would compute.
+// functions and depth as test_small's lane would compute. Without branches too: whether the
+// centre is inside, and nearer, is a coin toss to the branch predictor.
 template <bool kReversed>
 HWY_INLINE void test_pixel(const RasterTriangle& t, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
   const int x = t.xmin, y = t.ymin;
-  for (int i = 0; i < 3; ++i) {
-    if (t.edge_at(i, x, y) < 0) return;
-  }
+  const bool inside =
+      (t.edge_at(0, x, y) >= 0) & (t.edge_at(1, x, y) >= 0) & (t.edge_at(2, x, y) >= 0);
   const size_t at = b.at(x, y);
-  ++counts.tested;
-  if (b.tested) ++b.tested[at];
-  const float v = float(t.z_at(x, y));
-  if (kReversed ? v > b.depth[at] : v < b.depth[at]) {
-    b.depth[at] = v, b.winner[at] = int32_t(t.prim);
-    ++counts.written;
-  }
+  counts.tested += inside;
+  if (b.tested) b.tested[at] += inside;
+  const float v = float(t.z_at(x, y)), old = b.depth[at];
+  const bool closer = inside & (kReversed ? v > old : v < old);
+  b.depth[at] = closer ? v : old;
+  b.winner[at] = closer ? int32_t(t.prim) : b.winner[at];
+  counts.written += closer;
 }
 
 template <bool kReversed>
@@ -160,7 +160,9 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
         }
       });
     }
-    if (counts.written != written) sources.prefetch(t.prim);
+    // The resolve's data of a triangle that won pixels, fetched early; one that lost fetches
+    // the first primitive's, already in the cache (no branch: which triangles win is random).
+    sources.prefetch(counts.written != written ? t.prim : 0);
   });
 }
 

@@ -108,8 +108,8 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     const ScreenVertex& b = s[(i + 1) % 3];
     const int64_t dx = b.x - a.x, dy = b.y - a.y;
     // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x): positive on the inside for this winding (y down).
-    t.ea[i] = -dy;
-    t.eb[i] = dx;
+    t.ea[i] = int32_t(-dy);
+    t.eb[i] = int32_t(dx);
     const int64_t ec = dy * a.x - dx * a.y;
     const bool top_left = dy < 0 || (dy == 0 && dx > 0);
     t.ec[i] = ec - (top_left ? 0 : 1);

@@ -33,8 +33,12 @@ struct PixelPlane {
 
 struct RasterTriangle {
   // Edge i: E(px, py) = ea*px + eb*py + ec in 1/256-pixel units; the pixel centre is inside edge i
-  // when E >= 0 (the top-left bias is folded into ec).
-  int64_t ea[3], eb[3], ec[3];
+  // when E >= 0 (the top-left bias is folded into ec). ea and eb are differences of coordinates
+  // inside the guard band, below 2^27, so 32 bits hold them (a smaller record: the set-up writes
+  // every one to memory and the depth test reads it back); their products with coordinates,
+  // and ec, take 64.
+  int64_t ec[3];
+  int32_t ea[3], eb[3];
   // Covered-pixel bounds, clamped to the image: the pixels whose centre the triangle may cover,
   // or with Viewport::area_bounds every pixel its area touches.
   int32_t xmin, xmax, ymin, ymax;
@@ -49,6 +53,7 @@ struct RasterTriangle {
            eb[i] * (int64_t(y) * kSubpixel + kSubpixel / 2) + ec[i];
   }
 };
+static_assert(sizeof(RasterTriangle) == 96);
 
 // Set-up triangles, whose emplace_back() leaves the record unwritten for the set-up to fill (a
 // plain std::vector zeroes it first). Not a HugeVector: the rasteriser keeps one per chunk of

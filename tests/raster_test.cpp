@@ -11,6 +11,7 @@
 
 #include "core/ray_generator.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/setup_simd.hpp"
 #include "raster/triangle_setup.hpp"
 #include "raster/vertex_simd.hpp"
 #include "simd_targets.hpp"
@@ -188,6 +189,92 @@ TEST(Rasterizer, SimdVerticesEqualProjectVertexOnEveryTarget) {
   }
   EXPECT_GT(inside, 1000u);
   EXPECT_GT(outside, 1000u);
+}
+
+// The SIMD set-up (raster/setup_simd) gives setup_projected_triangle's records and counts bit for
+// bit, on every instruction set this CPU runs: triangles on the picture and far out in the guard
+// band, of either winding, with no area, covering no pixel centre, with corners on pixel centres
+// and horizontal edges (the top-left rule), in batches of every length.
+TEST(Rasterizer, SimdSetupEqualsSetupProjectedTriangleOnEveryTarget) {
+  const int w = 1920, h = 1080;
+  const View v = test::pixel_view(w, h);
+  std::mt19937 rng(11);
+  const int64_t band = int64_t(kGuardBandPixels) * kSubpixel;
+  std::uniform_int_distribution<int64_t> far_x(-band, int64_t(w) * kSubpixel + band),
+      far_y(-band, int64_t(h) * kSubpixel + band), near_x(0, int64_t(w) * kSubpixel),
+      near_y(0, int64_t(h) * kSubpixel), small(-3 * kSubpixel, 3 * kSubpixel), centre(0, 7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<ScreenVertex> screen;
+  for (int i = 0; i < 3000; ++i) {
+    const int kind = i % 6;
+    ScreenVertex s0;
+    s0.x = kind == 0 ? far_x(rng) : near_x(rng), s0.y = kind == 0 ? far_y(rng) : near_y(rng);
+    s0.z = unit(rng), s0.depth = 1 + unit(rng);
+    ScreenVertex s1 = s0, s2 = s0;
+    s1.z = unit(rng), s2.z = unit(rng);
+    if (kind == 0) {  // big, reaching into the guard band
+      s1.x = far_x(rng), s1.y = far_y(rng), s2.x = far_x(rng), s2.y = far_y(rng);
+    } else if (kind == 1) {  // corners on pixel centres, a horizontal edge
+      s0.x = s0.x / kSubpixel * kSubpixel + kSubpixel / 2,
+      s0.y = s0.y / kSubpixel * kSubpixel + 128;
+      s1.x = s0.x + centre(rng) * kSubpixel, s1.y = s0.y;
+      s2.x = s0.x + centre(rng) * kSubpixel, s2.y = s0.y + (centre(rng) - 3) * kSubpixel;
+    } else if (kind == 2) {  // collinear: no area
+      const int64_t dx = small(rng), dy = small(rng);
+      s1.x = s0.x + dx, s1.y = s0.y + dy, s2.x = s0.x + 2 * dx, s2.y = s0.y + 2 * dy;
+    } else {  // small, most covering a few centres or none
+      s1.x = s0.x + small(rng), s1.y = s0.y + small(rng);
+      s2.x = s0.x + small(rng) * (kind == 5 ? 8 : 1), s2.y = s0.y + small(rng);
+    }
+    screen.insert(screen.end(), {s0, s1, s2});
+  }
+  const size_t n = screen.size() / 3;
+  SetupCounts want_counts[2];
+  for (const bool area : {false, true}) {
+    const Viewport vp(v, true, area);
+    RasterTriangles want;
+    SetupCounts& wc = want_counts[area];
+    for (uint32_t t = 0; t < n; ++t) {
+      const ScreenVertex s3[3] = {screen[3 * t], screen[3 * t + 1], screen[3 * t + 2]};
+      setup_projected_triangle(vp, s3, t * 5 + 2, want, wc);
+    }
+    for (const auto& [name, target] : test::simd_targets()) {
+      SCOPED_TRACE(name + (area ? " area bounds" : ""));
+      hwy::SetSupportedTargetsForTest(target);
+      for (size_t length = 1; length <= SetupBatch::kSize; length += 3) {
+        RasterTriangles got;
+        SetupCounts gc;
+        SetupBatch batch;
+        for (uint32_t t = 0; t < n; ++t) {
+          batch.add(3 * t, 3 * t + 1, 3 * t + 2, t * 5 + 2);
+          if (batch.n == length) setup_projected_triangles_simd(vp, screen.data(), batch, got, gc);
+        }
+        setup_projected_triangles_simd(vp, screen.data(), batch, got, gc);
+        ASSERT_EQ(got.size(), want.size()) << length;
+        EXPECT_EQ(gc.rasterized, wc.rasterized);
+        EXPECT_EQ(gc.degenerate, wc.degenerate);
+        for (size_t i = 0; i < want.size(); ++i) {
+          const RasterTriangle &g = got[i], &e = want[i];
+          for (int k = 0; k < 3; ++k) {
+            ASSERT_EQ(g.ea[k], e.ea[k]) << i;
+            ASSERT_EQ(g.eb[k], e.eb[k]) << i;
+            ASSERT_EQ(g.ec[k], e.ec[k]) << i;
+          }
+          ASSERT_EQ(g.xmin, e.xmin) << i;
+          ASSERT_EQ(g.xmax, e.xmax) << i;
+          ASSERT_EQ(g.ymin, e.ymin) << i;
+          ASSERT_EQ(g.ymax, e.ymax) << i;
+          ASSERT_EQ(std::memcmp(&g.z, &e.z, sizeof(PixelPlane)), 0) << i;
+          ASSERT_EQ(g.prim, e.prim) << i;
+        }
+      }
+    }
+    hwy::SetSupportedTargetsForTest(0);
+    // Every kind of triangle is there: kept, dropped for no area and for covering no centre.
+    EXPECT_GT(wc.rasterized, n / 4);
+    EXPECT_GT(wc.degenerate, n / 6);
+  }
+  EXPECT_GT(want_counts[0].degenerate, want_counts[1].degenerate);  // area bounds keep more
 }
 
 TEST(Rasterizer, DrawsInTheGivenOrderInEveryTile) {

@@ -8,6 +8,7 @@
 
 #include "core/ray_generator.hpp"
 #include "raster/resolve_simd.hpp"
+#include "raster/setup_simd.hpp"
 #include "raster/vertex_simd.hpp"
 
 namespace vsd {
@@ -86,6 +87,7 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     const auto first_corner = [&](uint32_t prim) {
       return input.offsets.empty() ? 3 * prim : input.offsets[prim];
     };
+    SetupBatch batch;
     // A mesh's faces reach its vertices in no order the cache foresees: fetch them a few
     // primitives ahead (a triangle's three, a polygon's first three).
     constexpr size_t kAhead = 8;
@@ -106,12 +108,14 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       for (uint32_t k = first + 1; k + 1 < last; ++k) {
         const uint32_t a = corner[first], b = corner[k], c3 = corner[k + 1];
         const unsigned code_a = outcode_[a], code_b = outcode_[b], code_c = outcode_[c3];
-        if (!(code_a | code_b | code_c)) {  // inside: projected already
-          const ScreenVertex s3[3] = {screen_[a], screen_[b], screen_[c3]};
-          setup_projected_triangle(vp, s3, prim, triangles, counts);
+        if (!(code_a | code_b | code_c)) {  // inside: projected already, set up in batches
+          batch.add(a, b, c3, prim);
+          if (batch.full())
+            setup_projected_triangles_simd(vp, screen_.data(), batch, triangles, counts);
         } else if (code_a & code_b & code_c) {  // wholly outside one plane
           ++counts.rejected;
-        } else {
+        } else {  // clipped, after the batch before it (drawing order)
+          setup_projected_triangles_simd(vp, screen_.data(), batch, triangles, counts);
           const glm::dvec4 fan[3] = {clip_[a], clip_[b], clip_[c3]};
           setup_triangle(vp, fan, prim, triangles, counts);
         }
@@ -122,6 +126,7 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
                        float(std::min(hi, cam.far) * (1 + 0x1p-22))},
                       input.face.empty() ? -1 : input.face[prim]};
     }
+    setup_projected_triangles_simd(vp, screen_.data(), batch, triangles, counts);
     // Counting sort by tile keeps the drawing order within each tile. The records themselves are
     // stored grouped by their first tile, so that a tile's depth test reads them nearly in
     // sequence (in drawing order they are scattered over the chunk, in a scene with no order

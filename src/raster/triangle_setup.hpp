@@ -116,7 +116,8 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
 void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
                     glm::dvec4& clip, uint8_t& code, ScreenVertex& screen);
 // setup_triangle for a triangle whose corners (in their original order) all lie inside the view
-// volume: no clipping; appends 0 or 1 RasterTriangle.
+// volume: no clipping; appends 0 or 1 RasterTriangle. The scalar reference of raster/setup_simd,
+// which the rasteriser uses (several triangles a vector).
 void setup_projected_triangle(const Viewport& vp, const ScreenVertex (&corner)[3], uint32_t prim,
                               RasterTriangles& out, SetupCounts& counts);
 

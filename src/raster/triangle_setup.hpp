@@ -26,9 +26,11 @@ inline constexpr int64_t kSubpixel = int64_t{1} << kSubpixelBits;
 inline constexpr double kGuardBandPixels = 131072.0;
 
 // A plane over integer pixel indices: c at the centre of its triangle's anchor pixel (xmin, ymin)
-// and the steps a, b per pixel in x and y (RasterTriangle::z_at evaluates it).
+// and the steps a, b per pixel in x and y (RasterTriangle::z_at evaluates it). No default values:
+// a record grown into a set-up array is left unwritten for the set-up to fill (zeroing it first
+// was a write to memory about to be written, a twentieth of a small-triangle frame's set-up).
 struct PixelPlane {
-  double a = 0, b = 0, c = 0;
+  double a, b, c;
 };
 
 struct RasterTriangle {

@@ -307,15 +307,21 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
           }
         }
         ASSERT_GT(scalar.counts.written, 10000u);
-        // Every path of the SIMD test is taken: one-pixel bounds, small and large triangles.
-        size_t one_pixel = 0, large = 0;
+        // Every path of the SIMD test is taken: one-pixel bounds, small triangles a chunk of
+        // lanes wide (two pixels, on every target) and wider, and large ones.
+        size_t one_pixel = 0, narrow = 0, wide = 0, large = 0;
         for (int t = 0; t < raster.tiles(); ++t) {
           raster.for_each_triangle(t, [&](const RasterTriangle& tri) {
-            one_pixel += tri.xmin == tri.xmax && tri.ymin == tri.ymax;
-            large += tri.xmax - tri.xmin > kSmallExtent;
+            const int across = tri.xmax - tri.xmin, down = tri.ymax - tri.ymin;
+            one_pixel += across == 0 && down == 0;
+            narrow += across == 1 && down > 1;
+            wide += across > 16 && across < kSmallExtent / 2;
+            large += across > kSmallExtent;
           });
         }
         ASSERT_GT(one_pixel, 50u);
+        ASSERT_GT(narrow, 50u);
+        ASSERT_GT(wide, 50u);
         ASSERT_GT(large, 50u);
         for (const auto& [name, target] : test::simd_targets()) {
           SCOPED_TRACE(name + (reversed ? " reversed" : " float32") + " tile " +

@@ -31,11 +31,19 @@ using DF = hn::Rebind<float, DD>;
 using DI = hn::Rebind<int32_t, DD>;
 using DU = hn::Rebind<uint32_t, DD>;
 
+// c + a (x - xmin) per lane from pixel x on: the part of z_at that does not change down a column.
+HWY_INLINE hn::Vec<DD> across(const RasterTriangle& t, int x) {
+  const DD dd;
+  const auto dx = hn::Add(hn::Set(dd, double(x - t.xmin)), hn::Iota(dd, 0.0));
+  return hn::Add(hn::Set(dd, t.z.c), hn::Mul(hn::Set(dd, t.z.a), dx));
+}
+
 // Depth-tests the pixels x .. x + lanes - 1 of row y where `inside` holds: z = c + a (x - xmin)
-// + b (y - ymin) per lane, as z_at evaluates it.
+// + b (y - ymin) per lane, as z_at evaluates it, with c + a (x - xmin) given (across(t, x)).
 template <bool kReversed>
 HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> inside,
-                           const DepthBuffers<float>& b, DepthTestCounts& counts) {
+                           hn::Vec<DD> row_z, const DepthBuffers<float>& b,
+                           DepthTestCounts& counts) {
   const DD dd;
   const DF df;
   const DI di;
@@ -57,9 +65,7 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> i
     }
     return;
   }
-  const auto dx = hn::Add(hn::Set(dd, double(x - t.xmin)), hn::Iota(dd, 0.0));
-  const auto z = hn::Add(hn::Add(hn::Set(dd, t.z.c), hn::Mul(hn::Set(dd, t.z.a), dx)),
-                         hn::Set(dd, t.z.b * double(y - t.ymin)));
+  const auto z = hn::Add(row_z, hn::Set(dd, t.z.b * double(y - t.ymin)));
   const auto key = hn::DemoteTo(df, z);
   const auto in_f = hn::RebindMask(df, inside);
   const auto old = hn::MaskedLoad(in_f, df, b.depth + at);
@@ -98,6 +104,22 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
     lane_step[i] = hn::Mul(hn::Set(di, step_x[i]), hn::Iota(di, 0));
   }
   const auto minus_one = hn::Set(di, -1);  // E >= 0 as E > -1: integers have no >= here
+  if (x1 - x0 < n) {  // a chunk of lanes a row (most): what is the same down the rows is kept
+    const auto width = hn::FirstN(di, size_t(x1 - x0 + 1));
+    const auto row_z = across(t, x0);
+    hn::Vec<DI> e[3], down[3];
+    for (int i = 0; i < 3; ++i) {  // stepped in 32 bits: the same bits as truncating row[i]
+      e[i] = hn::Add(hn::Set(di, int32_t(row[i])), lane_step[i]);
+      down[i] = hn::Set(di, step_y[i]);
+    }
+    for (int y = y0; y <= y1; ++y) {
+      const auto inside = hn::And(hn::And(width, hn::Gt(e[0], minus_one)),
+                                  hn::And(hn::Gt(e[1], minus_one), hn::Gt(e[2], minus_one)));
+      test_lanes<kReversed>(t, y, x0, inside, row_z, b, counts);
+      for (int i = 0; i < 3; ++i) e[i] = hn::Add(e[i], down[i]);
+    }
+    return;
+  }
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; x += n) {
       const int32_t dx = (x - x0);
@@ -107,7 +129,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
             hn::Add(hn::Set(di, int32_t(row[i] + int64_t(step_x[i]) * dx)), lane_step[i]);
         inside = hn::And(inside, hn::Gt(e, minus_one));
       }
-      test_lanes<kReversed>(t, y, x, inside, b, counts);  // even when empty: no branch
+      test_lanes<kReversed>(t, y, x, inside, across(t, x), b, counts);  // even empty: no branch
     }
     for (int i = 0; i < 3; ++i) row[i] += step_y[i];
   }
@@ -156,7 +178,8 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
     } else {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
         for (int x = x0; x <= x1; x += n) {
-          test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), b, counts);
+          test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), across(t, x), b,
+                                counts);
         }
       });
     }

@@ -336,6 +336,30 @@ TEST(ZBuffer, SimdDepthTestEqualsTheScalarOneOnEveryTarget) {
           EXPECT_EQ(simd.tested, scalar.tested);
           EXPECT_EQ(simd.counts.tested, scalar.counts.tested);
           EXPECT_EQ(simd.counts.written, scalar.counts.written);
+          // Winners by slot: each pixel's slot names the scalar test's primitive.
+          Buffers slots = fresh();
+          for (int t = 0; t < raster.tiles(); ++t) {
+            WinnerTable table;
+            table.reset(raster.tile_triangles(t));
+            depth_test_tile_simd(reversed, raster, t, raster.tile(t), whole(slots), slots.counts,
+                                 &table);
+            const TileRect tr = raster.tile(t);
+            for (int y = tr.y0; y < tr.y1; ++y) {
+              for (int x = tr.x0; x < tr.x1; ++x) {
+                const size_t p = size_t(y) * size_t(w) + size_t(x);
+                if (scalar.winner[p] < 0) {
+                  ASSERT_EQ(slots.winner[p], -1) << p;
+                  continue;
+                }
+                ASSERT_GE(slots.winner[p], 0) << p;
+                ASSERT_LT(size_t(slots.winner[p]), table.size()) << p;
+                ASSERT_EQ(table.primitive(size_t(slots.winner[p])), uint32_t(scalar.winner[p]))
+                    << p;
+              }
+            }
+            ASSERT_LE(table.size(), raster.tile_triangles(t));
+          }
+          EXPECT_EQ(slots.counts.written, scalar.counts.written);
         }
         hwy::SetSupportedTargetsForTest(0);
       }

@@ -41,7 +41,7 @@ HWY_INLINE hn::Vec<DD> across(const RasterTriangle& t, int x) {
 // Depth-tests the pixels x .. x + lanes - 1 of row y where `inside` holds: z = c + a (x - xmin)
 // + b (y - ymin) per lane, as z_at evaluates it, with c + a (x - xmin) given (across(t, x)).
 template <bool kReversed>
-HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> inside,
+HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn::Mask<DI> inside,
                            hn::Vec<DD> row_z, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
   const DD dd;
@@ -59,7 +59,7 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> i
       const float v = float(t.z_at(x + int(i), y));
       if (b.tested) ++b.tested[at + i];
       if (kReversed ? v > b.depth[at + i] : v < b.depth[at + i]) {
-        b.depth[at + i] = v, b.winner[at + i] = int32_t(t.prim);
+        b.depth[at + i] = v, b.winner[at + i] = id;
         ++counts.written;
       }
     }
@@ -80,14 +80,14 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int y, int x, hn::Mask<DI> i
   // close armadillo 11.8 -> 10 ms).
   counts.written += hn::CountTrue(df, closer);
   hn::BlendedStore(key, closer, df, b.depth + at);
-  hn::BlendedStore(hn::Set(di, int32_t(t.prim)), hn::RebindMask(di, closer), di, b.winner + at);
+  hn::BlendedStore(hn::Set(di, id), hn::RebindMask(di, closer), di, b.winner + at);
 }
 
 // A small triangle: every lane of its bounding box (within the tile) tested by its three edge
 // functions, E >= 0 inside with the top-left bias folded in, as the span walker decides.
 template <bool kReversed>
-HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const DepthBuffers<float>& b,
-                           DepthTestCounts& counts) {
+HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& r,
+                           const DepthBuffers<float>& b, DepthTestCounts& counts) {
   const DI di;
   const int n = int(hn::Lanes(di));
   const int x0 = std::max<int>(t.xmin, r.x0), x1 = std::min<int>(t.xmax, r.x1 - 1);
@@ -115,7 +115,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
     for (int y = y0; y <= y1; ++y) {
       const auto inside = hn::And(hn::And(width, hn::Gt(e[0], minus_one)),
                                   hn::And(hn::Gt(e[1], minus_one), hn::Gt(e[2], minus_one)));
-      test_lanes<kReversed>(t, y, x0, inside, row_z, b, counts);
+      test_lanes<kReversed>(t, id, y, x0, inside, row_z, b, counts);
       for (int i = 0; i < 3; ++i) e[i] = hn::Add(e[i], down[i]);
     }
     return;
@@ -129,7 +129,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
             hn::Add(hn::Set(di, int32_t(row[i] + int64_t(step_x[i]) * dx)), lane_step[i]);
         inside = hn::And(inside, hn::Gt(e, minus_one));
       }
-      test_lanes<kReversed>(t, y, x, inside, across(t, x), b, counts);  // even empty: no branch
+      test_lanes<kReversed>(t, id, y, x, inside, across(t, x), b, counts);  // even empty: no branch
     }
     for (int i = 0; i < 3; ++i) row[i] += step_y[i];
   }
@@ -140,7 +140,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, const TileRect& r, const Dep
 // functions and depth as test_small's lane would compute. Without branches too: whether the
 // centre is inside, and nearer, is a coin toss to the branch predictor.
 template <bool kReversed>
-HWY_INLINE void test_pixel(const RasterTriangle& t, const DepthBuffers<float>& b,
+HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
   const int x = t.xmin, y = t.ymin;
   const bool inside =
@@ -151,17 +151,19 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, const DepthBuffers<float>& b
   const float v = float(t.z_at(x, y)), old = b.depth[at];
   const bool closer = inside & (kReversed ? v > old : v < old);
   b.depth[at] = closer ? v : old;
-  b.winner[at] = closer ? int32_t(t.prim) : b.winner[at];
+  b.winner[at] = closer ? id : b.winner[at];
   counts.written += closer;
 }
 
 template <bool kReversed>
 void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
-                DepthTestCounts& counts, const ResolveSources& sources) {
+                DepthTestCounts& counts, WinnerTable* winners) {
   const DI di;
   const int n = int(hn::Lanes(di));
   raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
     const uint64_t written = counts.written;
+    // What the winner buffer holds: the triangle's slot in the table, or its primitive.
+    const int32_t id = winners ? winners->next() : int32_t(t.prim);
     const auto small = [&] {
       for (int i = 0; i < 3; ++i) {
         if (std::abs(t.ea[i]) > kSmallExtent * kSubpixel ||
@@ -172,32 +174,29 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
     };
     if (t.xmin == t.xmax && t.ymin == t.ymax) {
       if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1)
-        test_pixel<kReversed>(t, b, counts);
+        test_pixel<kReversed>(t, id, b, counts);
     } else if (small()) {
-      test_small<kReversed>(t, r, b, counts);
+      test_small<kReversed>(t, id, r, b, counts);
     } else {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
         for (int x = x0; x <= x1; x += n) {
-          test_lanes<kReversed>(t, y, x, hn::FirstN(di, size_t(x1 - x + 1)), across(t, x), b,
+          test_lanes<kReversed>(t, id, y, x, hn::FirstN(di, size_t(x1 - x + 1)), across(t, x), b,
                                 counts);
         }
       });
     }
-    // The resolve's data of a triangle that won pixels, fetched early; one that lost fetches
-    // the first primitive's, already in the cache (no branch: which triangles win is random).
-    sources.prefetch(counts.written != written ? t.prim : 0);
+    if (winners) winners->claim(t.prim, counts.written != written);
   });
 }
 
 void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,
                        const DepthBuffers<float>& b, DepthTestCounts& counts,
-                       const ResolveSources& sources) {
-  depth_test<true>(raster, tile, r, b, counts, sources);
+                       WinnerTable* winners) {
+  depth_test<true>(raster, tile, r, b, counts, winners);
 }
 void DepthTestFloat(const Rasterizer& raster, int tile, const TileRect& r,
-                    const DepthBuffers<float>& b, DepthTestCounts& counts,
-                    const ResolveSources& sources) {
-  depth_test<false>(raster, tile, r, b, counts, sources);
+                    const DepthBuffers<float>& b, DepthTestCounts& counts, WinnerTable* winners) {
+  depth_test<false>(raster, tile, r, b, counts, winners);
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -211,11 +210,11 @@ HWY_EXPORT(DepthTestFloat);
 
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
-                          const ResolveSources& sources) {
+                          WinnerTable* winners) {
   if (reversed) {
-    HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts, sources);
+    HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts, winners);
   } else {
-    HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts, sources);
+    HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts, winners);
   }
 }
 

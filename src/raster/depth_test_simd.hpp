@@ -17,10 +17,11 @@ namespace vsd {
 // edge functions relative to a pixel inside their bounds stay below 2^30, in 32-bit lanes.
 inline constexpr int64_t kSmallExtent = 64;
 
-// depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`;
-// what the resolve will read of each primitive that wins a pixel is fetched into the cache.
+// depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`.
+// With `winners` (reset for the tile's triangles) the winner buffer holds each primitive's slot
+// in that table instead of the primitive itself (see WinnerTable).
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
-                          const ResolveSources& sources = {});
+                          WinnerTable* winners = nullptr);
 
 }  // namespace vsd

@@ -177,10 +177,11 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   }
 }
 
-size_t Rasterizer::resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes, int y,
-                                int x0, int x1, const int32_t* winner, int32_t* face, float* depth,
+size_t Rasterizer::resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes,
+                                std::span<const ResolvePrimitive> prims, int y, int x0, int x1,
+                                const int32_t* winner, int32_t* face, float* depth,
                                 bool fill_empty) const {
-  return resolve_row_simd(row_rays(rays, y), planes, prims_, x0, x1, winner, face, depth,
+  return resolve_row_simd(row_rays(rays, y), planes, prims, x0, x1, winner, face, depth,
                           fill_empty);
 }
 
@@ -193,14 +194,40 @@ size_t Rasterizer::resolve(const View& view, std::span<const WorldPlane> planes,
 
 size_t Rasterizer::resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
                            const int32_t* winner, size_t stride, Frame& frame) const {
+  return resolve_rows(view, planes, prims_, r, winner, stride, frame);
+}
+
+size_t Rasterizer::resolve(const View& view, const WinnerTable& winners, const TileRect& r,
+                           const int32_t* winner, size_t stride, Frame& frame) const {
+  return resolve_rows(view, winners.planes_, winners.prims_, r, winner, stride, frame);
+}
+
+size_t Rasterizer::resolve_rows(const View& view, std::span<const WorldPlane> planes,
+                                std::span<const ResolvePrimitive> prims, const TileRect& r,
+                                const int32_t* winner, size_t stride, Frame& frame) const {
   const RayGenerator rays(view);
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
-    covered += resolve_span(rays, planes, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
+    covered += resolve_span(rays, planes, prims, y, r.x0, r.x1, winner + size_t(y - r.y0) * stride,
                             frame.face.data() + frame.pixel(0, y),
                             frame.depth.data() + frame.pixel(0, y), true);
   }
   return covered;
+}
+
+void Rasterizer::gather_winners(std::span<const WorldPlane> planes, WinnerTable& w) const {
+  const size_t n = w.size_;
+  w.planes_.resize(n);
+  w.prims_.resize(n);
+  constexpr size_t kAhead = 16;  // enough loads in flight to hide the misses
+  for (size_t s = 0; s < n; ++s) {
+    if (s + kAhead < n) {
+      __builtin_prefetch(&planes[w.prim_[s + kAhead]]);
+      __builtin_prefetch(&prims_[w.prim_[s + kAhead]]);
+    }
+    w.planes_[s] = planes[w.prim_[s]];
+    w.prims_[s] = prims_[w.prim_[s]];
+  }
 }
 
 size_t Rasterizer::resolve_over(const View& view, std::span<const WorldPlane> planes,
@@ -209,7 +236,7 @@ size_t Rasterizer::resolve_over(const View& view, std::span<const WorldPlane> pl
   size_t covered = 0;
   for (int y = r.y0; y < r.y1; ++y) {
     const size_t row = frame.pixel(0, y);
-    covered += resolve_span(rays, planes, y, r.x0, r.x1, winner + row + r.x0,
+    covered += resolve_span(rays, planes, prims_, y, r.x0, r.x1, winner + row + r.x0,
                             frame.face.data() + row, frame.depth.data() + row, false);
   }
   return covered;
@@ -217,7 +244,7 @@ size_t Rasterizer::resolve_over(const View& view, std::span<const WorldPlane> pl
 
 size_t Rasterizer::resolve_row(const RayGenerator& rays, std::span<const WorldPlane> planes, int y,
                                int32_t* face, float* depth) const {
-  return resolve_span(rays, planes, y, 0, width_, face, face, depth, true);
+  return resolve_span(rays, planes, prims_, y, 0, width_, face, face, depth, true);
 }
 
 }  // namespace vsd

@@ -115,19 +115,37 @@ size_t resolve_pixels(const RowRays& rays, std::span<const WorldPlane> planes,
   return covered;
 }
 
-// Where the resolve reads a primitive's plane, depth range and face id. A depth test that sees a
-// primitive win pixels fetches these into the cache then, well before the resolve gathers them by
-// primitive: in a scene whose order has no locality (the small-triangle fill test) each gather
-// missed the cache otherwise.
-struct ResolveSources {
-  const WorldPlane* planes = nullptr;
-  const ResolvePrimitive* prims = nullptr;
-
-  void prefetch(uint32_t prim) const {
-    if (!planes) return;
-    __builtin_prefetch(planes + prim);
-    __builtin_prefetch(prims + prim);
+// The primitives that won pixels of one tile, each given a slot when it first wins: a depth test
+// that fills the table stores slots in its winner buffer instead of primitives, and the resolve
+// then reads each winner's plane, depth range and face id from the table's own arrays, which
+// Rasterizer::gather_winners fills in slot order. Gathered by primitive in the resolve, these
+// missed the cache pixel after pixel in a scene whose order has no locality (the small-triangle
+// fill test, 13 of its 50 ms); the gather in slot order reads them ahead, and the resolve finds
+// them together.
+class WinnerTable {
+ public:
+  // For a tile depth-testing `triangles` triangles (Rasterizer::tile_triangles).
+  void reset(size_t triangles) {
+    prim_.resize(triangles + 1);
+    size_ = 0;
   }
+  // The slot the triangle being tested takes if it wins a pixel.
+  int32_t next() const { return int32_t(size_); }
+  // The triangle of primitive `prim` was tested: it keeps that slot if it won a pixel (a store
+  // either way, no branch: which triangles win is random).
+  void claim(uint32_t prim, bool won) {
+    prim_[size_] = prim;
+    size_ += won;
+  }
+  size_t size() const { return size_; }
+  uint32_t primitive(size_t slot) const { return prim_[slot]; }
+
+ private:
+  friend class Rasterizer;
+  std::vector<uint32_t> prim_;
+  size_t size_ = 0;
+  std::vector<WorldPlane> planes_;       // gather_winners(): per slot
+  std::vector<ResolvePrimitive> prims_;  // gather_winners(): per slot
 };
 
 // A tile: pixels [x0, x1) x [y0, y1).
@@ -153,10 +171,6 @@ class Rasterizer {
     return {x0, y0, std::min(width_, x0 + tile_w_), std::min(height_, y0 + tile_h_)};
   }
   const SetupCounts& counts() const { return counts_; }
-  // What resolve() with these `planes` reads.
-  ResolveSources resolve_sources(std::span<const WorldPlane> planes) const {
-    return {planes.data(), prims_.data()};
-  }
   // A set-up primitive's view-axis depth range within near and far (of the last setup()).
   glm::vec2 depth_range(uint32_t prim) const { return prims_[prim].range; }
   // The set-up triangles overlapping tile `t` (a tile with none can be skipped).
@@ -202,6 +216,13 @@ class Rasterizer {
   // (x, y)'s at winner[(y - r.y0) * stride + (x - r.x0)].
   size_t resolve(const View& view, std::span<const WorldPlane> planes, const TileRect& r,
                  const int32_t* winner, size_t stride, Frame& frame) const;
+  // The same from slots of `winners` (filled by the depth test of tile r, then gathered by
+  // gather_winners) held apart from the frame.
+  size_t resolve(const View& view, const WinnerTable& winners, const TileRect& r,
+                 const int32_t* winner, size_t stride, Frame& frame) const;
+  // Copies each slot's plane (from `planes`, by primitive), depth range and face id into the
+  // table, in slot order, reading ahead.
+  void gather_winners(std::span<const WorldPlane> planes, WinnerTable& winners) const;
   // The same for a pass drawn over a frame another pass resolved: only the pixels where
   // `winner` (the whole picture's, as frame.face is laid out) holds a primitive index change;
   // the others keep their face and depth. Returns the pixels changed.
@@ -223,9 +244,12 @@ class Rasterizer {
   };
   // resolve_pixels of row y's [x0, x1) (raster/resolve_simd); pixels without a primitive become
   // -1 and +inf with `fill_empty`, else stay.
-  size_t resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes, int y, int x0,
-                      int x1, const int32_t* winner, int32_t* face, float* depth,
-                      bool fill_empty) const;
+  size_t resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes,
+                      std::span<const ResolvePrimitive> prims, int y, int x0, int x1,
+                      const int32_t* winner, int32_t* face, float* depth, bool fill_empty) const;
+  size_t resolve_rows(const View& view, std::span<const WorldPlane> planes,
+                      std::span<const ResolvePrimitive> prims, const TileRect& r,
+                      const int32_t* winner, size_t stride, Frame& frame) const;
 
   std::vector<Chunk> chunks_;
   tbb::enumerable_thread_specific<RasterTriangles> scratch_;  // a chunk's set-up, before binning

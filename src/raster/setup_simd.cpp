@@ -17,7 +17,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 using DL = hn::ScalableTag<int64_t>;
 using DD = hn::Rebind<double, DL>;
-using DI = hn::Rebind<int32_t, DL>;       // a 32-bit lane per triangle
+using DI = hn::Rebind<int32_t, DL>;  // a 32-bit lane per triangle
 using VL = hn::Vec<DL>;
 using VD = hn::Vec<DD>;
 constexpr size_t kLanes = HWY_MAX_BYTES / sizeof(int64_t);  // the most any target has

@@ -162,6 +162,7 @@ class ABuffer final : public Algorithm {
     std::vector<TileCounts> tile_counts;
     tbb::enumerable_thread_specific<FragmentBuffer> buffers;
     tbb::enumerable_thread_specific<TileDepthBuffers<float>> centres;
+    tbb::enumerable_thread_specific<WinnerTable> winners;
     tbb::enumerable_thread_specific<std::vector<glm::vec3>> sums;
     const auto tile_work = [&](int t) {
       const TileRect r = raster_.tile(t);
@@ -170,10 +171,11 @@ class ABuffer final : public Algorithm {
       // buffers of the tile's own.
       const DepthBuffers<float> centre = centres.local().reset(r, Depth::kClear, false);
       DepthTestCounts tested;
-      depth_test_tile_simd(true, raster_, t, r, centre, tested,
-                           raster_.resolve_sources(scene_.planes));
-      counts.covered =
-          raster_.resolve(view, scene_.planes, r, centre.winner, size_t(centre.stride), frame);
+      WinnerTable& won = winners.local();
+      won.reset(raster_.tile_triangles(t));
+      depth_test_tile_simd(true, raster_, t, r, centre, tested, &won);
+      raster_.gather_winners(scene_.planes, won);
+      counts.covered = raster_.resolve(view, won, r, centre.winner, size_t(centre.stride), frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.
       const TileRect e{std::max(0, r.x0 - reach), std::max(0, r.y0 - reach),

@@ -103,18 +103,23 @@ class ZBuffer final : public Algorithm {
         TileCounts& counts = tile_counts[size_t(tile)];
         TileDepthBuffers<Stored>& store = stores.local();
         const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count);
-        if (raster.tile_triangles(tile) > 0) {
-          if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
-            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth,
-                                 raster.resolve_sources(scene_.planes));
-          } else {
-            depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
+        if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
+          // Winners by slot in a table of the tile's own, gathered before the resolve.
+          WinnerTable& winners = winner_tables_.local();
+          winners.reset(raster.tile_triangles(tile));
+          if (raster.tile_triangles(tile) > 0) {
+            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth, &winners);
           }
+          raster.gather_winners(scene_.planes, winners);
+          counts.covered = raster.resolve(view, winners, r, store.winner.data(), size_t(tw), frame);
+        } else {
+          if (raster.tile_triangles(tile) > 0)
+            depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
+          counts.covered =
+              raster.resolve(view, scene_.planes, r, store.winner.data(), size_t(tw), frame);
         }
         if (count && b.size)
           counts.max_tested = *std::max_element(store.tested.begin(), store.tested.end());
-        counts.covered =
-            raster.resolve(view, scene_.planes, r, store.winner.data(), size_t(tw), frame);
         if (!pictures) return;
         for (int y = r.y0; y < r.y1; ++y) {
           const size_t from = size_t(y - r.y0) * size_t(tw), to = frame.pixel(r.x0, y);
@@ -188,6 +193,7 @@ class ZBuffer final : public Algorithm {
   Rasterizer raster_;
   tbb::enumerable_thread_specific<TileDepthBuffers<float>> stores32_;      // float32 and reversed-Z
   tbb::enumerable_thread_specific<TileDepthBuffers<uint32_t>> stores32u_;  // 24- and 16-bit
+  tbb::enumerable_thread_specific<WinnerTable> winner_tables_;             // float formats
   // The explain pictures': the whole picture's stored depth and fragments tested per pixel.
   std::vector<float> zbuf32_;
   std::vector<uint32_t> zbuf32u_;

@@ -182,6 +182,15 @@ TEST(Rasterizer, SimdVerticesEqualProjectVertexOnEveryTarget) {
             ASSERT_EQ(got_screen[i].y, screen[i].y) << i;
             ASSERT_EQ(std::memcmp(&got_screen[i].z, &screen[i].z, sizeof(double)), 0) << i;
           }
+          // Without clip-space positions (the rasteriser's call): the rest is the same.
+          std::vector<ScreenVertex> alone(n);
+          std::vector<uint8_t> alone_code(n, 0xee);
+          project_vertices_simd(vp, mvp, in, nullptr, alone_code.data(), alone.data());
+          ASSERT_EQ(alone_code, code);
+          for (size_t i = 0; i < n; ++i) {
+            if (code[i]) continue;
+            ASSERT_EQ(std::memcmp(&alone[i], &got_screen[i], sizeof(ScreenVertex)), 0) << i;
+          }
         }
         hwy::SetSupportedTargetsForTest(0);
       }

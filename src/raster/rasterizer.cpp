@@ -56,16 +56,21 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
   const Camera& cam = view.camera;
 
-  // Every vertex once: to clip space, its outcode against the view volume, and where it is
-  // inside, its projection to the image (shared by the triangles around it).
-  clip_.resize(input.positions.size());
-  outcode_.resize(clip_.size());
-  screen_.resize(clip_.size());
-  tbb::parallel_for(size_t{0}, clip_.size(), kVertexBlock, [&](size_t begin) {
-    const size_t count = std::min(kVertexBlock, clip_.size() - begin);
-    project_vertices_simd(vp, mvp, input.positions.subspan(begin, count), &clip_[begin],
-                          &outcode_[begin], &screen_[begin]);
+  // Every vertex once: its outcode against the view volume and where it is inside, its
+  // projection to the image (shared by the triangles around it). Its clip-space position is not
+  // kept: the few triangles that need clipping compute their corners' again (project_vertex's
+  // product, the same bits), and writing every vertex's was a tenth of a small-triangle frame.
+  const size_t vertices = input.positions.size();
+  outcode_.resize(vertices);
+  screen_.resize(vertices);
+  tbb::parallel_for(size_t{0}, vertices, kVertexBlock, [&](size_t begin) {
+    const size_t count = std::min(kVertexBlock, vertices - begin);
+    project_vertices_simd(vp, mvp, input.positions.subspan(begin, count), nullptr, &outcode_[begin],
+                          &screen_[begin]);
   });
+  const auto clip_of = [&](uint32_t v) {
+    return mvp * glm::dvec4(glm::dvec3(input.positions[v]), 1.0);
+  };
 
   const size_t n = input.order.empty() ? input.primitives() : input.order.size();
   prims_.resize(input.primitives());
@@ -116,7 +121,7 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
           ++counts.rejected;
         } else {  // clipped, after the batch before it (drawing order)
           setup_projected_triangles_simd(vp, screen_.data(), batch, triangles, counts);
-          const glm::dvec4 fan[3] = {clip_[a], clip_[b], clip_[c3]};
+          const glm::dvec4 fan[3] = {clip_of(a), clip_of(b), clip_of(c3)};
           setup_triangle(vp, fan, prim, triangles, counts);
         }
       }

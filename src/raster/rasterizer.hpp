@@ -253,7 +253,6 @@ class Rasterizer {
 
   std::vector<Chunk> chunks_;
   tbb::enumerable_thread_specific<RasterTriangles> scratch_;  // a chunk's set-up, before binning
-  std::vector<glm::dvec4> clip_;        // clip-space positions of the input's vertices
   std::vector<uint8_t> outcode_;        // each vertex's outcode against the view volume
   std::vector<ScreenVertex> screen_;    // each vertex's depth and, inside, its projection
   HugeVector<ResolvePrimitive> prims_;  // per primitive set up: its depth range and face id

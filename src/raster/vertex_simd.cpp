@@ -62,7 +62,7 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
       c[k] = hn::Add(hn::Add(hn::Mul(m(0), x), hn::Mul(m(1), y)),
                      hn::Add(hn::Mul(m(2), z), hn::Mul(m(3), one)));
     }
-    hn::StoreInterleaved4(c[0], c[1], c[2], c[3], dd, &clip[i].x);
+    if (clip) hn::StoreInterleaved4(c[0], c[1], c[2], c[3], dd, &clip[i].x);
     // outcode: bit p where glm's dot(plane p, clip) = (a x + b y) + (c z + d w) is negative.
     auto bits = zero;
     for (size_t p = 0; p < vp.planes.size(); ++p) {
@@ -88,8 +88,10 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
     hn::StoreInterleaved4(round_to_int(hn::Mul(sx, subpixel)), round_to_int(hn::Mul(sy, subpixel)),
                           hn::BitCast(dl, key), hn::BitCast(dl, view_depth), dl, &screen[i].x);
   }
-  for (; i < positions.size(); ++i)
-    project_vertex(vp, mvp, positions[i], clip[i], code[i], screen[i]);
+  for (; i < positions.size(); ++i) {
+    glm::dvec4 c;
+    project_vertex(vp, mvp, positions[i], clip ? clip[i] : c, code[i], screen[i]);
+  }
 }
 
 }  // namespace vsd::HWY_NAMESPACE

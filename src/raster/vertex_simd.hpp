@@ -14,7 +14,9 @@
 
 namespace vsd {
 
-// project_vertex of positions[i] into clip[i], code[i] and screen[i], for every i.
+// project_vertex of positions[i] into clip[i], code[i] and screen[i], for every i; a null `clip`
+// is not written (the rasteriser computes the few clipped triangles' corners again, the same
+// product, rather than write every vertex's).
 void project_vertices_simd(const Viewport& vp, const glm::dmat4& mvp,
                            std::span<const glm::vec3> positions, glm::dvec4* clip, uint8_t* code,
                            ScreenVertex* screen);

@@ -208,10 +208,10 @@ TEST(Rasterizer, SimdSetupEqualsSetupProjectedTriangleOnEveryTarget) {
   const int w = 1920, h = 1080;
   const View v = test::pixel_view(w, h);
   std::mt19937 rng(11);
-  const int64_t band = int64_t(kGuardBandPixels) * kSubpixel;
-  std::uniform_int_distribution<int64_t> far_x(-band, int64_t(w) * kSubpixel + band),
-      far_y(-band, int64_t(h) * kSubpixel + band), near_x(0, int64_t(w) * kSubpixel),
-      near_y(0, int64_t(h) * kSubpixel), small(-3 * kSubpixel, 3 * kSubpixel), centre(0, 7);
+  constexpr int32_t kSub = int32_t(kSubpixel), band = int32_t(kGuardBandPixels) * kSub;
+  std::uniform_int_distribution<int32_t> far_x(-band, w * kSub + band),
+      far_y(-band, h * kSub + band), near_x(0, w * kSub), near_y(0, h * kSub),
+      small(-3 * kSub, 3 * kSub), centre(0, 7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<ScreenVertex> screen;
   for (int i = 0; i < 3000; ++i) {
@@ -224,12 +224,11 @@ TEST(Rasterizer, SimdSetupEqualsSetupProjectedTriangleOnEveryTarget) {
     if (kind == 0) {  // big, reaching into the guard band
       s1.x = far_x(rng), s1.y = far_y(rng), s2.x = far_x(rng), s2.y = far_y(rng);
     } else if (kind == 1) {  // corners on pixel centres, a horizontal edge
-      s0.x = s0.x / kSubpixel * kSubpixel + kSubpixel / 2,
-      s0.y = s0.y / kSubpixel * kSubpixel + 128;
-      s1.x = s0.x + centre(rng) * kSubpixel, s1.y = s0.y;
-      s2.x = s0.x + centre(rng) * kSubpixel, s2.y = s0.y + (centre(rng) - 3) * kSubpixel;
+      s0.x = s0.x / kSub * kSub + kSub / 2, s0.y = s0.y / kSub * kSub + kSub / 2;
+      s1.x = s0.x + centre(rng) * kSub, s1.y = s0.y;
+      s2.x = s0.x + centre(rng) * kSub, s2.y = s0.y + (centre(rng) - 3) * kSub;
     } else if (kind == 2) {  // collinear: no area
-      const int64_t dx = small(rng), dy = small(rng);
+      const int32_t dx = small(rng), dy = small(rng);
       s1.x = s0.x + dx, s1.y = s0.y + dy, s2.x = s0.x + 2 * dx, s2.y = s0.y + 2 * dy;
     } else {  // small, most covering a few centres or none
       s1.x = s0.x + small(rng), s1.y = s0.y + small(rng);

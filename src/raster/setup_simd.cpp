@@ -9,6 +9,8 @@
 
 #include <hwy/highway.h>
 
+#include <cstddef>
+
 #include "raster/setup_simd.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -34,12 +36,13 @@ HWY_INLINE VL mul32(VL a, VL b) {
 
 void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& batch,
                     RasterTriangles& out, SetupCounts& counts) {
-  static_assert(sizeof(ScreenVertex) == 4 * sizeof(int64_t));
+  static_assert(sizeof(ScreenVertex) == 3 * sizeof(int64_t) && offsetof(ScreenVertex, z) == 8);
   const DL dl;
   const DD dd;
   const DI di;
   const size_t lanes = hn::Lanes(dl);
-  const int64_t* xy = &screen->x;  // x, y, z, depth per vertex: 4 lanes of 8 bytes
+  // Per vertex 3 lanes of 8 bytes: x and y (32 bits each, x below), z, depth.
+  const int64_t* xy = reinterpret_cast<const int64_t*>(screen);
   const double* zs = &screen->z;
   const VL zero = hn::Zero(dl), one = hn::Set(dl, 1), half = hn::Set(dl, kSubpixel / 2);
   const VL last_x = hn::Set(dl, vp.width - 1), last_y = hn::Set(dl, vp.height - 1);
@@ -57,9 +60,10 @@ void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& 
     for (int k = 0; k < 3; ++k) {
       const auto index = hn::IfThenElseZero(
           active, hn::PromoteTo(dl, hn::LoadU(di, reinterpret_cast<const int32_t*>(corner[k]))));
-      const VL at = hn::ShiftLeft<2>(index);
-      X[k] = hn::GatherIndex(dl, xy, at);
-      Y[k] = hn::GatherIndex(dl, xy + 1, at);
+      const VL at = hn::Add(hn::ShiftLeft<1>(index), index);
+      const VL packed = hn::GatherIndex(dl, xy, at);
+      X[k] = hn::ShiftRight<32>(hn::ShiftLeft<32>(packed));  // sign-extended
+      Y[k] = hn::ShiftRight<32>(packed);
       Z[k] = hn::GatherIndex(dd, zs, at);
     }
     // The pixels whose centre lies in the bounding box (or, with area bounds, whose square meets

@@ -38,8 +38,9 @@ ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& c) {
   const double z = !vp.reversed     ? c.z * inv_w * 0.5 + 0.5
                    : vp.perspective ? vp.near * (vp.far - c.w) / ((vp.far - vp.near) * c.w)
                                     : 0.5 - c.z * inv_w * 0.5;
-  return {round_to_int(sx * kSubpixel), round_to_int(sy * kSubpixel), std::clamp(z, 0.0, 1.0),
-          vp.depth_of(c)};
+  // Inside the guard band (the only vertices projected), the coordinates fit 32 bits.
+  return {int32_t(round_to_int(sx * kSubpixel)), int32_t(round_to_int(sy * kSubpixel)),
+          std::clamp(z, 0.0, 1.0), vp.depth_of(c)};
 }
 
 void project_vertex(const Viewport& vp, const glm::dmat4& mvp, const glm::vec3& position,
@@ -88,7 +89,7 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     return;
   }
   const int64_t area =
-      (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[1].y - s[0].y) * (s[2].x - s[0].x);
+      int64_t(s[1].x - s[0].x) * (s[2].y - s[0].y) - int64_t(s[1].y - s[0].y) * (s[2].x - s[0].x);
   if (area == 0) {
     ++counts.degenerate;
     return;
@@ -106,7 +107,7 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
   for (int i = 0; i < 3; ++i) {
     const ScreenVertex& a = s[i];
     const ScreenVertex& b = s[(i + 1) % 3];
-    const int64_t dx = b.x - a.x, dy = b.y - a.y;
+    const int64_t dx = int64_t(b.x) - a.x, dy = int64_t(b.y) - a.y;
     // E(p) = dx * (p.y - a.y) - dy * (p.x - a.x): positive on the inside for this winding (y down).
     t.ea[i] = int32_t(-dy);
     t.eb[i] = int32_t(dx);

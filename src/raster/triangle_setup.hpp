@@ -105,12 +105,15 @@ void setup_triangle(const Viewport& vp, const glm::dvec4 (&clip)[3], uint32_t pr
 // A vertex inside the view volume (with its guard band) projected to the image: what
 // setup_triangle computes per corner, done once per vertex when many triangles share it.
 struct ScreenVertex {
-  int64_t x, y;  // fixed point, 1/256 pixel, y down
-  double z;      // the depth key (Viewport::reversed)
+  // Fixed point, 1/256 pixel, y down: inside the guard band, below 2^26 in magnitude, so 32 bits
+  // (a vertex array of 24 bytes each instead of 32, written and read once a frame).
+  int32_t x, y;
+  double z;  // the depth key (Viewport::reversed)
   // Its view-axis depth (w in perspective, from z orthographically), beside the rest so that a
   // primitive's depth range costs no further cache miss; kept for vertices outside too.
   double depth;
 };
+static_assert(sizeof(ScreenVertex) == 24);
 ScreenVertex to_screen(const Viewport& vp, const glm::dvec4& clip);
 // What the rasteriser computes once per vertex: its clip-space position (mvp times the world
 // position), its outcode against the view volume (vp.planes), its view-axis depth and, only where

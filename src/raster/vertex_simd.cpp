@@ -8,6 +8,8 @@
 
 #include <hwy/highway.h>
 
+#include <cstddef>
+
 #include "raster/vertex_simd.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -38,7 +40,7 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
                      std::span<const glm::vec3> positions, glm::dvec4* clip, uint8_t* code,
                      ScreenVertex* screen) {
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float) && sizeof(glm::dvec4) == 4 * sizeof(double));
-  static_assert(sizeof(ScreenVertex) == 4 * sizeof(int64_t));
+  static_assert(sizeof(ScreenVertex) == 3 * sizeof(int64_t) && offsetof(ScreenVertex, z) == 8);
   const DD dd;
   const DL dl;
   const DF df;
@@ -85,8 +87,12 @@ void ProjectVertices(const Viewport& vp, const glm::dmat4& mvp,
     // Viewport::depth_of.
     const auto view_depth =
         vp.perspective ? c[3] : hn::Mul(half, hn::Add(hn::Mul(c[2], depth), far_near));
-    hn::StoreInterleaved4(round_to_int(hn::Mul(sx, subpixel)), round_to_int(hn::Mul(sy, subpixel)),
-                          hn::BitCast(dl, key), hn::BitCast(dl, view_depth), dl, &screen[i].x);
+    // x and y (within 32 bits inside the guard band) packed into one 64-bit lane, x below.
+    const auto xy =
+        hn::Or(hn::And(round_to_int(hn::Mul(sx, subpixel)), hn::Set(dl, int64_t{0xffffffff})),
+               hn::ShiftLeft<32>(round_to_int(hn::Mul(sy, subpixel))));
+    hn::StoreInterleaved3(xy, hn::BitCast(dl, key), hn::BitCast(dl, view_depth), dl,
+                          reinterpret_cast<int64_t*>(&screen[i]));
   }
   for (; i < positions.size(); ++i) {
     glm::dvec4 c;

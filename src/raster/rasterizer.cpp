@@ -224,7 +224,8 @@ void Rasterizer::gather_winners(std::span<const WorldPlane> planes, WinnerTable&
   const size_t n = w.size_;
   w.planes_.resize(n);
   w.prims_.resize(n);
-  constexpr size_t kAhead = 16;  // enough loads in flight to hide the misses
+  // Enough loads in flight to hide the misses (8 ahead was 2 ms slower, 64 no better).
+  constexpr size_t kAhead = 32;
   for (size_t s = 0; s < n; ++s) {
     if (s + kAhead < n) {
       __builtin_prefetch(&planes[w.prim_[s + kAhead]]);

@@ -28,6 +28,13 @@ size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
   static_assert(sizeof(WorldPlane) == 4 * sizeof(double) &&
                 sizeof(ResolvePrimitive) == 4 * sizeof(float) &&
                 offsetof(ResolvePrimitive, face) == 2 * sizeof(float));
+  if (prims.empty()) {  // nothing won a pixel (a tile's empty winner table): all background
+    if (fill_empty) {
+      std::fill(face + x0, face + x1, -1);
+      std::fill(depth + x0, depth + x1, std::numeric_limits<float>::infinity());
+    }
+    return 0;
+  }
   const DD dd;
   const DL dl;
   const DF df;

@@ -292,7 +292,7 @@ class Warnock final : public Algorithm {
     }
     const Viewport vp(view, true);
     polys_.assign(list_.size(), Polygon{});
-    ranges_.assign(list_.size(), glm::vec2(0));
+    prims_.assign(list_.size(), ResolvePrimitive{});
     for (size_t i = 0; i < list_.size(); ++i) polys_[i] = polygon(i, vp);
 
     const bool explain = !options.explain_dir.empty();
@@ -351,17 +351,13 @@ class Warnock final : public Algorithm {
     }
     // The exact-depth resolve, from each polygon's fragment's world plane.
     std::vector<WorldPlane> planes(list_.size());
-    std::vector<ResolvePrimitive> prims(list_.size());
-    for (size_t i = 0; i < list_.size(); ++i) {
-      planes[i] = planes_[source_[i]];
-      prims[i] = {ranges_[i], list_.face[i]};
-    }
+    for (size_t i = 0; i < list_.size(); ++i) planes[i] = planes_[source_[i]];
     const RayGenerator rays(view);
     uint64_t covered = 0;
     for (int y = 0; y < h; ++y) {
       int32_t* face = frame.face.data() + frame.pixel(0, y);
       float* depth = frame.depth.data() + frame.pixel(0, y);
-      covered += resolve_pixels(row_rays(rays, y), planes, prims, 0, w, face, face, depth,
+      covered += resolve_pixels(row_rays(rays, y), planes, prims_, 0, w, face, face, depth,
                                 [&](int x) { depth[x] = std::numeric_limits<float>::infinity(); });
     }
 
@@ -423,7 +419,7 @@ class Warnock final : public Algorithm {
     p.reversed = area < 0;
     p.bounds = bounds_of({c, p.count});
     p.flat = !has_area({c, p.count});
-    ranges_[i] = {lo * (1 - 0x1p-22f), hi * (1 + 0x1p-22f)};
+    prims_[i] = {{lo * (1 - 0x1p-22f), hi * (1 + 0x1p-22f)}, list_.face[i]};
     if (p.flat || best == 0) {  // no area on the screen: a constant key (it covers no centre)
       p.c = vp.depth_key(d[0]);
       return p;
@@ -485,7 +481,7 @@ class Warnock final : public Algorithm {
   PolygonList list_;                // per frame: the projected fragments
   std::vector<uint32_t> source_;    // per projected polygon: its fragment
   std::vector<Polygon> polys_;
-  std::vector<glm::vec2> ranges_;  // per projected polygon: its depth range
+  std::vector<ResolvePrimitive> prims_;  // per projected polygon: its depth range and face id
   std::vector<uint8_t> rules_;
   std::vector<uint32_t> leaves_;
 };

@@ -218,5 +218,16 @@ void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, con
   }
 }
 
+size_t depth_test_and_resolve_simd(bool reversed, const Rasterizer& raster, int t,
+                                   const TileRect& r, const DepthBuffers<float>& b,
+                                   DepthTestCounts& counts, WinnerTable& winners, const View& view,
+                                   std::span<const WorldPlane> planes, Frame& frame) {
+  const size_t triangles = raster.tile_triangles(t);
+  winners.reset(triangles);
+  if (triangles > 0) depth_test_tile_simd(reversed, raster, t, r, b, counts, &winners);
+  raster.gather_winners(planes, winners);
+  return raster.resolve(view, winners, r, b.winner, size_t(b.stride), frame);
+}
+
 }  // namespace vsd
 #endif

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "raster/depth_test.hpp"
 #include "raster/rasterizer.hpp"
@@ -23,5 +24,14 @@ inline constexpr int64_t kSmallExtent = 64;
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
                           WinnerTable* winners = nullptr);
+
+// depth_test_tile_simd of tile r = raster.tile(t) with winners by slot in `winners` (reset here),
+// then its resolve into `frame` from the table (Rasterizer::gather_winners, then resolve): what
+// the z-buffer and the A-buffer's pixel centres do per tile. `view` and `planes` are those of
+// raster's last setup(). Returns the pixels covered.
+size_t depth_test_and_resolve_simd(bool reversed, const Rasterizer& raster, int t,
+                                   const TileRect& r, const DepthBuffers<float>& b,
+                                   DepthTestCounts& counts, WinnerTable& winners, const View& view,
+                                   std::span<const WorldPlane> planes, Frame& frame);
 
 }  // namespace vsd

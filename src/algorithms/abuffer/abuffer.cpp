@@ -171,11 +171,8 @@ class ABuffer final : public Algorithm {
       // buffers of the tile's own.
       const DepthBuffers<float> centre = centres.local().reset(r, Depth::kClear, false);
       DepthTestCounts tested;
-      WinnerTable& won = winners.local();
-      won.reset(raster_.tile_triangles(t));
-      depth_test_tile_simd(true, raster_, t, r, centre, tested, &won);
-      raster_.gather_winners(scene_.planes, won);
-      counts.covered = raster_.resolve(view, won, r, centre.winner, size_t(centre.stride), frame);
+      counts.covered = depth_test_and_resolve_simd(true, raster_, t, r, centre, tested,
+                                                   winners.local(), view, scene_.planes, frame);
       // 2. Fragments, of the tile and (wide filters) the pixels around it that its pixels'
       // filters reach: the triangles were binned with that margin.
       const TileRect e{std::max(0, r.x0 - reach), std::max(0, r.y0 - reach),

@@ -105,13 +105,9 @@ class ZBuffer final : public Algorithm {
         const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count);
         if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
           // Winners by slot in a table of the tile's own, gathered before the resolve.
-          WinnerTable& winners = winner_tables_.local();
-          winners.reset(raster.tile_triangles(tile));
-          if (raster.tile_triangles(tile) > 0) {
-            depth_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth, &winners);
-          }
-          raster.gather_winners(scene_.planes, winners);
-          counts.covered = raster.resolve(view, winners, r, store.winner.data(), size_t(tw), frame);
+          counts.covered =
+              depth_test_and_resolve_simd(Traits::kReversed, raster, tile, r, b, counts.depth,
+                                          winner_tables_.local(), view, scene_.planes, frame);
         } else {
           if (raster.tile_triangles(tile) > 0)
             depth_test_tile<Traits>(raster, tile, r, b, counts.depth);

@@ -5,7 +5,7 @@
 //
 //   vsd_bench_embree MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N]
 //                         [--grid K] [--embree-only] [--json OUT] [--png OUT]
-//                         [--profile-frames N]
+//                         [--profile-frames N] [--queries]
 //
 // --grid K places K x K copies of the scene side by side in the world x-z plane (objects that share
 // the mesh, translated by 1.1x the scene's extent in x and z), so a real mesh becomes a large
@@ -15,6 +15,11 @@
 // --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 // --embree-only runs only the Embree half. Without it, a vsd that has no "raycast" algorithm yet
 // still gets the Embree half measured and reported, but the exit status is 1.
+// --queries measures batches of query rays instead of frames: vsd::SceneQuery's first_hit and
+// occluded batches against Embree's ray streams (rtcIntersect1M, rtcOccluded1M) on the same rays,
+// width x height of each kind: the view's camera rays in image order and shuffled, shadow rays from
+// the points they hit towards a point light in image order and shuffled, and random rays (origins
+// in the scene's box, directions uniform over the sphere).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -23,6 +28,8 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <random>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +49,7 @@
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
+#include "vsd/query.hpp"
 #include "vsd/shade.hpp"
 
 namespace {
@@ -54,7 +62,7 @@ using vsd::bench::write_json;
 
 struct Args : vsd::bench::Args {
   int grid = 1, city = 0;
-  bool embree_only = false;
+  bool embree_only = false, queries = false;
 };
 
 // K x K copies of every object, as instances of the same Scene::meshes entries.
@@ -218,7 +226,60 @@ class EmbreeBench {
     });
   }
 
+  // A batch of world-space query rays as a user of Embree's ray streams casts it: in chunks, in
+  // parallel (in the caller's task arena), each chunk's rays converted to Embree's layout and
+  // given to rtcIntersect1M; face[i] the face id hit (-1: none). `coherent` sets the context's
+  // hint.
+  void first_hit(std::span<const vsd::Ray> rays, std::span<int32_t> face, bool coherent) const {
+    stream(rays, coherent, [&](size_t first, std::span<RTCRayHit> chunk, RTCIntersectContext& c) {
+      rtcIntersect1M(scene_, &c, chunk.data(), unsigned(chunk.size()), sizeof(RTCRayHit));
+      for (size_t k = 0; k < chunk.size(); ++k) {
+        const bool hit = chunk[k].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        face[first + k] = hit ? ts_.tri_face[chunk[k].hit.primID] : -1;
+      }
+    });
+  }
+  // The same with rtcOccluded1M: out[i] is 1 where ray i is blocked.
+  void occluded(std::span<const vsd::Ray> rays, std::span<uint8_t> out, bool coherent) const {
+    stream(rays, coherent, [&](size_t first, std::span<RTCRayHit> chunk, RTCIntersectContext& c) {
+      // RTCRayHit starts with its RTCRay, so the stride steps over the hits.
+      rtcOccluded1M(scene_, &c, &chunk[0].ray, unsigned(chunk.size()), sizeof(RTCRayHit));
+      for (size_t k = 0; k < chunk.size(); ++k) out[first + k] = chunk[k].ray.tfar < 0 ? 1 : 0;
+    });
+  }
+
  private:
+  template <class F>
+  void stream(std::span<const vsd::Ray> rays, bool coherent, F&& cast) const {
+    constexpr size_t kChunk = 256;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, (rays.size() + kChunk - 1) / kChunk),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        RTCIntersectContext context;
+                        rtcInitIntersectContext(&context);
+                        context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                 : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+                        RTCRayHit chunk[kChunk];
+                        for (size_t c = r.begin(); c != r.end(); ++c) {
+                          const size_t first = c * kChunk;
+                          const size_t n = std::min(kChunk, rays.size() - first);
+                          for (size_t k = 0; k < n; ++k) chunk[k] = embree_ray(rays[first + k]);
+                          cast(first, std::span<RTCRayHit>(chunk, n), context);
+                        }
+                      });
+  }
+  static RTCRayHit embree_ray(const vsd::Ray& r) {
+    RTCRayHit rh{};
+    rh.ray.org_x = float(r.origin.x), rh.ray.org_y = float(r.origin.y);
+    rh.ray.org_z = float(r.origin.z);
+    rh.ray.dir_x = float(r.direction.x), rh.ray.dir_y = float(r.direction.y);
+    rh.ray.dir_z = float(r.direction.z);
+    rh.ray.tnear = float(r.tnear), rh.ray.tfar = float(r.tmax);
+    rh.ray.mask = 0xffffffffu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+  }
+
   void check(const char* what) const {
     const RTCError err = rtcGetDeviceError(device_);
     if (err != RTC_ERROR_NONE) {
@@ -233,6 +294,136 @@ class EmbreeBench {
   void (*tile_)(const FrameJob&, int, int) = nullptr;
   std::string packets_;
 };
+
+// --queries: batches of query rays, vsd::SceneQuery against Embree's streams, each batch
+// alternating between the two, `frames` times.
+int run_queries(const Args& args, const vsd::Scene& scene, const vsd::View& view,
+                const vsd::TriangleScene& ts, tbb::task_arena& arena) {
+  EmbreeBench embree(ts, args.threads);
+  arena.execute([&] { embree.build(); });
+  std::unique_ptr<vsd::SceneQuery> query;
+  arena.execute([&] { query = std::make_unique<vsd::SceneQuery>(scene); });
+
+  const size_t n = size_t(view.width) * size_t(view.height);
+  std::mt19937 rng(7);
+  const auto shuffled = [&](std::vector<vsd::Ray> rays) {
+    std::shuffle(rays.begin(), rays.end(), rng);
+    return rays;
+  };
+  std::vector<vsd::Ray> camera;
+  camera.reserve(n);
+  const vsd::RayGenerator generator(view);
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      const vsd::PixelRay r = generator.at(x + 0.5, y + 0.5);
+      camera.push_back({r.origin, r.direction, view.camera.near, view.camera.far});
+    }
+  }
+  // Shadow rays from each point the camera sees, off its surface towards the eye's side, to a
+  // point light above the scene (t = 1 at the light).
+  const vsd::Bounds b = scene.bounds();
+  const double radius = b.radius();
+  const glm::dvec3 light = b.center() + glm::dvec3(0.4, 1.5, 0.8) * radius;
+  std::vector<vsd::Ray> shadow;
+  {
+    std::vector<int32_t> face(n);
+    std::vector<glm::dvec3> point(n), normal(n);
+    arena.execute(
+        [&] { query->first_hit(camera, {.face = face, .point = point, .normal = normal}); });
+    for (size_t i = 0; i < n; ++i) {
+      if (face[i] < 0) continue;
+      const glm::dvec3 nf = glm::dot(normal[i], camera[i].direction) < 0 ? normal[i] : -normal[i];
+      const glm::dvec3 p = point[i] + nf * (1e-5 * radius);
+      shadow.push_back({p, light - p, 0.0, 1.0});
+    }
+  }
+  std::vector<vsd::Ray> random(n);
+  {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> g;
+    for (vsd::Ray& r : random) {
+      r.origin = b.min + (b.max - b.min) * glm::dvec3(u(rng), u(rng), u(rng));
+      r.direction = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+      r.tnear = 0;
+    }
+  }
+  struct Set {
+    const char* name;
+    std::vector<vsd::Ray> rays;
+    bool coherent;  // Embree's hint
+  };
+  std::vector<Set> sets;
+  sets.push_back({"camera", camera, true});
+  sets.push_back({"camera_shuffled", shuffled(camera), false});
+  sets.push_back({"shadow", shadow, true});
+  sets.push_back({"shadow_shuffled", shuffled(shadow), false});
+  sets.push_back({"random", std::move(random), false});
+
+  std::printf(
+      "%s: %zu triangles, query batches of %zu rays (shadow: %zu), %d threads, %d runs each\n",
+      args.city > 0 ? "city" : args.mesh.c_str(), ts.triangles.size(), n, shadow.size(),
+      args.threads, args.frames);
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  for (const Set& set : sets) {
+    const size_t m = set.rays.size();
+    for (const bool any_hit : {false, true}) {
+      std::vector<int32_t> ours(m), theirs(m);
+      std::vector<uint8_t> ours_occ(m), theirs_occ(m);
+      const auto vsd_side = [&] {
+        if (any_hit) return query->occluded(set.rays, ours_occ);
+        query->first_hit(set.rays, {.face = ours});
+      };
+      const auto embree_side = [&] {
+        if (any_hit) return embree.occluded(set.rays, theirs_occ, set.coherent);
+        embree.first_hit(set.rays, theirs, set.coherent);
+      };
+      arena.execute(vsd_side);  // warm-up
+      arena.execute(embree_side);
+      std::vector<double> vsd_ms, embree_ms;
+      for (int i = 0; i < args.frames; ++i) {
+        for (int turn = 0; turn < 2; ++turn) {
+          const bool vsd_turn = (turn == 0) == (i % 2 == 0);
+          const auto start = Clock::now();
+          if (vsd_turn) {
+            arena.execute(vsd_side);
+          } else {
+            arena.execute(embree_side);
+          }
+          (vsd_turn ? vsd_ms : embree_ms).push_back(ms_since(start));
+        }
+      }
+      size_t same = 0;
+      for (size_t i = 0; i < m; ++i)
+        same += any_hit ? ours_occ[i] == theirs_occ[i] : ours[i] == theirs[i];
+      const Timing v = vsd::bench::summarise(vsd_ms), e = vsd::bench::summarise(embree_ms);
+      const double agree = m > 0 ? double(same) / double(m) : 1.0;
+      const char* query_name = any_hit ? "occluded" : "first_hit";
+      std::printf(
+          "  %-16s %-9s vsd %8.2f ms (%6.2f Mrays/s) | embree %8.2f ms (%6.2f Mrays/s) | "
+          "throughput vsd/embree = %.3f | agreement %.4f%%\n",
+          set.name, query_name, v.median, double(m) / (v.median * 1e3), e.median,
+          double(m) / (e.median * 1e3), e.median / v.median, agree * 100.0);
+      nlohmann::ordered_json r;
+      r["rays"] = set.name;
+      r["query"] = query_name;
+      r["count"] = m;
+      r["vsd_ms_median"] = v.median;
+      r["embree_ms_median"] = e.median;
+      r["ratio_throughput_vsd_over_embree"] = e.median / v.median;
+      r["agreement"] = agree;
+      results.push_back(r);
+    }
+  }
+  if (!args.json.empty()) {
+    nlohmann::ordered_json j;
+    j["mesh"] = args.city > 0 ? "city" : args.mesh;
+    j["triangles"] = ts.triangles.size();
+    j["threads"] = args.threads;
+    j["queries"] = results;
+    write_json(args.json, j);
+  }
+  return 0;
+}
 
 int run(const Args& args) {
   vsd::View view;
@@ -255,6 +446,7 @@ int run(const Args& args) {
 
   // Every build and frame of both sides runs in this arena, so both get the same threads.
   tbb::task_arena arena(args.threads);
+  if (args.queries) return run_queries(args, scene, view, ts, arena);
   vsd::RenderOptions options;
   options.threads = args.threads;
 
@@ -421,12 +613,13 @@ int main(int argc, char** argv) {
       "vsd_bench_embree",
       "MESH|--city N [--width 1920] [--height 1080] [--frames 10] [--threads N] [--grid K] "
       "[--embree-only] "
-      "[--json OUT] [--png OUT] [--profile-frames N]",
+      "[--json OUT] [--png OUT] [--profile-frames N] [--queries]",
       [&](Args& args) {
         args.mesh_optional = true;
-        vsd::bench::parse_args(argc, argv, args,
-                               {{{"--embree-only", &args.embree_only}},
-                                {{"--grid", &args.grid, 1}, {"--city", &args.city, 1}}});
+        vsd::bench::parse_args(
+            argc, argv, args,
+            {{{"--embree-only", &args.embree_only}, {"--queries", &args.queries}},
+             {{"--grid", &args.grid, 1}, {"--city", &args.city, 1}}});
         if (args.mesh.empty() == (args.city == 0))
           throw vsd::Error("give a MESH or --city N (one of them)");
       },

@@ -2,7 +2,8 @@
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same meshes and views, in one run, at
 # 1920x1080, and on the small-triangle fill test; then `vsd bench` on the same mesh; then vsd's
 # ray caster against Embree on armadillo, on a 9x9 grid of bunnies (6.1 million triangles) and on
-# a generated city at street level (3.2 million triangles, bench/city.hpp);
+# a generated city at street level (3.2 million triangles, bench/city.hpp), and its query batches
+# against Embree's ray streams;
 # then BSP and depth sort against the
 # z-buffer, and their fragment growth over real meshes; then a BSP with a moving object; then the
 # peak memory of 8192^2 and 16384^2 renders, whole (zbuffer) and streamed (scanline). Results go to
@@ -48,6 +49,13 @@ fi
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_city.json
 "$build/bin/vsd_bench_embree" --city 8 --width 1920 --height 1080 --frames 10 --threads 1 \
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_city_t1.json
+# Query batches (vsd::SceneQuery against Embree's ray streams): camera rays in image order and
+# shuffled, shadow rays to a point light, random rays, 1024 x 1024 of each.
+for scene in "$meshes/armadillo.off" "--city 8"; do
+  name=$(basename "${scene#--}" .off)
+  "$build/bin/vsd_bench_embree" $scene --queries --width 1024 --height 1024 --frames 5 \
+    --json "bench-results/queries_vs_embree_${name// /}.json"
+done
 # The list-priority algorithms against the z-buffer on the same view (the BSP's target: a frame
 # within 3x of the z-buffer's), then how their fragments grow with the input (the notes warn of
 # n^2 at worst: where do real meshes sit?).

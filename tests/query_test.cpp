@@ -326,7 +326,8 @@ TEST(RayCastQuery, BatchesEqualSingleQueriesForAnyThreadCount) {
 // the camera rays hit towards a light, each in image order, on a real mesh; the same rays
 // shuffled; and runs broken part way (tnear < 0, a reversed direction). Most runs of the coherent
 // batches do form packets (query_packet), and no shuffled one does. (Two faces exactly tied in t
-// could resolve either way; bunny00 has none along these rays.)
+// could resolve either way; bunny00 has none along these rays.) Shuffled batches go through
+// stream_order (tested below); random rays one at a time.
 TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
   const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
   ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
@@ -356,6 +357,17 @@ TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
   }
   std::vector<Ray> shuffled = camera;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+  std::vector<Ray> shadow_shuffled = shadow;
+  std::shuffle(shadow_shuffled.begin(), shadow_shuffled.end(), std::mt19937(4));
+  std::vector<Ray> random(20000);
+  {
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (Ray& ray : random) {
+      ray.origin = c + r * glm::dvec3(u(rng), u(rng), u(rng));
+      ray.direction = {u(rng), u(rng), u(rng)};
+    }
+  }
   std::vector<Ray> broken = grid;
   for (size_t i = 5; i < broken.size(); i += 37) broken[i].tnear = -1;
   for (size_t i = 9; i < broken.size(); i += 41) broken[i].direction = -broken[i].direction;
@@ -366,7 +378,8 @@ TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
   };
   for (const Batch& batch : {Batch{"camera", camera, 0.9, 1.0}, Batch{"grid", grid, 0.9, 1.0},
                              Batch{"shadow", shadow, 0.5, 1.0}, Batch{"shuffled", shuffled, 0, 0},
-                             Batch{"broken", broken, 0.3, 0.9}}) {
+                             Batch{"shadow shuffled", shadow_shuffled, 0, 0.01},
+                             Batch{"random", random, 0, 0.01}, Batch{"broken", broken, 0.3, 0.9}}) {
     SCOPED_TRACE(batch.name);
     const std::vector<Ray>& rays = batch.rays;
     const size_t n = rays.size();
@@ -396,6 +409,60 @@ TEST(RayCastQuery, CoherentBatchesEqualSingleQueries) {
     EXPECT_GT(hits, 0u);
     EXPECT_GT(occluded, 0u);
   }
+}
+
+// A shuffled batch goes in packets again once stream_order has sorted it: camera rays through a
+// fine grid, shuffled, come back in an order whose runs are nearly all coherent, as a permutation
+// of the rays given. Rays in random directions from random points cannot be sorted into packets,
+// and are not sorted at all (stream_order gives nothing).
+TEST(RayCastQuery, StreamOrderSortsShuffledRaysIntoPackets) {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
+  const Scene s = load_scene(path);
+  raycast::RayScene rs;
+  rs.build(s);
+  const Bounds b = s.bounds();
+  const glm::dvec3 c = b.center();
+  const double r = b.radius();
+  const glm::dvec3 eye = c + glm::dvec3(0.05, 0.1, 2.5) * r;
+  std::vector<Ray> camera;
+  for (int y = 0; y < 256; ++y) {
+    for (int x = 0; x < 256; ++x)
+      camera.push_back({eye, c + glm::dvec3((x - 128) * r / 512, (128 - y) * r / 512, 0) - eye});
+  }
+  std::mt19937 rng(5);
+  std::shuffle(camera.begin(), camera.end(), rng);
+  std::vector<uint32_t> all(camera.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
+  // Every third ray, so that the order kept is `which`'s and not 0..n-1.
+  std::vector<uint32_t> some;
+  for (size_t i = 0; i < all.size(); i += 3) some.push_back(uint32_t(i));
+  for (const std::vector<uint32_t>* which : {&all, &some}) {
+    const std::vector<uint32_t> order = raycast::stream_order(rs, camera, *which);
+    ASSERT_EQ(order.size(), which->size());
+    std::vector<uint32_t> a = order, w = *which;
+    std::sort(a.begin(), a.end());
+    std::sort(w.begin(), w.end());
+    EXPECT_EQ(a, w);
+    std::vector<Ray> sorted;
+    for (uint32_t i : order) sorted.push_back(camera[i]);
+    size_t runs = 0, packed = 0;
+    for (size_t first = 0; first < sorted.size(); first += raycast::kPacket, ++runs) {
+      raycast::Packet packet;
+      packed += raycast::query_packet(
+          rs, sorted, first, std::min(sorted.size() - first, size_t(raycast::kPacket)), packet);
+    }
+    EXPECT_GE(double(packed), 0.9 * double(runs)) << which->size() << " rays";
+  }
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Ray> random(20000);
+  for (Ray& ray : random) {
+    ray.origin = c + r * glm::dvec3(u(rng), u(rng), u(rng));
+    ray.direction = {u(rng), u(rng), u(rng)};
+  }
+  std::vector<uint32_t> indices(random.size());
+  for (size_t i = 0; i < indices.size(); ++i) indices[i] = uint32_t(i);
+  EXPECT_TRUE(raycast::stream_order(rs, random, indices).empty());
 }
 
 // Counts the worker threads that join an arena's work.

@@ -70,6 +70,98 @@ bool query_packet(const RayScene& scene, std::span<const vsd::Ray> rays, size_t 
   return glm::length(hi - lo) <= extent / 64;
 }
 
+namespace {
+
+// The Morton code's bits, shared by the coordinates that vary; a 5-bit direction class above them.
+constexpr int kMortonBits = 27;
+// What query_packet takes as coherent: origins within 1/kOriginCells of the scene's extent,
+// directions within about kDirectionSpread (unit-vector components) of each other.
+constexpr double kOriginCells = 64, kDirectionSpread = 0.044;
+
+// Sorts (key << 32 | position) by key, stably (least significant digit first, 11 bits a pass).
+void radix_sort_by_key(std::vector<uint64_t>& v) {
+  std::vector<uint64_t> tmp(v.size());
+  for (int shift = 32; shift < 64; shift += 11) {
+    std::vector<uint32_t> count(2049, 0);
+    for (uint64_t x : v) ++count[((x >> shift) & 2047) + 1];
+    for (size_t d = 1; d < count.size(); ++d) count[d] += count[d - 1];
+    for (uint64_t x : v) tmp[count[(x >> shift) & 2047]++] = x;
+    v.swap(tmp);
+  }
+}
+
+// A ray's six sort coordinates: its origin and its unit direction, 0 where not finite.
+void sort_coords(const vsd::Ray& r, float (&c)[6]) {
+  const glm::vec3 o(r.origin), d(r.direction);
+  const glm::vec3 u = d / std::sqrt(glm::dot(d, d));
+  for (int k = 0; k < 3; ++k) c[k] = o[k], c[3 + k] = u[k];
+  for (float& x : c) x = std::isfinite(x) ? x : 0.0f;
+}
+
+}  // namespace
+
+std::vector<uint32_t> stream_order(const RayScene& scene, std::span<const vsd::Ray> rays,
+                                   std::span<const uint32_t> which) {
+  const size_t n = which.size();
+  // The coordinates' ranges, from up to 4096 rays spread over the batch (a ray outside them is
+  // quantised to their edge).
+  float lo[6], hi[6];
+  std::fill(lo, lo + 6, std::numeric_limits<float>::infinity());
+  std::fill(hi, hi + 6, -std::numeric_limits<float>::infinity());
+  const size_t stride = std::max<size_t>(1, n / 4096);
+  for (size_t i = 0; i < n; i += stride) {
+    float c[6];
+    sort_coords(rays[which[i]], c);
+    for (int k = 0; k < 6; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
+  }
+  // How many places a coherent run could be in, were the rays spread evenly over their ranges:
+  // with fewer than kPacket rays to each, sorted neighbours would not go together either.
+  const bvh::Box& box = scene.wide_bvh().root_box;
+  const double extent =
+      glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo)) / scene.space().scale / kOriginCells;
+  double cells = 1;
+  for (int k = 0; k < 6; ++k) {
+    cells *= std::max(1.0, double(hi[k] - lo[k]) / (k < 3 ? extent : kDirectionSpread));
+  }
+  if (!(double(n) >= double(kPacket) * cells)) return {};
+
+  int varying[6], m = 0;
+  for (int k = 0; k < 6; ++k) {
+    if (hi[k] > lo[k]) varying[m++] = k;
+  }
+  const int bits = m > 0 ? kMortonBits / m : 0;
+  float scale[6];
+  for (int k = 0; k < 6; ++k) scale[k] = hi[k] > lo[k] ? float(1 << bits) / (hi[k] - lo[k]) : 0;
+  const uint32_t top = (1u << bits) - 1;
+  // A byte's bits spread m apart, for the interleaving (bits <= 13 when m >= 2).
+  uint32_t spread[256] = {};
+  for (uint32_t v = 0; v < 256; ++v) {
+    for (int b = 0; b < 8 && b * m < 32; ++b) spread[v] |= ((v >> b) & 1u) << (b * m);
+  }
+  std::vector<uint64_t> keyed(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const auto& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      float c[6];
+      sort_coords(rays[which[i]], c);
+      // The class: the dominant axis of the direction and its signs.
+      int axis = 0;
+      for (int k = 1; k < 3; ++k) axis = std::abs(c[3 + k]) > std::abs(c[3 + axis]) ? k : axis;
+      const uint32_t cls = uint32_t(axis * 8 + (c[3] < 0) + 2 * (c[4] < 0) + 4 * (c[5] < 0));
+      uint32_t morton = 0;
+      for (int j = 0; j < m; ++j) {
+        const int k = varying[j];
+        const uint32_t q = std::min(uint32_t(std::max((c[k] - lo[k]) * scale[k], 0.0f)), top);
+        morton |= m == 1 ? q : (spread[q & 255] | spread[q >> 8] << (8 * m)) << (m - 1 - j);
+      }
+      keyed[i] = uint64_t(cls << kMortonBits | morton) << 32 | i;
+    }
+  });
+  radix_sort_by_key(keyed);
+  std::vector<uint32_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = which[uint32_t(keyed[i])];
+  return order;
+}
+
 }  // namespace raycast
 
 struct SceneQuery::Impl {
@@ -124,17 +216,66 @@ struct SceneQuery::Impl {
     arena->execute(f);
   }
 
-  // body(first, count) over [0, n) in runs of kPacket (the last maybe shorter), in parallel.
-  template <class F>
-  void chunked(size_t n, int threads, F&& body) const {
-    const size_t runs = (n + raycast::kPacket - 1) / raycast::kPacket;
+  // Answers a batch. A run of kPacket rays (by index) goes down the tree as one packet where
+  // answer_packet(run, packet) can take it (query_packet's coherence, then the traversal: true
+  // when every lane is answered; lane(i, packet, k) then writes ray i's answer from lane k). The
+  // rays of the other runs go again in stream_order, in runs that go as packets where they can and
+  // one at a time (single(i)) where not. The runs are fixed by the rays alone, so nothing depends
+  // on the threads.
+  template <class AnswerPacket, class Lane, class Single>
+  void batch(std::span<const Ray> rays, int threads, AnswerPacket&& answer_packet, Lane&& lane,
+             Single&& single) const {
+    constexpr size_t kRun = raycast::kPacket;
+    // A run of rays, packet or one at a time; true if it went as a packet.
+    const auto run_of = [&](std::span<const Ray> run, auto&& index, bool alone) {
+      raycast::Packet packet;
+      if (answer_packet(run, packet)) {
+        for (size_t k = 0; k < run.size(); ++k) lane(index(k), packet, k);
+        return true;
+      }
+      if (alone) {
+        for (size_t k = 0; k < run.size(); ++k) single(index(k));
+      }
+      return false;
+    };
+    const size_t runs = (rays.size() + kRun - 1) / kRun;
+    std::vector<uint8_t> failed(runs, 0);
     run(threads, [&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, runs, 16), [&](const auto& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
-          const size_t first = c * raycast::kPacket;
-          body(first, std::min(n - first, size_t(raycast::kPacket)));
+          const size_t first = c * kRun;
+          const auto index = [&](size_t k) { return first + k; };
+          failed[c] =
+              !run_of(rays.subspan(first, std::min(kRun, rays.size() - first)), index, false);
         }
       });
+    });
+    std::vector<uint32_t> rest;
+    for (size_t c = 0; c < runs; ++c) {
+      for (size_t i = c * kRun; failed[c] && i < std::min(rays.size(), (c + 1) * kRun); ++i)
+        rest.push_back(uint32_t(i));
+    }
+    if (rest.empty()) return;
+    run(threads, [&] {
+      std::vector<uint32_t> order = raycast::stream_order(scene, rays, rest);
+      if (order.empty()) order = std::move(rest);  // too spread out to sort into packets
+      const size_t n = order.size();
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, (n + kRun - 1) / kRun, 16), [&](const auto& r) {
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+              const size_t first = c * kRun, m = std::min(kRun, n - first);
+              // The rays two runs ahead, from all over the batch: each is a miss.
+              for (size_t k = first + 2 * kRun; k < std::min(n, first + 3 * kRun); ++k) {
+                __builtin_prefetch(&rays[order[k]]);
+                __builtin_prefetch(reinterpret_cast<const char*>(&rays[order[k]]) + sizeof(Ray) -
+                                   1);
+              }
+              Ray run[kRun];
+              for (size_t k = 0; k < m; ++k) run[k] = rays[order[first + k]];
+              const auto index = [&](size_t k) { return order[first + k]; };
+              run_of(std::span<const Ray>(run, m), index, true);
+            }
+          });
     });
   }
 };
@@ -252,24 +393,23 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
     }
     if (!out.barycentric.empty()) out.barycentric[i] = impl_->barycentric(h);
   };
-  // Coherent runs of kPacket rays go down the tree together (the same hits: a packet lane finds
-  // what its ray finds alone); the runs are fixed by index, so nothing depends on the threads.
-  impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
-    raycast::Packet packet;
-    if (raycast::query_packet(impl_->scene, rays, first, n, packet)) {
-      scene.intersect(packet, bvh::Entry{});
-      for (size_t k = 0; k < n; ++k) {
-        write(first + k, packet.ray[k], packet.hit[k], packet.hit[k].prim != raycast::kTriangle);
-      }
-      return;
-    }
-    for (size_t i = first; i < first + n; ++i) {
-      const Prepared p = impl_->prepared(rays[i]);
-      Hit h;
-      const bool found = impl_->intersect<false>(p, h);
-      write(i, p.ray, h, found);
-    }
-  });
+  // A packet lane finds what its ray finds alone.
+  impl_->batch(
+      rays, threads,
+      [&](std::span<const Ray> run, raycast::Packet& packet) {
+        if (!raycast::query_packet(scene, run, 0, run.size(), packet)) return false;
+        scene.intersect(packet, bvh::Entry{});
+        return true;
+      },
+      [&](size_t i, const raycast::Packet& packet, size_t k) {
+        write(i, packet.ray[k], packet.hit[k], packet.hit[k].prim != raycast::kTriangle);
+      },
+      [&](size_t i) {
+        const Prepared p = impl_->prepared(rays[i]);
+        Hit h;
+        const bool found = impl_->intersect<false>(p, h);
+        write(i, p.ray, h, found);
+      });
 }
 
 void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int threads) const {
@@ -277,15 +417,16 @@ void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int
     throw Error("SceneQuery: output span has " + std::to_string(out.size()) + " elements for " +
                 std::to_string(rays.size()) + " rays");
   }
-  impl_->chunked(rays.size(), threads, [&](size_t first, size_t n) {
-    raycast::Packet packet;
-    if (raycast::query_packet(impl_->scene, rays, first, n, packet) &&
-        impl_->scene.occluded(packet)) {
-      for (size_t k = 0; k < n; ++k) out[first + k] = packet.hit[k].prim != raycast::kTriangle;
-      return;
-    }
-    for (size_t i = first; i < first + n; ++i) out[i] = occluded(rays[i]) ? 1 : 0;
-  });
+  impl_->batch(
+      rays, threads,
+      [&](std::span<const Ray> run, raycast::Packet& packet) {
+        return raycast::query_packet(impl_->scene, run, 0, run.size(), packet) &&
+               impl_->scene.occluded(packet);
+      },
+      [&](size_t i, const raycast::Packet& packet, size_t k) {
+        out[i] = packet.hit[k].prim != raycast::kTriangle;
+      },
+      [&](size_t i) { out[i] = occluded(rays[i]) ? 1 : 0; });
 }
 
 }  // namespace vsd

@@ -3,6 +3,8 @@
 // thread independence.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -331,37 +333,97 @@ TEST(RayTrace, ColourDoesNotDependOnThreads) {
   }
 }
 
-// With one sample per pixel the camera's rays go in 4 x 4 packets and the sun's shadow rays from
-// their hits too: the same colours, bit for bit, and the same ray counts as one ray at a time
-// (packets=off), at depth 0 and 3, for opaque scenes (packet shadow rays), a scene with glass
-// (shadows filtered one at a time), one with an infinite plane (no packet shadows), culled, and
-// on a picture whose size is not a multiple of 4; and on armadillo's shadow on itself.
+// Two mirrors facing each other across a diffuse sphere, lit by a point light: rays bounce
+// between them up to any depth.
+Scene facing_mirrors() {
+  Scene s;
+  s.point_lights.push_back({{0.0f, 6.0f, 4.0f}, {1, 0.9f, 0.8f}, 40.0f});
+  const uint32_t mirror = add_material(s, {0.9f, 0.9f, 0.9f}, 0.9f);
+  for (const double x : {-5.0, 5.0}) {
+    MeshBuilder b;
+    const uint32_t p = b.vertex(x, -5, -5), q = b.vertex(x, 5, -5), r = b.vertex(x, 5, 5),
+                   t = b.vertex(x, -5, 5);
+    if (x < 0) {  // both facing the sphere (MeshBuilder turns y over)
+      b.face({p, t, r, q});
+    } else {
+      b.face({p, q, r, t});
+    }
+    test::add_mesh_object(s, b.mesh);
+    s.objects.back().material = mirror;
+  }
+  Object o;
+  o.kind = Object::Kind::kSphere;
+  o.sphere.radius = 1.5f;
+  o.material = add_material(s, {0.8f, 0.3f, 0.2f});
+  s.objects.push_back(o);
+  return s;
+}
+
+// The camera's rays go in 4 x 4 packets (one for each sample of the block's pixels), and the rays
+// they spawn go with the rays of the other lanes (shadow rays to each light, refracted and
+// reflected rays, level by level) where they stay close together (RayScene::coherent): the same
+// colours, bit for bit, and the same ray counts as one ray at a time (packets=off). Checked at
+// depths 0 to 3, one and 2 x 2 samples, for opaque scenes (any-hit shadow packets), scenes with
+// glass (shadows filtered through it) and point lights, one with an infinite plane, culled, on a
+// picture whose size is not a multiple of 4, on armadillo's shadow on itself, and between two
+// mirrors at depth 18 (beyond the depth where packets stop). trace_rays_packed counts the rays
+// that went as packets: at least the share given (about 0.8 of what this picture's size gives;
+// bigger pictures are more coherent), none with packets=off.
 TEST(RayTrace, PacketsGiveTheSameColoursAndCounts) {
   const std::string dir = std::string(VSD_SOURCE_DIR) + "/scenes/";
   const std::string mesh = std::string(VSD_MESH_DIR) + "/armadillo.off";
   ASSERT_TRUE(std::filesystem::exists(mesh)) << "run `make deps` to fetch CGAL's meshes";
-  std::vector<Scene> scenes = {load_scene(dir + "mirror_and_glass.json"),
-                               load_scene(dir + "plane_and_spheres.json"),
-                               load_scene(dir + "village.json"), load_scene(mesh), default_scene()};
-  for (const Scene& s : scenes) {
-    for (const int depth : {0, 3}) {
-      for (const CullMode cull : {CullMode::kNone, CullMode::kBack}) {
-        SCOPED_TRACE(testing::Message() << "depth " << depth << " cull " << int(cull));
-        const View v = test::framed(s, 141, 87);
-        RenderOptions o = traced(1, depth, 2);
-        o.cull = cull;
-        const Frame packets = render(s, v, o);
-        o.params["packets"] = "off";
-        const Frame single = render(s, v, o);
-        ASSERT_EQ(packets.color.size(), single.color.size());
-        size_t differ = 0;
-        for (size_t p = 0; p < packets.color.size(); ++p) {
-          differ += packets.color[p].r != single.color[p].r ||
-                    packets.color[p].g != single.color[p].g ||
-                    packets.color[p].b != single.color[p].b;
+  struct Case {
+    Scene scene;
+    std::vector<int> depths;
+    double packed_at_least;    // the share of rays that go as packets
+    std::optional<View> view;  // else the scene framed
+  };
+  std::vector<Case> cases;
+  cases.push_back({load_scene(dir + "mirror_and_glass.json"), {0, 1, 3}, 0.4, std::nullopt});
+  cases.push_back({load_scene(dir + "plane_and_spheres.json"), {0, 1, 3}, 0.25, std::nullopt});
+  cases.push_back({load_scene(dir + "village.json"), {0, 1, 3}, 0.65, std::nullopt});
+  cases.push_back({load_scene(dir + "csg.json"), {0, 1, 3}, 0.45, std::nullopt});
+  cases.push_back({load_scene(mesh), {0, 1, 3}, 0.7, std::nullopt});
+  cases.push_back({default_scene(), {0, 1, 3}, 0.65, std::nullopt});
+  // From between the mirrors, looking nearly across: rays go back and forth past depth 16.
+  View between;
+  between.width = 141, between.height = 87;
+  between.camera.eye = {4, 0, 4.5};
+  between.camera.target = {-5, 0, 4};
+  cases.push_back({facing_mirrors(), {18}, 0.2, between});
+  for (const Case& k : cases) {
+    const View v = k.view.value_or(test::framed(k.scene, 141, 87));
+    for (const int depth : k.depths) {
+      for (const int samples : {1, 2}) {
+        if (depth == 0 && samples == 1) continue;  // not traced: the plain ray caster's frame
+        for (const CullMode cull : {CullMode::kNone, CullMode::kBack}) {
+          SCOPED_TRACE(testing::Message() << "scene " << &k - cases.data() << " depth " << depth
+                                          << " samples " << samples << " cull " << int(cull));
+          RenderOptions o = traced(samples, depth, 2);
+          o.cull = cull;
+          const Frame packets = render(k.scene, v, o);
+          o.params["packets"] = "off";
+          const Frame single = render(k.scene, v, o);
+          ASSERT_EQ(packets.color.size(), single.color.size());
+          size_t differ = 0;
+          for (size_t p = 0; p < packets.color.size(); ++p) {
+            differ += packets.color[p].r != single.color[p].r ||
+                      packets.color[p].g != single.color[p].g ||
+                      packets.color[p].b != single.color[p].b;
+          }
+          EXPECT_EQ(differ, 0u);
+          const double rays = packets.stats.get("trace_rays");
+          EXPECT_EQ(rays, single.stats.get("trace_rays"));
+          EXPECT_GE(packets.stats.get("trace_rays_packed"), k.packed_at_least * rays);
+          EXPECT_EQ(single.stats.get("trace_rays_packed"), 0.0);
+          // Between the mirrors, rays bounce past depth 16, where the packets stop.
+          if (depth > 16) {
+            RenderOptions shallower = traced(samples, 16, 2);
+            shallower.cull = cull;
+            EXPECT_GT(rays, render(k.scene, v, shallower).stats.get("trace_rays"));
+          }
         }
-        EXPECT_EQ(differ, 0u);
-        EXPECT_EQ(packets.stats.get("trace_rays"), single.stats.get("trace_rays"));
       }
     }
   }

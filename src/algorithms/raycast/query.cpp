@@ -48,6 +48,7 @@ QueryRay prepare_query(const vsd::Ray& r, const RaySpace& space) {
 
 bool query_packet(const RayScene& scene, std::span<const vsd::Ray> rays, size_t first, size_t n,
                   Packet& packet) {
+  // RayScene::coherent's test, ray by ray, so that an incoherent run stops early.
   const glm::dvec3 d0 = glm::normalize(rays[first].direction);
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   packet.size = int(n);
@@ -56,7 +57,7 @@ bool query_packet(const RayScene& scene, std::span<const vsd::Ray> rays, size_t 
     const QueryRay p = prepare_query(r, scene.space());
     // Packets need tnear >= 0 (their slab test does not widen a negative far distance).
     if (!p.ray.valid || !(p.ray.tnear >= 0) ||
-        !(glm::dot(glm::normalize(r.direction), d0) >= 0.999)) {
+        !(glm::dot(glm::normalize(r.direction), d0) >= RayScene::kCoherentCos)) {
       return false;
     }
     lo = glm::min(lo, glm::dvec3(p.ray.org)), hi = glm::max(hi, glm::dvec3(p.ray.org));
@@ -65,18 +66,16 @@ bool query_packet(const RayScene& scene, std::span<const vsd::Ray> rays, size_t 
     packet.hit[i].t = p.tmax;
     packet.counts[i] = RayCounts{};
   }
-  const bvh::Box& box = scene.wide_bvh().root_box;
-  const double extent = glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo));
-  return glm::length(hi - lo) <= extent / 64;
+  return glm::length(hi - lo) <= scene.coherent_spread();
 }
 
 namespace {
 
 // The Morton code's bits, shared by the coordinates that vary; a 5-bit direction class above them.
 constexpr int kMortonBits = 27;
-// What query_packet takes as coherent: origins within 1/kOriginCells of the scene's extent,
-// directions within about kDirectionSpread (unit-vector components) of each other.
-constexpr double kOriginCells = 64, kDirectionSpread = 0.044;
+// The spread of unit-direction components that RayScene::kCoherentCos allows: about
+// sqrt(2 (1 - cos)).
+const double kDirectionSpread = std::sqrt(2 * (1 - RayScene::kCoherentCos));
 
 // Sorts (key << 32 | position) by key, stably (least significant digit first, 11 bits a pass).
 void radix_sort_by_key(std::vector<uint64_t>& v) {
@@ -116,12 +115,10 @@ std::vector<uint32_t> stream_order(const RayScene& scene, std::span<const vsd::R
   }
   // How many places a coherent run could be in, were the rays spread evenly over their ranges:
   // with fewer than kPacket rays to each, sorted neighbours would not go together either.
-  const bvh::Box& box = scene.wide_bvh().root_box;
-  const double extent =
-      glm::length(glm::dvec3(box.hi) - glm::dvec3(box.lo)) / scene.space().scale / kOriginCells;
+  const double origin_spread = scene.coherent_spread() / scene.space().scale;  // in the world
   double cells = 1;
   for (int k = 0; k < 6; ++k) {
-    cells *= std::max(1.0, double(hi[k] - lo[k]) / (k < 3 ? extent : kDirectionSpread));
+    cells *= std::max(1.0, double(hi[k] - lo[k]) / (k < 3 ? origin_spread : kDirectionSpread));
   }
   if (!(double(n) >= double(kPacket) * cells)) return {};
 

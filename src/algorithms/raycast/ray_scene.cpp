@@ -191,19 +191,23 @@ bool together(const Packet& packet) {
 
 }  // namespace
 
-void RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
+bool RayScene::intersect(Packet& packet, const bvh::Entry& start) const {
   if (!planes_.empty()) {
     for (int l = 0; l < packet.size; ++l) {
       if (packet.ray[l].valid)
         intersect_planes<false>(packet.ray[l], packet.hit[l], packet.counts[l]);
     }
   }
-  if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
-  if (together(packet)) return traverse_packet(tree(), packet, start);
+  if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return true;
+  if (together(packet)) {
+    traverse_packet(tree(), packet, start);
+    return true;
+  }
   for (int l = 0; l < packet.size; ++l) {
     if (packet.ray[l].valid)
       traverse(tree(), packet.ray[l], packet.hit[l], packet.counts[l], start.wide, false);
   }
+  return false;
 }
 
 void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
@@ -219,6 +223,24 @@ void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
   }
   if (start.wide == bvh::kNoNode || wide_.nodes.empty()) return;
   traverse_packet(tree(), packet, start);
+}
+
+bool RayScene::coherent(const Packet& packet) const {
+  if (packet.size == 0) return false;
+  // cos(d, d0) >= kCoherentCos without square roots: (d . d0)^2 >= cos^2 |d|^2 |d0|^2, d . d0 > 0.
+  const glm::vec3 d0 = packet.ray[0].dir;
+  const float cos2 = float(kCoherentCos * kCoherentCos) * glm::dot(d0, d0);
+  glm::vec3 lo = packet.ray[0].org, hi = lo;
+  for (int l = 0; l < packet.size; ++l) {
+    const Ray& r = packet.ray[l];
+    const float along = glm::dot(r.dir, d0);
+    if (!r.valid || !(r.tnear >= 0) || !(along > 0) ||
+        !(along * along >= cos2 * glm::dot(r.dir, r.dir))) {
+      return false;
+    }
+    lo = glm::min(lo, r.org), hi = glm::max(hi, r.org);
+  }
+  return glm::length(glm::dvec3(hi - lo)) <= coherent_spread();
 }
 
 bool RayScene::occluded(Packet& packet) const {

@@ -171,10 +171,21 @@ class RayScene {
   // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
   // find it: the nearest hit in [tnear, hit.t). Rays that share a direction permutation and a
   // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
-  // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone.
-  void intersect(Packet& packet, const bvh::Entry& start) const;
+  // together, eight box or triangle tests in one SIMD pass; otherwise each ray goes alone. False
+  // when they went alone.
+  bool intersect(Packet& packet, const bvh::Entry& start) const;
   // The same for a packet made ready (pixel_packet): its rays always go down together.
   void intersect(PacketRays& packet, const bvh::Entry& start) const;
+  // Whether the packet's rays are close enough to go down the tree together faster than one at a
+  // time: valid, tnear >= 0, directions within about 2.5 degrees of the first's (cosine >=
+  // kCoherentCos) and origins within coherent_spread() of each other, so that their frustum
+  // stays tight.
+  static constexpr double kCoherentCos = 0.999;
+  bool coherent(const Packet& packet) const;
+  // 1/64 of the scene's extent (the diagonal of its box), in the ray space.
+  double coherent_spread() const {
+    return glm::length(glm::dvec3(wide_.root_box.hi) - glm::dvec3(wide_.root_box.lo)) / 64;
+  }
   // Any hit of each of the packet's rays, as intersect<true> finds it (packet.hit[l].prim is not
   // kTriangle for a ray with one), when they can go down the wide tree together: valid rays with
   // one axis permutation, culling mode and sign per direction component, tnear >= 0, and no

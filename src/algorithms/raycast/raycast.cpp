@@ -170,8 +170,10 @@ class RayCast final : public Algorithm {
     }
     if (options.samples > 1 || options.max_depth > 0) {
       const auto start = std::chrono::steady_clock::now();
-      s.set("trace_rays", double(tracer_.render(scene_, view, options, cull,
-                                                option(options, "packets") == "on", frame)));
+      const raycast::TraceCounts traced =
+          tracer_.render(scene_, view, options, cull, option(options, "packets") == "on", frame);
+      s.set("trace_rays", double(traced.rays));
+      s.set("trace_rays_packed", double(traced.packed));
       s.set("trace_ms",
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
@@ -314,9 +316,10 @@ const AlgorithmInfo& raycast_info() {
     // The frame's; with counts (--stats, --explain) 4 more, the nodes visited per pixel.
     c.bytes_per_pixel = 12;
     c.options = {{"packets",
-                  "primary rays in 4 x 4 SIMD packets down the 8-wide tree by their frustum, or "
-                  "one at a time down "
-                  "the 8-wide tree (the frame is the same; the statistics differ)",
+                  "rays in 4 x 4 SIMD packets (primary rays down the 8-wide tree by their "
+                  "frustum; traced rays too where they stay close together), or one at a time "
+                  "down the 8-wide tree (the frame and colours are the same; the statistics "
+                  "differ)",
                   {"on", "off"},
                   "on"}};
     return i;

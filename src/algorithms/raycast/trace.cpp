@@ -50,9 +50,49 @@ constexpr float kLeaving = std::numeric_limits<float>::denorm_min();
 // Transmissive surfaces a shadow ray passes before the light counts as blocked.
 constexpr int kMaxShadowCrossings = 16;
 
+// A point light's shadow ray runs to t = 1 at the light (its direction is not normalised): it
+// stops just short.
+constexpr float kToLight = 1.0f - 1e-5f;
+// Below this many bounces the secondary rays go in packets; deeper (the library takes any
+// max_depth) one at a time, since each level keeps its packets on the stack.
+constexpr int kMaxPacketDepth = 16;
+
 // The surface's normal on the side a ray along `dir` arrives from.
 glm::dvec3 facing(const glm::dvec3& normal, const glm::dvec3& dir) {
   return glm::dot(normal, dir) < 0 ? normal : -normal;
+}
+
+// A ray leaving surface point s along w (culling applies to the camera's rays only: a mirror or a
+// lens sees every face).
+Ray spawn(const SurfacePoint& s, const glm::dvec3& w) {
+  return make_ray(offset_origin(s, w), glm::vec3(w), kLeaving, Cull::kNone);
+}
+
+// The mirror direction of unit `d` about the facing normal nf.
+glm::dvec3 reflect(const glm::dvec3& d, const glm::dvec3& nf) {
+  return d - 2.0 * glm::dot(d, nf) * nf;
+}
+
+// Where a ray along unit `d` goes on through a surface of index `ior` with facing normal nf
+// (`entering` from the outside), and the Fresnel weight of its reflection; no direction under
+// total internal reflection.
+struct Refraction {
+  std::optional<glm::dvec3> dir;
+  double fresnel;
+};
+Refraction refraction(double ior, const glm::dvec3& d, const glm::dvec3& nf, bool entering) {
+  const double n1 = entering ? 1.0 : ior, n2 = entering ? ior : 1.0;
+  const double fresnel = schlick_fresnel(-glm::dot(nf, d), n1, n2);
+  std::optional<glm::dvec3> t = refract(d, nf, n1, n2);
+  if (!(fresnel < 1)) t.reset();
+  return {t, fresnel};
+}
+
+// The camera's ray through sample (i, j) of the n x n grid in pixel (x, y) (PixelRays puts pixel
+// centres at integer coordinates).
+Ray sample_ray(const PixelRays& pixel, int x, int y, int i, int j, int n, float tnear, Cull cull) {
+  const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
+  return make_ray(glm::vec3(pixel.origin(sx, sy)), glm::vec3(pixel.direction(sx, sy)), tnear, cull);
 }
 
 }  // namespace
@@ -81,7 +121,8 @@ std::optional<glm::dvec3> refract(const glm::dvec3& dir, const glm::dvec3& n, do
 
 struct Tracer::Context {
   const RayScene& rays;
-  uint64_t& count;
+  uint64_t& count;   // rays cast
+  uint64_t& packed;  // of those, the rays that went down the tree together with others
   int max_depth;
 };
 
@@ -133,33 +174,32 @@ void Tracer::build(const Scene& scene) {
                                   [](const Surface& f) { return f.kt > 0; });
 }
 
+double Tracer::visible(const Context& c, const glm::vec3& origin, const glm::vec3& to,
+                       float tmax) const {
+  double share = 1;
+  float from = kLeaving;
+  for (int crossings = 0; crossings < kMaxShadowCrossings; ++crossings) {
+    ++c.count;
+    Hit hit;
+    hit.t = tmax;
+    RayCounts counts;
+    const Ray ray = make_ray(origin, to, from, Cull::kNone);
+    if (!any_transmissive_) return c.rays.intersect<true>(ray, hit, counts) ? 0.0 : 1.0;
+    if (!c.rays.intersect<false>(ray, hit, counts)) return share;
+    share *= face_surface_[size_t(c.rays.face_of(hit))].kt;
+    if (share == 0) return 0.0;
+    // Past this surface: the next hit is strictly farther along the same ray.
+    from = std::nextafter(hit.t, kFar);
+  }
+  return 0.0;
+}
+
 glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
-                         const glm::dvec3& n, double sun) const {
+                         const glm::dvec3& n) const {
   const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
   // Shadow rays leave from off the surface (by its error bound, offset_origin), so they cannot
   // shadow it themselves: the origin is the same for every light, on n's side.
   const glm::vec3 origin = offset_origin(s, n);
-  // The share of the light that reaches the point: 1 unblocked, 0 behind an opaque surface, and
-  // each transmissive surface in between passes its transmission (a filter: the shadow ray goes
-  // straight on, no refraction, so no caustics). An opaque-only scene needs one any-hit ray.
-  auto visible = [&](const glm::dvec3& to, float tmax) {
-    double share = 1;
-    float from = kLeaving;
-    for (int crossings = 0; crossings < kMaxShadowCrossings; ++crossings) {
-      ++c.count;
-      Hit hit;
-      hit.t = tmax;
-      RayCounts counts;
-      const Ray ray = make_ray(origin, glm::vec3(to), from, Cull::kNone);
-      if (!any_transmissive_) return c.rays.intersect<true>(ray, hit, counts) ? 0.0 : 1.0;
-      if (!c.rays.intersect<false>(ray, hit, counts)) return share;
-      share *= face_surface_[size_t(c.rays.face_of(hit))].kt;
-      if (share == 0) return 0.0;
-      // Past this surface: the next hit is strictly farther along the same ray.
-      from = std::nextafter(hit.t, kFar);
-    }
-    return 0.0;
-  };
   glm::dvec3 light = glm::dvec3(light_.color) * ambient;
   const double len = glm::length(glm::dvec3(light_.direction));
   if (len > 0) {
@@ -167,7 +207,7 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const Surface
     const double cos = glm::dot(n, to_light);
     if (cos > 0) {
       light += glm::dvec3(light_.color) * (1 - ambient) * cos *
-               (sun >= 0 ? sun : visible(to_light, kFar));
+               visible(c, origin, glm::vec3(to_light), kFar);
     }
   }
   for (const PointLight& l : point_lights_) {
@@ -180,7 +220,7 @@ glm::dvec3 Tracer::local(const Context& c, const glm::dvec3& base, const Surface
     // The shadow ray's t runs to the light (the direction is not normalised): stop just short.
     if (cos > 0) {
       light += glm::dvec3(l.color) * double(l.intensity) * cos / (dist * dist) *
-               visible(d, 1.0f - 1e-5f);
+               visible(c, origin, glm::vec3(d), kToLight);
     }
   }
   return base * light;
@@ -192,11 +232,10 @@ glm::dvec3 Tracer::radiance(const Context& c, const Ray& ray, float tmax, int de
   hit.t = tmax;
   RayCounts counts;
   c.rays.intersect<false>(ray, hit, counts);
-  return shade(c, ray, hit, depth, -1);
+  return shade(c, ray, hit, depth);
 }
 
-glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int depth,
-                         double sun) const {
+glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int depth) const {
   if (hit.prim == kTriangle) return background_;
   const SurfacePoint s = c.rays.surface_point(ray, hit);
   const glm::dvec3 d = glm::normalize(glm::dvec3(ray.dir));
@@ -204,103 +243,262 @@ glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int d
   const glm::dvec3 nf = facing(s.normal, d);
   const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
   const double kr = m.kr, kt = m.kt, kd = m.diffuse();
-  if (m.local_only(depth, c.max_depth)) return local(c, m.base, s, nf, sun);
+  if (m.local_only(depth, c.max_depth)) return local(c, m.base, s, nf);
   glm::dvec3 color(0.0);
-  if (kd > 0) color += kd * local(c, m.base, s, nf, sun);
-  // Culling applies to the camera's rays only: a mirror or a lens sees every face.
-  const auto spawn = [&](const glm::dvec3& w) {
-    return make_ray(offset_origin(s, w), glm::vec3(w), kLeaving, Cull::kNone);
-  };
+  if (kd > 0) color += kd * local(c, m.base, s, nf);
   double reflect_weight = kr;
   if (kt > 0) {
-    const double n1 = entering ? 1.0 : m.ior, n2 = entering ? m.ior : 1.0;
-    const double fresnel = schlick_fresnel(-glm::dot(nf, d), n1, n2);
-    const std::optional<glm::dvec3> t = refract(d, nf, n1, n2);
-    if (t && fresnel < 1) {
-      color += kt * (1 - fresnel) * radiance(c, spawn(*t), kFar, depth + 1);
-      reflect_weight += kt * fresnel;
+    const Refraction r = refraction(m.ior, d, nf, entering);
+    if (r.dir) {
+      color += kt * (1 - r.fresnel) * radiance(c, spawn(s, *r.dir), kFar, depth + 1);
+      reflect_weight += kt * r.fresnel;
     } else {
       reflect_weight += kt;  // total internal reflection
     }
   }
-  if (reflect_weight > 0) {
-    const glm::dvec3 r = d - 2.0 * glm::dot(d, nf) * nf;
-    color += reflect_weight * radiance(c, spawn(r), kFar, depth + 1);
-  }
+  if (reflect_weight > 0)
+    color += reflect_weight * radiance(c, spawn(s, reflect(d, nf)), kFar, depth + 1);
   return color;
 }
 
-bool Tracer::sun_ray(const Context& c, const Ray& ray, const Hit& hit, Ray& shadow) const {
-  const double len = glm::length(glm::dvec3(light_.direction));
-  if (hit.prim == kTriangle || any_transmissive_ || !(len > 0)) return false;
-  // shade()'s way to local() at depth 0, and local()'s to the sun's shadow ray.
-  const Surface& m = face_surface_[size_t(c.rays.face_of(hit))];
-  if (!m.local_only(0, c.max_depth) && !(m.diffuse() > 0)) return false;
-  const SurfacePoint s = c.rays.surface_point(ray, hit);
-  const glm::dvec3 nf = facing(s.normal, glm::normalize(glm::dvec3(ray.dir)));
-  const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
-  if (!(glm::dot(nf, to_light) > 0)) return false;
-  shadow = make_ray(offset_origin(s, nf), glm::vec3(to_light), kLeaving, Cull::kNone);
-  return true;
+void Tracer::visible(const Context& c, Packet& shadow, double* share) const {
+  if (!c.rays.coherent(shadow)) {
+    for (int k = 0; k < shadow.size; ++k)
+      share[k] = visible(c, shadow.ray[k].org, shadow.ray[k].dir, shadow.hit[k].t);
+    return;
+  }
+  // Lane k of the packet cast is lane of[k] of `shadow`.
+  int of[kPacket];
+  for (int k = 0; k < shadow.size; ++k) of[k] = k;
+  Packet cast = shadow;
+  for (int crossings = 0; crossings < kMaxShadowCrossings && cast.size > 0; ++crossings) {
+    c.count += uint64_t(cast.size);
+    if (!any_transmissive_) {
+      if (c.rays.occluded(cast)) {
+        c.packed += uint64_t(cast.size);
+      } else {
+        for (int k = 0; k < cast.size; ++k) {
+          RayCounts counts;
+          c.rays.intersect<true>(cast.ray[k], cast.hit[k], counts);
+        }
+      }
+      for (int k = 0; k < cast.size; ++k) share[of[k]] = cast.hit[k].prim != kTriangle ? 0.0 : 1.0;
+      return;
+    }
+    if (c.rays.intersect(cast, bvh::Entry{})) c.packed += uint64_t(cast.size);
+    // The lanes still behind a transmissive surface go on past it.
+    int next = 0;
+    for (int k = 0; k < cast.size; ++k) {
+      if (cast.hit[k].prim == kTriangle) continue;
+      double& lane = share[of[k]];
+      lane *= face_surface_[size_t(c.rays.face_of(cast.hit[k]))].kt;
+      if (lane == 0) continue;
+      const Ray& r = shadow.ray[of[k]];
+      cast.ray[next] = make_ray(r.org, r.dir, std::nextafter(cast.hit[k].t, kFar), Cull::kNone);
+      cast.hit[next] = Hit{};
+      cast.hit[next].t = shadow.hit[of[k]].t;
+      cast.counts[next] = RayCounts{};
+      of[next++] = of[k];
+    }
+    cast.size = next;
+  }
+  for (int k = 0; k < cast.size; ++k) share[of[k]] = 0.0;  // too many crossings
 }
 
-bool Tracer::trace_block(const Context& c, const PixelRays& pixel, int x, int y, int w, int h,
-                         float tnear, float tmax, Cull cull, Frame& frame) const {
-  PacketRays p;
-  if (!pixel_packet(pixel, x, y, w, h, tnear, tmax, cull, p)) return false;
-  c.rays.intersect(p, bvh::Entry{});
-  c.count += uint64_t(w) * uint64_t(h);
-  // The sun's shadow rays from the hits, together: they share a direction and start close.
-  double sun[kPacket];
+void Tracer::local(const Context& c, const Surface* const* m, const SurfacePoint* s,
+                   const glm::dvec3* nf, const bool* lit, int size, glm::dvec3* color) const {
+  const double ambient = std::clamp(double(light_.ambient), 0.0, 1.0);
+  glm::vec3 origin[kPacket];
+  glm::dvec3 light[kPacket];
+  for (int l = 0; l < size; ++l) {
+    if (!lit[l]) continue;
+    origin[l] = offset_origin(s[l], nf[l]);
+    light[l] = glm::dvec3(light_.color) * ambient;
+  }
+  // One light's shadow rays from every lane it lights (cos > 0), together; `term` its share in
+  // lane l's light, given the visibility.
   Packet shadow;
   int lane_of[kPacket];
-  for (int l = 0; l < kPacket; ++l) {
-    sun[l] = -1;
-    Ray r;
-    if (l % 4 < w && l / 4 < h && sun_ray(c, p.ray(l), p.hit(l), r)) {
+  double cos[kPacket], share[kPacket];
+  const auto add_light = [&](auto&& ray_to, float tmax, auto&& term) {
+    shadow.size = 0;
+    for (int l = 0; l < size; ++l) {
+      if (!lit[l] || !ray_to(l, cos[l])) continue;
       lane_of[shadow.size] = l;
-      shadow.ray[shadow.size] = r;
-      shadow.hit[shadow.size].t = kFar;
+      share[shadow.size] = 1;
+      shadow.hit[shadow.size] = Hit{};
+      shadow.hit[shadow.size].t = tmax;
+      shadow.counts[shadow.size] = RayCounts{};
       ++shadow.size;
     }
+    if (shadow.size == 0) return;
+    visible(c, shadow, share);
+    for (int k = 0; k < shadow.size; ++k) light[lane_of[k]] += term(lane_of[k], share[k]);
+  };
+  const double len = glm::length(glm::dvec3(light_.direction));
+  if (len > 0) {
+    const glm::dvec3 to_light = -glm::dvec3(light_.direction) / len;
+    add_light(
+        [&](int l, double& cos_l) {
+          cos_l = glm::dot(nf[l], to_light);
+          if (!(cos_l > 0)) return false;
+          shadow.ray[shadow.size] = make_ray(origin[l], glm::vec3(to_light), kLeaving, Cull::kNone);
+          return true;
+        },
+        kFar,
+        [&](int l, double v) { return glm::dvec3(light_.color) * (1 - ambient) * cos[l] * v; });
   }
-  if (shadow.size > 0 && c.rays.occluded(shadow)) {
-    c.count += uint64_t(shadow.size);
-    for (int k = 0; k < shadow.size; ++k)
-      sun[lane_of[k]] = shadow.hit[k].prim != kTriangle ? 0.0 : 1.0;
+  for (const PointLight& pl : point_lights_) {
+    const glm::dvec3 at = c.rays.space().to_ray(glm::dvec3(pl.position));
+    double dist[kPacket];
+    add_light(
+        [&](int l, double& cos_l) {
+          const glm::dvec3 d = at - glm::dvec3(origin[l]);
+          dist[l] = glm::length(d) / c.rays.space().scale;
+          if (!(dist[l] > 0)) return false;
+          cos_l = glm::dot(nf[l], glm::normalize(d));
+          if (!(cos_l > 0)) return false;
+          shadow.ray[shadow.size] = make_ray(origin[l], glm::vec3(d), kLeaving, Cull::kNone);
+          return true;
+        },
+        kToLight,
+        [&](int l, double v) {
+          return glm::dvec3(pl.color) * double(pl.intensity) * cos[l] / (dist[l] * dist[l]) * v;
+        });
   }
-  for (int l = 0; l < kPacket; ++l) {
-    if (l % 4 >= w || l / 4 >= h) continue;
-    frame.color[frame.pixel(x + l % 4, y + l / 4)] =
-        encode_srgb(shade(c, p.ray(l), p.hit(l), 0, sun[l]));
+  for (int l = 0; l < size; ++l) {
+    if (lit[l]) color[l] = m[l]->base * light[l];
   }
-  return true;
 }
 
-uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOptions& options,
-                        Cull cull, bool packets, Frame& frame) const {
+void Tracer::radiance(const Context& c, Packet& packet, int depth, glm::dvec3* color) const {
+  c.count += uint64_t(packet.size);
+  // Rays that spread out (off a curved surface) go faster alone; so do rays past kMaxPacketDepth,
+  // since the packets' state is on the stack.
+  // (The camera's rays, at depth 0, are a block of pixels: always together.)
+  if (depth > kMaxPacketDepth || (depth > 0 && !c.rays.coherent(packet))) {
+    for (int l = 0; l < packet.size; ++l) {
+      RayCounts counts;
+      c.rays.intersect<false>(packet.ray[l], packet.hit[l], counts);
+      color[l] = shade(c, packet.ray[l], packet.hit[l], depth);
+    }
+    return;
+  }
+  if (c.rays.intersect(packet, bvh::Entry{})) c.packed += uint64_t(packet.size);
+  shade(c, packet, depth, color);
+}
+
+void Tracer::shade(const Context& c, const Packet& packet, int depth, glm::dvec3* color) const {
+  const int size = packet.size;
+  SurfacePoint s[kPacket];
+  glm::dvec3 d[kPacket], nf[kPacket], local_color[kPacket];
+  const Surface* m[kPacket];
+  bool lit[kPacket], entering[kPacket];
+  for (int l = 0; l < size; ++l) {
+    lit[l] = false;
+    m[l] = nullptr;
+    const Hit& hit = packet.hit[l];
+    if (hit.prim == kTriangle) {
+      color[l] = background_;
+      continue;
+    }
+    s[l] = c.rays.surface_point(packet.ray[l], hit);
+    d[l] = glm::normalize(glm::dvec3(packet.ray[l].dir));
+    entering[l] = glm::dot(s[l].normal, d[l]) < 0;
+    nf[l] = facing(s[l].normal, d[l]);
+    m[l] = &face_surface_[size_t(c.rays.face_of(hit))];
+    lit[l] = m[l]->local_only(depth, c.max_depth) || m[l]->diffuse() > 0;
+  }
+  local(c, m, s, nf, lit, size, local_color);
+  // What goes on: the lanes past the depth limit take the Lambert colour alone.
+  double reflect_weight[kPacket], fresnel[kPacket];
+  Packet next;
+  int lane_of[kPacket];
+  glm::dvec3 traced[kPacket];
+  const auto add = [&](int l, const glm::dvec3& w) {
+    lane_of[next.size] = l;
+    next.ray[next.size] = spawn(s[l], w);
+    next.hit[next.size] = Hit{};
+    next.hit[next.size].t = kFar;
+    next.counts[next.size] = RayCounts{};
+    ++next.size;
+  };
+  for (int l = 0; l < size; ++l) {
+    if (m[l] == nullptr) continue;
+    if (m[l]->local_only(depth, c.max_depth)) {
+      color[l] = local_color[l];
+      m[l] = nullptr;  // done
+      continue;
+    }
+    color[l] = glm::dvec3(0.0);
+    if (m[l]->diffuse() > 0) color[l] += m[l]->diffuse() * local_color[l];
+    reflect_weight[l] = m[l]->kr;
+    fresnel[l] = -1;
+    if (m[l]->kt > 0) {
+      const Refraction r = refraction(m[l]->ior, d[l], nf[l], entering[l]);
+      if (r.dir) {
+        fresnel[l] = r.fresnel;
+        add(l, *r.dir);
+      } else {
+        reflect_weight[l] += m[l]->kt;  // total internal reflection
+      }
+    }
+  }
+  if (next.size > 0) {
+    radiance(c, next, depth + 1, traced);
+    for (int k = 0; k < next.size; ++k) {
+      const int l = lane_of[k];
+      color[l] += m[l]->kt * (1 - fresnel[l]) * traced[k];
+      reflect_weight[l] += m[l]->kt * fresnel[l];
+    }
+  }
+  next.size = 0;
+  for (int l = 0; l < size; ++l) {
+    if (m[l] != nullptr && reflect_weight[l] > 0) add(l, reflect(d[l], nf[l]));
+  }
+  if (next.size > 0) {
+    radiance(c, next, depth + 1, traced);
+    for (int k = 0; k < next.size; ++k) color[lane_of[k]] += reflect_weight[lane_of[k]] * traced[k];
+  }
+}
+
+TraceCounts Tracer::render(const RayScene& rays, const View& view, const RenderOptions& options,
+                           Cull cull, bool packets, Frame& frame) const {
   const int w = view.width, h = view.height;
   const int n = std::max(1, options.samples);
   const PixelRays pixel(view, rays.space());
   const auto tnear = float(view.camera.near * rays.space().scale);
   const float tmax = std::nextafter(float(view.camera.far * rays.space().scale), kFar);
   frame.color.resize(size_t(w) * h);
-  std::vector<uint64_t> row_rays(size_t(h), 0);
+  std::vector<uint64_t> row_rays(size_t(h), 0), row_packed(size_t(h), 0);
   ProgressReporter progress(options.progress, h);
   tbb::task_arena arena(arena_threads(options.threads));
-  if (packets && n == 1) {  // strips of four rows, in 4 x 4 blocks
+  if (packets) {  // strips of four rows, in 4 x 4 blocks, a packet for each sample
     arena.execute([&] {
       tbb::parallel_for(0, (h + 3) / 4, [&](int strip) {
         const int y = strip * 4, bh = std::min(4, h - y);
-        const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
+        const Context c{rays, row_rays[size_t(y)], row_packed[size_t(y)],
+                        std::max(0, options.max_depth)};
         for (int x = 0; x < w; x += 4) {
           const int bw = std::min(4, w - x);
-          if (trace_block(c, pixel, x, y, bw, bh, tnear, tmax, cull, frame)) continue;
-          for (int yy = y; yy < y + bh; ++yy) {
-            for (int xx = x; xx < x + bw; ++xx) {
-              frame.color[frame.pixel(xx, yy)] =
-                  encode_srgb(radiance(c, pixel.ray(xx, yy, tnear, cull), tmax, 0));
+          glm::dvec3 sum[kPacket], color[kPacket];
+          for (glm::dvec3& v : sum) v = glm::dvec3(0.0);
+          for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+              Packet camera;
+              for (int l = 0; l < kPacket; ++l) {
+                if (l % 4 >= bw || l / 4 >= bh) continue;
+                camera.ray[camera.size] =
+                    sample_ray(pixel, x + l % 4, y + l / 4, i, j, n, tnear, cull);
+                camera.hit[camera.size].t = tmax;
+                ++camera.size;
+              }
+              radiance(c, camera, 0, color);
+              for (int k = 0; k < camera.size; ++k) sum[k] += color[k];
             }
+          }
+          for (int k = 0; k < bw * bh; ++k) {
+            frame.color[frame.pixel(x + k % bw, y + k / bw)] = encode_srgb(sum[k] / double(n * n));
           }
         }
         for (int k = 0; k < bh; ++k) progress.step();
@@ -309,17 +507,13 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
   } else {
     arena.execute([&] {
       tbb::parallel_for(0, h, [&](int y) {
-        const Context c{rays, row_rays[size_t(y)], std::max(0, options.max_depth)};
+        const Context c{rays, row_rays[size_t(y)], row_packed[size_t(y)],
+                        std::max(0, options.max_depth)};
         for (int x = 0; x < w; ++x) {
           glm::dvec3 sum(0.0);
           for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-              // PixelRays puts pixel centres at integer coordinates.
-              const double sx = x - 0.5 + (i + 0.5) / n, sy = y - 0.5 + (j + 0.5) / n;
-              const Ray ray = make_ray(glm::vec3(pixel.origin(sx, sy)),
-                                       glm::vec3(pixel.direction(sx, sy)), tnear, cull);
-              sum += radiance(c, ray, tmax, 0);
-            }
+            for (int i = 0; i < n; ++i)
+              sum += radiance(c, sample_ray(pixel, x, y, i, j, n, tnear, cull), tmax, 0);
           }
           sum /= double(n * n);
           frame.color[frame.pixel(x, y)] = encode_srgb(sum);
@@ -328,8 +522,9 @@ uint64_t Tracer::render(const RayScene& rays, const View& view, const RenderOpti
       });
     });
   }
-  uint64_t total = 0;
-  for (uint64_t r : row_rays) total += r;
+  TraceCounts total;
+  for (size_t y = 0; y < row_rays.size(); ++y)
+    total.rays += row_rays[y], total.packed += row_packed[y];
   return total;
 }
 

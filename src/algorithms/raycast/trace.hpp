@@ -26,39 +26,53 @@ double schlick_fresnel(double cos_i, double n1, double n2);
 // facing against `dir`, from index n1 into n2; nullopt on total internal reflection.
 std::optional<glm::dvec3> refract(const glm::dvec3& dir, const glm::dvec3& n, double n1, double n2);
 
+// The rays a traced frame cast (camera, secondary and shadow rays), and of those the ones that went
+// down the tree together with others, as packets.
+struct TraceCounts {
+  uint64_t rays = 0, packed = 0;
+};
+
 class Tracer {
  public:
   // Takes the materials and lights of `scene` (the scene the RayScene given to render() was built
   // from).
   void build(const Scene& scene);
   // Fills frame.color (frame already has the view's size) with options.samples^2 rays per pixel
-  // traced to options.max_depth bounces, sRGB-encoded. Returns the number of rays cast (primary,
-  // secondary and shadow rays).
-  // `cull` applies to the camera's rays. With `packets` and one sample per pixel, the camera's
-  // rays go in 4 x 4 packets, and so do the directional light's shadow rays from their hits (the
-  // same colours and ray counts as one at a time).
-  uint64_t render(const RayScene& rays, const View& view, const RenderOptions& options, Cull cull,
-                  bool packets, Frame& frame) const;
+  // traced to options.max_depth bounces, sRGB-encoded; returns the rays it cast.
+  // `cull` applies to the camera's rays. With `packets`, rays go 16 at a time: each sample of a
+  // 4 x 4 block of pixels, and every ray those spawn together (shadow rays to each light, the
+  // refracted and the reflected rays, level by level), with the same colours and ray counts, bit
+  // for bit, as one ray at a time.
+  TraceCounts render(const RayScene& rays, const View& view, const RenderOptions& options,
+                     Cull cull, bool packets, Frame& frame) const;
 
  private:
   struct Context;
+  struct Surface;
   // The colour seen along `ray` (prepared with its culling and tnear) up to tmax.
   glm::dvec3 radiance(const Context& c, const Ray& ray, float tmax, int depth) const;
-  // The colour at `hit`, which `ray` found (prim kTriangle: none, the background). `sun` >= 0 is
-  // the directional light's visibility from the hit, already found (in a packet); < 0 casts its
-  // shadow ray here.
-  glm::dvec3 shade(const Context& c, const Ray& ray, const Hit& hit, int depth, double sun) const;
+  // The colour at `hit`, which `ray` found (prim kTriangle: none, the background).
+  glm::dvec3 shade(const Context& c, const Ray& ray, const Hit& hit, int depth) const;
   // The Lambert colour at surface point s, lit from the side `n` (s's normal or its negation)
-  // faces; `sun` as for shade().
+  // faces.
   glm::dvec3 local(const Context& c, const glm::dvec3& base, const SurfacePoint& s,
-                   const glm::dvec3& n, double sun) const;
-  // Where the directional light's shadow ray from `hit` starts and goes, and whether local()
-  // casts it at all (shade() at depth 0 calls local() there, and the light faces the surface).
-  bool sun_ray(const Context& c, const Ray& ray, const Hit& hit, Ray& shadow) const;
-  // The camera's rays of the 4 x 4 pixels at (x, y) (w x h of them inside the picture), one
-  // sample each, into frame.color; false when they cannot go as one packet.
-  bool trace_block(const Context& c, const PixelRays& pixel, int x, int y, int w, int h,
-                   float tnear, float tmax, Cull cull, Frame& frame) const;
+                   const glm::dvec3& n) const;
+  // The share of the light that reaches `origin` along `to` (t up to tmax) past the surfaces in
+  // between: 1 unblocked, 0 behind an opaque surface, the product of the transmissions of the
+  // transmissive ones.
+  double visible(const Context& c, const glm::vec3& origin, const glm::vec3& to, float tmax) const;
+
+  // The same, 16 rays at a time. The packet's rays have been cast (packet.hit); color[l] is what
+  // shade() gives for lane l at `depth`.
+  void shade(const Context& c, const Packet& packet, int depth, glm::dvec3* color) const;
+  // Casts the packet's rays (hits at their tmax) and shades them at `depth` into color.
+  void radiance(const Context& c, Packet& packet, int depth, glm::dvec3* color) const;
+  // local() for the lanes with lit[l], whose surface points, facing normals and surfaces are
+  // s, nf and m, into color.
+  void local(const Context& c, const Surface* const* m, const SurfacePoint* s, const glm::dvec3* nf,
+             const bool* lit, int size, glm::dvec3* color) const;
+  // visible() for the packet's rays (hits at their tmax) into share, which must start at 1.
+  void visible(const Context& c, Packet& shadow, double* share) const;
 
   // A material as the tracer uses it, weights clamped to a valid split.
   struct Surface {

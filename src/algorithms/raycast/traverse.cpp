@@ -295,7 +295,10 @@ HWY_INLINE void packet_leaf(const PrimTree& tree, PacketRays& p, uint32_t first,
     for (uint32_t b = lanes_in; b != 0; b &= b - 1) {
       const int l = std::countr_zero(b);
       Hit h = p.hit(l);
-      if (tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h)) p.set_hit(l, h);
+      const bool hit = p.given != nullptr
+                           ? tree.shapes->intersect<KX, KY, KZ>(p.given[l], prim, i, h)
+                           : tree.shapes->intersect<KX, KY, KZ>(p.ray(l), prim, i, h);
+      if (hit) p.set_hit(l, h);
     }
   }
 }
@@ -694,6 +697,7 @@ PacketRays packed(const Packet& packet) {
   const Ray& r0 = packet.ray[0];
   p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz, p.keep_sign = r0.keep_sign;
   p.size = packet.size;
+  p.given = packet.ray;
   for (int l = 0; l < kPacket; ++l) {
     const bool in = l < packet.size && packet.ray[l].valid;
     const Ray& r = packet.ray[in ? l : 0];

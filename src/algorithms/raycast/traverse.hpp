@@ -52,6 +52,9 @@ struct alignas(64) PacketRays {
   int kx = 0, ky = 1, kz = 2;
   int8_t keep_sign = 0;
   int size = 0;
+  // The rays the packet was made from, lane by lane, when it was (a Packet's): the tests of
+  // shapes other than triangles take them instead of making each lane's ray again.
+  const Ray* given = nullptr;
 
   // Lane l's ray, exactly as make_ray builds it from the lane's origin, direction and tnear.
   Ray ray(int l) const {

@@ -78,16 +78,31 @@ struct PixelWriter {
   void operator()(int tile, int x, int y, const Hit& hit, const RayCounts& counts) const {
     write(tile_counts[tile], size_t(y) * width + size_t(x), hit, counts);
   }
-  // A packet's pixels a row at a time, its lanes read in place.
+  // A packet's pixels a row at a time, its lanes read in place, with selects rather than
+  // branches (a packet on a silhouette mixes hits and misses).
   void packet(int tile, int x, int y, int w, int h, const raycast::PacketRays& p) const {
     TileCounts& tc = tile_counts[tile];
+    const raycast::Prim* prims = scene.prims();
+    const bool csg = scene.csg().size() > 0;
+    uint32_t hits = 0;
     for (int r = 0; r < h; ++r) {
       const size_t row = size_t(y + r) * width + size_t(x);
       for (int c = 0; c < w; ++c) {
         const int l = 4 * r + c;
-        write(tc, row + size_t(c), p.hit(l), p.counts(l));
+        const bool hit = p.prim[l] != raycast::kTriangle;
+        const int32_t f = !hit ? -1 : csg ? scene.face_of(p.hit(l)) : prims[p.prim[l]].face;
+        face[row + size_t(c)] = f;
+        depth[row + size_t(c)] =
+            hit ? float(double(p.t[l]) * to_depth) : std::numeric_limits<float>::infinity();
+        hits += hit;
+        if (count) {
+          visited[row + size_t(c)] = p.nodes[l];
+          tc.nodes += p.nodes[l];
+          tc.tests += p.tests[l];
+        }
       }
     }
+    tc.hits += hits;
   }
 };
 

@@ -361,8 +361,8 @@ struct PacketFrustum {
       lo = hn::GetLane(hn::MinOfLanes(d, mn)), hi = hn::GetLane(hn::MaxOfLanes(d, mx));
     };
     for (int k = 0; k < 3; ++k) {
-      float o_min, o_max;
-      extremes(p.org[k], o_min, o_max);
+      float o_min = p.org[k][0], o_max = o_min;
+      if (!p.shared_origin) extremes(p.org[k], o_min, o_max);
       extremes(p.inv[k], inv_lo[k], inv_hi[k]);
       if (!(inv_lo[k] > 0) && !(inv_hi[k] < 0)) return false;  // the signs differ
       const bool positive = inv_lo[k] > 0;
@@ -560,17 +560,49 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
   const size_t lanes = hn::Lanes(dd);
   const PixelRays::Steps& st = rays.steps();
   const auto px = hn::Set(dd, double(x)), py = hn::Set(dd, double(y));
-  for (size_t g = 0; g < kPacket; g += lanes) {
-    const auto X = hn::Add(px, hn::Load(dd, kLaneX + g)), Y = hn::Add(py, hn::Load(dd, kLaneY + g));
+  // A perspective view's rays share their origin: with ox and oy zero, org + ox X + oy Y is the
+  // same double in every lane (X, Y >= 0, so ox X and oy Y are zeros of ox's and oy's signs).
+  bool shared_origin = true;
+  for (int k = 0; k < 3; ++k) shared_origin = shared_origin && st.ox[k] == 0 && st.oy[k] == 0;
+  p.shared_origin = shared_origin;
+  if (shared_origin) {
+    const hn::CappedTag<float, kPacket> d;
     for (int k = 0; k < 3; ++k) {
-      const auto o = hn::Add(hn::Add(hn::Set(dd, st.org[k]), hn::Mul(hn::Set(dd, st.ox[k]), X)),
-                             hn::Mul(hn::Set(dd, st.oy[k]), Y));
-      const auto dir = hn::Add(hn::Add(hn::Set(dd, st.dir[k]), hn::Mul(hn::Set(dd, st.dx[k]), X)),
-                               hn::Mul(hn::Set(dd, st.dy[k]), Y));
-      hn::Store(hn::DemoteTo(df, o), df, p.org[k] + g);
-      hn::Store(hn::DemoteTo(df, dir), df, p.dir[k] + g);
+      const auto o = float(st.org[k] + st.ox[k] * double(x) + st.oy[k] * double(y));
+      for (size_t g = 0; g < kPacket; g += hn::Lanes(d)) hn::Store(hn::Set(d, o), d, p.org[k] + g);
     }
   }
+  // Lanes g.. of a coordinate, an affine function of the pixel, in double, rounded to float.
+  const auto affine = [&](size_t g, double at0, double step_x, double step_y) {
+    const auto X = hn::Add(px, hn::Load(dd, kLaneX + g)), Y = hn::Add(py, hn::Load(dd, kLaneY + g));
+    return hn::DemoteTo(df, hn::Add(hn::Add(hn::Set(dd, at0), hn::Mul(hn::Set(dd, step_x), X)),
+                                    hn::Mul(hn::Set(dd, step_y), Y)));
+  };
+#if HWY_TARGET == HWY_SCALAR
+  for (size_t g = 0; g < kPacket; g += lanes) {
+    for (int k = 0; k < 3; ++k) {
+      if (!shared_origin) hn::Store(affine(g, st.org[k], st.ox[k], st.oy[k]), df, p.org[k] + g);
+      hn::Store(affine(g, st.dir[k], st.dx[k], st.dy[k]), df, p.dir[k] + g);
+    }
+  }
+#else
+  // Two double vectors make one float vector, stored whole: the loads below then read what one
+  // store wrote (a load spanning two narrower stores waits for both: a fifth of this function's
+  // time).
+  const hn::CappedTag<float, kPacket> df2;
+  for (size_t g = 0; g < kPacket; g += 2 * lanes) {
+    for (int k = 0; k < 3; ++k) {
+      if (!shared_origin) {
+        hn::Store(hn::Combine(df2, affine(g + lanes, st.org[k], st.ox[k], st.oy[k]),
+                              affine(g, st.org[k], st.ox[k], st.oy[k])),
+                  df2, p.org[k] + g);
+      }
+      hn::Store(hn::Combine(df2, affine(g + lanes, st.dir[k], st.dx[k], st.dy[k]),
+                            affine(g, st.dir[k], st.dx[k], st.dy[k])),
+                df2, p.dir[k] + g);
+    }
+  }
+#endif
   // The permutation of lane 0's ray (make_ray's); every lane must have it.
   const glm::vec3 o0(p.org[0][0], p.org[1][0], p.org[2][0]);
   const glm::vec3 d0(p.dir[0][0], p.dir[1][0], p.dir[2][0]);
@@ -603,9 +635,16 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
     const auto dky = ky == 0 ? dx : ky == 1 ? dy : dz;
     hn::Store(hn::Div(dkx, dkz), d, p.s[0] + g);
     hn::Store(hn::Div(dky, dkz), d, p.s[1] + g);
-    hn::Store(hn::Div(hn::Set(d, 1.0f), dkz), d, p.s[2] + g);
+    const auto rcp_kz = hn::Div(hn::Set(d, 1.0f), dkz);
+    hn::Store(rcp_kz, d, p.s[2] + g);
     const hn::Vec<decltype(d)> dirs[3] = {dx, dy, dz};
     for (int k = 0; k < 3; ++k) {
+      // The dominant component is no tiny one (unless the whole direction is): its inverse is
+      // 1 / it, already there.
+      if (k == kz && hn::AllTrue(d, hn::Gt(hn::Abs(dkz), tiny))) {
+        hn::Store(rcp_kz, d, p.inv[k] + g);
+        continue;
+      }
       // make_ray's replacement of a zero or tiny component, then 1 / it.
       const auto zero_as = hn::Set(d, k == ky ? -1e-30f : 1e-30f);
       const auto c = dirs[k];

@@ -369,8 +369,9 @@ struct PacketFrustum {
       near_slab[k] = positive ? k : 3 + k, far_slab[k] = positive ? 3 + k : k;
       o_near[k] = positive ? o_max : o_min, o_far[k] = positive ? o_min : o_max;
     }
+    tnear = p.tnear[0];
     float unused;
-    extremes(p.tnear, tnear, unused);
+    if (!p.shared_origin) extremes(p.tnear, tnear, unused);
     return true;
   }
 
@@ -603,10 +604,9 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
     }
   }
 #endif
-  // The permutation of lane 0's ray (make_ray's); every lane must have it.
-  const glm::vec3 o0(p.org[0][0], p.org[1][0], p.org[2][0]);
+  // The permutation of lane 0's ray (make_ray's); every lane must have it, and be valid (checked
+  // below for every lane: a NaN here gives some permutation, and the packet is refused).
   const glm::vec3 d0(p.dir[0][0], p.dir[1][0], p.dir[2][0]);
-  if (!ray_valid(o0, d0)) return false;
   int kx, ky, kz;
   ray_permutation(d0, kx, ky, kz);
   p.kx = kx, p.ky = ky, p.kz = kz;

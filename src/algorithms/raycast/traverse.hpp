@@ -55,8 +55,8 @@ struct alignas(64) PacketRays {
   // The rays the packet was made from, lane by lane, when it was (a Packet's): the tests of
   // shapes other than triangles take them instead of making each lane's ray again.
   const Ray* given = nullptr;
-  // Whether every lane has the same origin (a perspective camera's pixel rays), so that the
-  // frustum need not look for its extremes.
+  // Whether every lane has the same origin and tnear (a perspective camera's pixel rays), so that
+  // the frustum need not look for their extremes.
   bool shared_origin = false;
 
   // Lane l's ray, exactly as make_ray builds it from the lane's origin, direction and tnear.

@@ -59,7 +59,7 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
             on_pixel.packet(tile, bx, by, bw, bh, packet);
           } else {
             for (int l = 0; l < kPacket; ++l) {
-              if ((l & 3) < bw && (l >> 2) < bh)
+              if (in_block(l, bw, bh))
                 on_pixel(tile, bx + (l & 3), by + (l >> 2), packet.hit(l), packet.counts(l));
             }
           }

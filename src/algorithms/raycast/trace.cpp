@@ -487,7 +487,7 @@ TraceCounts Tracer::render(const RayScene& rays, const View& view, const RenderO
             for (int i = 0; i < n; ++i) {
               Packet camera;
               for (int l = 0; l < kPacket; ++l) {
-                if (l % 4 >= bw || l / 4 >= bh) continue;
+                if (!in_block(l, bw, bh)) continue;
                 camera.ray[camera.size] =
                     sample_ray(pixel, x + l % 4, y + l / 4, i, j, n, tnear, cull);
                 camera.hit[camera.size].t = tmax;

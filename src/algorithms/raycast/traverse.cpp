@@ -657,7 +657,7 @@ bool PixelPacket(const PixelRays& rays, int x, int y, int w, int h, float tnear,
   constexpr float kInf = std::numeric_limits<float>::infinity();
   p.size = kPacket;
   for (int l = 0; l < kPacket; ++l) {
-    const bool in = (l & 3) < w && (l >> 2) < h;
+    const bool in = in_block(l, w, h);
     p.tnear[l] = tnear;
     p.t[l] = in ? tmax : -kInf;
     p.prim[l] = kTriangle;

@@ -31,6 +31,10 @@ struct RayCounts {
 
 constexpr int kPacket = 16;  // 4 x 4 pixels: one AVX-512 vector, two AVX2 ones
 
+// Whether lane l of a 4 x 4 block's packet (pixel (l % 4, l / 4) of the block) lies in its first
+// w x h pixels (a block cut off by the picture's edge).
+constexpr bool in_block(int l, int w, int h) { return (l & 3) < w && (l >> 2) < h; }
+
 // Rays traced together (the first `size` lanes), with their hits and counts.
 struct Packet {
   Ray ray[kPacket];

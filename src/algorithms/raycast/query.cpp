@@ -14,6 +14,7 @@
 
 #include "algorithms/raycast/primary.hpp"
 #include "algorithms/raycast/query_rays.hpp"
+#include "core/float_step.hpp"
 #include "core/threads.hpp"
 #include "vsd/error.hpp"
 
@@ -36,12 +37,12 @@ namespace raycast {
 QueryRay prepare_query(const vsd::Ray& r, const RaySpace& space) {
   const double near = r.tnear * space.scale, far = r.tmax * space.scale;
   float tnear = static_cast<float>(near);
-  if (double(tnear) > near) tnear = std::nextafter(tnear, -kInf);
+  if (double(tnear) > near) tnear = next_down(tnear);
   float tmax = static_cast<float>(far);
-  if (double(tmax) < far) tmax = std::nextafter(tmax, kInf);
+  if (double(tmax) < far) tmax = next_up(tmax);
   QueryRay p{
       make_ray(glm::vec3(space.to_ray(r.origin)), glm::vec3(r.direction), tnear, Cull::kNone),
-      std::nextafter(tmax, kInf)};
+      next_up(tmax)};
   if (!(r.tnear <= r.tmax)) p.ray.valid = false;
   return p;
 }
@@ -217,8 +218,8 @@ struct SceneQuery::Impl {
   // answer_packet(run, packet) can take it (query_packet's coherence, then the traversal: true
   // when every lane is answered; lane(i, packet, k) then writes ray i's answer from lane k). The
   // rays of the other runs go again in stream_order, in runs that go as packets where they can and
-  // one at a time (single(i)) where not. The runs are fixed by the rays alone, so nothing depends
-  // on the threads.
+  // one at a time (single(i)) where not; where stream_order does not sort them, one at a time. The
+  // runs are fixed by the rays alone, so nothing depends on the threads.
   template <class AnswerPacket, class Lane, class Single>
   void batch(std::span<const Ray> rays, int threads, AnswerPacket&& answer_packet, Lane&& lane,
              Single&& single) const {
@@ -254,8 +255,13 @@ struct SceneQuery::Impl {
     }
     if (rest.empty()) return;
     run(threads, [&] {
-      std::vector<uint32_t> order = raycast::stream_order(scene, rays, rest);
-      if (order.empty()) order = std::move(rest);  // too spread out to sort into packets
+      const std::vector<uint32_t> order = raycast::stream_order(scene, rays, rest);
+      if (order.empty()) {  // too spread out to sort into packets: one at a time
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const auto& r) {
+          for (size_t i = r.begin(); i != r.end(); ++i) single(rest[i]);
+        });
+        return;
+      }
       const size_t n = order.size();
       tbb::parallel_for(
           tbb::blocked_range<size_t>(0, (n + kRun - 1) / kRun, 16), [&](const auto& r) {

@@ -205,6 +205,89 @@ TEST(RayCast, PacketsFindWhatSingleRaysFind) {
   hwy::SetSupportedTargetsForTest(0);  // back to what the CPU has
 }
 
+// Rays cast together by intersect_many find exactly what each finds alone, and so do the
+// interleaved walks of traverse_many (with the same counts), on every SIMD target: random rays in
+// every direction (so every axis permutation, mixed within each group), from inside and outside a
+// real mesh with spheres, a polygon, a CSG solid and an infinite plane beside it; culled ones, ones
+// starting past tnear 0, short ones, and invalid ones (zero and NaN directions). Any-hit rays agree
+// on whether they hit.
+void expect_many_match_single_rays() {
+  const std::string path = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "run `make deps` to fetch CGAL's meshes";
+  for (const std::string& file :
+       {std::string(VSD_SOURCE_DIR) + "/scenes/csg.json",
+        std::string(VSD_SOURCE_DIR) + "/scenes/plane_and_spheres.json", path}) {
+    SCOPED_TRACE(file);
+    const Scene s = load_scene(file);
+    raycast::RayScene rs;
+    rs.build(s);
+    const Bounds b = s.bounds();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<raycast::Ray> rays;
+    for (int i = 0; i < 5000; ++i) {
+      const glm::dvec3 o = b.center() + b.radius() * glm::dvec3(u(rng), u(rng), u(rng));
+      glm::vec3 d(u(rng), u(rng), u(rng));
+      if (i % 97 == 0) d = glm::vec3(0.0f);
+      if (i % 89 == 0) d.y = std::numeric_limits<float>::quiet_NaN();
+      const Cull cull = i % 3 == 0 ? Cull::kBack : i % 3 == 1 ? Cull::kNone : Cull::kFront;
+      const float tnear = i % 5 == 0 ? float(0.3 * b.radius()) : 0.0f;
+      rays.push_back(make_ray(glm::vec3(rs.space().to_ray(o)), d, tnear, cull));
+    }
+    for (const bool any : {false, true}) {
+      std::vector<raycast::Ray> many_rays = rays;
+      // Every fourth ray short: it ends inside the scene.
+      const auto tmax = [&](size_t i) {
+        return i % 4 == 0 ? float(0.5 * b.radius() * rs.space().scale)
+                          : std::numeric_limits<float>::infinity();
+      };
+      std::vector<Hit> one(rays.size()), many(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) one[i].t = many[i].t = tmax(i);
+      rs.intersect_many(many_rays, many, any);
+      size_t differ = 0, hits = 0;
+      for (size_t i = 0; i < rays.size(); ++i) {
+        raycast::RayCounts counts;
+        const bool found = any ? rs.intersect<true>(rays[i], one[i], counts)
+                               : rs.intersect<false>(rays[i], one[i], counts);
+        const bool many_found = many[i].prim != raycast::kTriangle;
+        hits += found;
+        differ +=
+            found != many_found ||
+            (!any && (one[i].prim != many[i].prim || one[i].t != many[i].t ||
+                      one[i].u != many[i].u || one[i].v != many[i].v || one[i].sub != many[i].sub));
+      }
+      EXPECT_EQ(differ, 0u) << (any ? "any hit" : "nearest");
+      EXPECT_GT(hits, rays.size() / 25);
+      // The interleaved walks themselves (intersect_many takes them on scenes bigger than
+      // these), against traverse(): the same hits and the same counts.
+      std::vector<Hit> alone(rays.size()), together(rays.size());
+      std::vector<raycast::RayCounts> alone_counts(rays.size()), together_counts(rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) {
+        alone[i].t = together[i].t = tmax(i);
+        if (rays[i].valid) raycast::traverse(rs.tree(), rays[i], alone[i], alone_counts[i], 0, any);
+      }
+      raycast::traverse_many(rs.tree(), rays, together, together_counts, any);
+      size_t walks_differ = 0;
+      for (size_t i = 0; i < rays.size(); ++i) {
+        walks_differ += alone[i].prim != together[i].prim || alone[i].t != together[i].t ||
+                        alone[i].u != together[i].u || alone[i].sub != together[i].sub ||
+                        alone_counts[i].nodes != together_counts[i].nodes ||
+                        alone_counts[i].tests != together_counts[i].tests;
+      }
+      EXPECT_EQ(walks_differ, 0u) << (any ? "any hit" : "nearest");
+    }
+  }
+}
+
+TEST(RayCast, ManyRaysTogetherFindWhatEachFindsAlone) {
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    expect_many_match_single_rays();
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 // The option packets=off casts every primary ray alone: the same frame, bit for bit.
 TEST(RayCast, PacketsOffGiveTheSameFrame) {
   const std::string path = std::string(VSD_MESH_DIR) + "/armadillo.off";

@@ -217,24 +217,19 @@ struct SceneQuery::Impl {
   // Answers a batch. A run of kPacket rays (by index) goes down the tree as one packet where
   // answer_packet(run, packet) can take it (query_packet's coherence, then the traversal: true
   // when every lane is answered; lane(i, packet, k) then writes ray i's answer from lane k). The
-  // rays of the other runs go again in stream_order, in runs that go as packets where they can and
-  // one at a time (single(i)) where not; where stream_order does not sort them, one at a time. The
-  // runs are fixed by the rays alone, so nothing depends on the threads.
-  template <class AnswerPacket, class Lane, class Single>
+  // rays of the other runs go again in stream_order, in runs that go as packets where they can;
+  // the rest (all of them where stream_order does not sort) go to alone(indices), which answers
+  // them without packets. The runs are fixed by the rays alone, so nothing depends on the threads.
+  template <class AnswerPacket, class Lane, class Alone>
   void batch(std::span<const Ray> rays, int threads, AnswerPacket&& answer_packet, Lane&& lane,
-             Single&& single) const {
+             Alone&& alone) const {
     constexpr size_t kRun = raycast::kPacket;
-    // A run of rays, packet or one at a time; true if it went as a packet.
-    const auto run_of = [&](std::span<const Ray> run, auto&& index, bool alone) {
+    // A run of rays as a packet, if it can go as one.
+    const auto packed = [&](std::span<const Ray> run, auto&& index) {
       raycast::Packet packet;
-      if (answer_packet(run, packet)) {
-        for (size_t k = 0; k < run.size(); ++k) lane(index(k), packet, k);
-        return true;
-      }
-      if (alone) {
-        for (size_t k = 0; k < run.size(); ++k) single(index(k));
-      }
-      return false;
+      if (!answer_packet(run, packet)) return false;
+      for (size_t k = 0; k < run.size(); ++k) lane(index(k), packet, k);
+      return true;
     };
     const size_t runs = (rays.size() + kRun - 1) / kRun;
     std::vector<uint8_t> failed(runs, 0);
@@ -243,8 +238,7 @@ struct SceneQuery::Impl {
         for (size_t c = r.begin(); c != r.end(); ++c) {
           const size_t first = c * kRun;
           const auto index = [&](size_t k) { return first + k; };
-          failed[c] =
-              !run_of(rays.subspan(first, std::min(kRun, rays.size() - first)), index, false);
+          failed[c] = !packed(rays.subspan(first, std::min(kRun, rays.size() - first)), index);
         }
       });
     });
@@ -256,15 +250,16 @@ struct SceneQuery::Impl {
     if (rest.empty()) return;
     run(threads, [&] {
       const std::vector<uint32_t> order = raycast::stream_order(scene, rays, rest);
-      if (order.empty()) {  // too spread out to sort into packets: one at a time
+      if (order.empty()) {  // too spread out to sort into packets
         tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const auto& r) {
-          for (size_t i = r.begin(); i != r.end(); ++i) single(rest[i]);
+          alone(std::span<const uint32_t>(rest).subspan(r.begin(), r.size()));
         });
         return;
       }
       const size_t n = order.size();
       tbb::parallel_for(
           tbb::blocked_range<size_t>(0, (n + kRun - 1) / kRun, 16), [&](const auto& r) {
+            std::vector<uint32_t> left;  // of the runs that do not go as packets
             for (size_t c = r.begin(); c != r.end(); ++c) {
               const size_t first = c * kRun, m = std::min(kRun, n - first);
               // The rays two runs ahead, from all over the batch: each is a miss.
@@ -276,10 +271,34 @@ struct SceneQuery::Impl {
               Ray run[kRun];
               for (size_t k = 0; k < m; ++k) run[k] = rays[order[first + k]];
               const auto index = [&](size_t k) { return order[first + k]; };
-              run_of(std::span<const Ray>(run, m), index, true);
+              if (!packed(std::span<const Ray>(run, m), index))
+                left.insert(left.end(), order.begin() + first, order.begin() + first + m);
             }
+            alone(left);
           });
     });
+  }
+
+  // Rays [which] without packets, as the single queries answer them: prepared, then cast together
+  // by RayScene::intersect_many (any_hit: any hit); answer(i, ray, hit, found) for each.
+  template <class Answer>
+  void many(std::span<const Ray> rays, std::span<const uint32_t> which, bool any_hit,
+            Answer&& answer) const {
+    constexpr size_t kMany = 256;
+    raycast::Ray r[kMany];
+    Hit h[kMany];
+    for (size_t first = 0; first < which.size(); first += kMany) {
+      const size_t m = std::min(kMany, which.size() - first);
+      for (size_t k = 0; k < m; ++k) {
+        const Prepared p = prepared(rays[which[first + k]]);
+        r[k] = p.ray;
+        h[k] = Hit{};
+        h[k].t = p.tmax;
+      }
+      scene.intersect_many(std::span(r, m), std::span(h, m), any_hit);
+      for (size_t k = 0; k < m; ++k)
+        answer(which[first + k], r[k], h[k], h[k].prim != raycast::kTriangle);
+    }
   }
 };
 
@@ -407,12 +426,7 @@ void SceneQuery::first_hit(std::span<const Ray> rays, const RayHitSpans& out, in
       [&](size_t i, const raycast::Packet& packet, size_t k) {
         write(i, packet.ray[k], packet.hit[k], packet.hit[k].prim != raycast::kTriangle);
       },
-      [&](size_t i) {
-        const Prepared p = impl_->prepared(rays[i]);
-        Hit h;
-        const bool found = impl_->intersect<false>(p, h);
-        write(i, p.ray, h, found);
-      });
+      [&](std::span<const uint32_t> which) { impl_->many(rays, which, false, write); });
 }
 
 void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int threads) const {
@@ -429,7 +443,11 @@ void SceneQuery::occluded(std::span<const Ray> rays, std::span<uint8_t> out, int
       [&](size_t i, const raycast::Packet& packet, size_t k) {
         out[i] = packet.hit[k].prim != raycast::kTriangle;
       },
-      [&](size_t i) { out[i] = occluded(rays[i]) ? 1 : 0; });
+      [&](std::span<const uint32_t> which) {
+        impl_->many(rays, which, true, [&](size_t i, const raycast::Ray&, const Hit&, bool found) {
+          out[i] = found ? 1 : 0;
+        });
+      });
 }
 
 }  // namespace vsd

@@ -225,6 +225,25 @@ void RayScene::intersect(PacketRays& packet, const bvh::Entry& start) const {
   traverse_packet(tree(), packet, start);
 }
 
+void RayScene::intersect_many(std::span<Ray> rays, std::span<Hit> hits, bool any_hit) const {
+  if (!planes_.empty()) {
+    RayCounts counts;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      if (!rays[i].valid) continue;
+      const bool on_plane = any_hit ? intersect_planes<true>(rays[i], hits[i], counts)
+                                    : intersect_planes<false>(rays[i], hits[i], counts);
+      if (any_hit && on_plane) rays[i].valid = false;
+    }
+  }
+  if (wide_.nodes.empty()) return;
+  thread_local std::vector<RayCounts> counts;
+  counts.assign(rays.size(), RayCounts{});
+  if (interleave_) return traverse_many(tree(), rays, hits, counts, any_hit);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (rays[i].valid) traverse(tree(), rays[i], hits[i], counts[i], 0, any_hit);
+  }
+}
+
 bool RayScene::coherent(const Packet& packet) const {
   if (packet.size == 0) return false;
   // cos(d, d0) >= kCoherentCos without square roots: (d . d0)^2 >= cos^2 |d|^2 |d0|^2, d . d0 > 0.
@@ -510,6 +529,8 @@ void RayScene::build(const Scene& scene) {
     return b;
   });
   wide_ = bvh::collapse(bvh_);
+  interleave_ = bvh_.order.size() * sizeof(Prim) + wide_.nodes.size() * sizeof(bvh::WideNode) >
+                kInterleaveBytes;
   // The planes follow the BVH's primitives in prims_, so a hit on one is described like any other.
   planes_begin_ = uint32_t(bvh_.order.size());
   prims_.resize(bvh_.order.size() + planes_.size());

@@ -168,6 +168,17 @@ class RayScene {
     return traverse(tree(), ray, hit, counts, start, kAnyHit) || on_plane;
   }
 
+  // Many rays that do not go together, each as intersect<false> (any_hit: intersect<true>)
+  // finds it, starting at the root: the nearest (any) hit in [tnear, hits[i].t) into hits[i].
+  // On a tree and primitives of more than kInterleaveBytes their walks down the tree are
+  // interleaved (traverse_many), which hides one ray's cache misses behind the others' work
+  // (random rays in the 3.2-million-triangle city: 1.7-2x as fast); on smaller ones, which the
+  // caches hold, that gains nothing and the rays go one by one. A ray whose any-hit is an
+  // infinite plane is marked invalid in `rays` (which is why they are not const) and not
+  // traversed.
+  static constexpr size_t kInterleaveBytes = size_t(32) << 20;
+  void intersect_many(std::span<Ray> rays, std::span<Hit> hits, bool any_hit) const;
+
   // Up to kPacket rays at once (packet.size, in the first lanes), each as intersect<false> would
   // find it: the nearest hit in [tnear, hit.t). Rays that share a direction permutation and a
   // culling mode (a block of pixel-centre rays nearly always does) go down the binary tree
@@ -264,6 +275,7 @@ class RayScene {
   std::vector<int32_t> first_face_;  // per object, Scene::first_face_ids()
   RaySpace space_;
   size_t triangles_ = 0, skipped_ = 0;
+  bool interleave_ = false;  // intersect_many's choice
 };
 
 }  // namespace vsd::raycast

@@ -263,8 +263,16 @@ glm::dvec3 Tracer::shade(const Context& c, const Ray& ray, const Hit& hit, int d
 
 void Tracer::visible(const Context& c, Packet& shadow, double* share) const {
   if (!c.rays.coherent(shadow)) {
-    for (int k = 0; k < shadow.size; ++k)
-      share[k] = visible(c, shadow.ray[k].org, shadow.ray[k].dir, shadow.hit[k].t);
+    if (any_transmissive_) {  // through each transmissive surface, ray by ray
+      for (int k = 0; k < shadow.size; ++k)
+        share[k] = visible(c, shadow.ray[k].org, shadow.ray[k].dir, shadow.hit[k].t);
+      return;
+    }
+    c.count += uint64_t(shadow.size);
+    Packet cast = shadow;  // intersect_many may mark rays it is done with
+    c.rays.intersect_many(std::span(cast.ray, size_t(cast.size)),
+                          std::span(cast.hit, size_t(cast.size)), true);
+    for (int k = 0; k < cast.size; ++k) share[k] = cast.hit[k].prim != kTriangle ? 0.0 : 1.0;
     return;
   }
   // Lane k of the packet cast is lane of[k] of `shadow`.
@@ -373,15 +381,21 @@ void Tracer::local(const Context& c, const Surface* const* m, const SurfacePoint
 
 void Tracer::radiance(const Context& c, Packet& packet, int depth, glm::dvec3* color) const {
   c.count += uint64_t(packet.size);
-  // Rays that spread out (off a curved surface) go faster alone; so do rays past kMaxPacketDepth,
-  // since the packets' state is on the stack.
-  // (The camera's rays, at depth 0, are a block of pixels: always together.)
-  if (depth > kMaxPacketDepth || (depth > 0 && !c.rays.coherent(packet))) {
+  // Past kMaxPacketDepth each ray alone, since the packets' state is on the stack.
+  if (depth > kMaxPacketDepth) {
     for (int l = 0; l < packet.size; ++l) {
       RayCounts counts;
       c.rays.intersect<false>(packet.ray[l], packet.hit[l], counts);
       color[l] = shade(c, packet.ray[l], packet.hit[l], depth);
     }
+    return;
+  }
+  // Rays that spread out (off a curved surface) go faster on their own paths, interleaved; the
+  // camera's rays, at depth 0, are a block of pixels: always together.
+  if (depth > 0 && !c.rays.coherent(packet)) {
+    c.rays.intersect_many(std::span(packet.ray, size_t(packet.size)),
+                          std::span(packet.hit, size_t(packet.size)), false);
+    shade(c, packet, depth, color);
     return;
   }
   if (c.rays.intersect(packet, bvh::Entry{})) c.packed += uint64_t(packet.size);

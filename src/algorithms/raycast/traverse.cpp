@@ -16,8 +16,10 @@
 
 #include <hwy/highway.h>
 
+#include <algorithm>
 #include <bit>
 #include <limits>
+#include <new>
 #include <utility>
 
 #include "algorithms/raycast/ray_scene.hpp"
@@ -57,121 +59,213 @@ HWY_INLINE void prefetch_child(const PrimTree& tree, uint32_t ref) {
   }
 }
 
-// One ray down the wide tree. kNearest: the nearest hit before hit.t, into hit; kAny: any, then
-// stop; kAll: every hit before hit.t, appended to *all (the children's order does not matter then,
-// so they are not sorted).
+// One ray's walk down the wide tree, a step at a time. kNearest: the nearest hit before hit.t,
+// into hit; kAny: any, then stop; kAll: every hit before hit.t, appended to *all (the children's
+// order does not matter then, so they are not sorted). traverse_wide takes one ray's steps in a
+// row; traverse_interleaved takes several rays' in turn, each ray's the same.
 template <Mode kMode, int KX, int KY, int KZ>
-bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<Hit>* all,
-                   RayCounts& counts, uint32_t start) {
-  const hn::CappedTag<float, bvh::kWidth> d;
-  const size_t lanes = hn::Lanes(d);
-  const auto widen = hn::Set(d, kSlabWiden), widen_negative = hn::Set(d, kSlabWidenNegative);
-  const auto ox = hn::Set(d, ray.org.x), oy = hn::Set(d, ray.org.y), oz = hn::Set(d, ray.org.z);
-  const auto ix = hn::Set(d, ray.inv.x), iy = hn::Set(d, ray.inv.y), iz = hn::Set(d, ray.inv.z);
-  const auto tnear = hn::Set(d, ray.tnear);
-  const bvh::WideNode* nodes = tree.wide;
-  // Kept in locals: the compiler cannot tell that the stores to `hit` and `counts` leave the ray
-  // alone, and would reload these on every node.
-  const int n0 = ray.near[0], n1 = ray.near[1], n2 = ray.near[2];
-  const int f0 = ray.far[0], f1 = ray.far[1], f2 = ray.far[2];
-  uint32_t visited = 0, tested = 0;
-  float t_hit = hit.t;
-
+struct WideWalk {
   struct Entry {
     uint32_t ref;
     float t;
   };
-  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
+  // The ray's constants, kept here: the compiler cannot tell that the stores to the hit leave the
+  // ray alone, and would reload them on every node.
+  float ox, oy, oz, ix, iy, iz, tnear;
+  int n0, n1, n2, f0, f1, f2;
+  const Ray* ray;
+  Hit* hit;
+  std::vector<Hit>* all;
+  uint32_t ref, visited = 0, tested = 0;
+  float t_hit;
   int sp = 0;
   bool found = false;
-  uint32_t ref = start;
-  for (;;) {
-    while (!bvh::is_leaf(ref)) {
-      const bvh::WideNode& n = nodes[ref];
-      ++visited;
-      alignas(64) float enter[bvh::kWidth];
-      uint32_t bits = 0;
-      const auto tmax = hn::Set(d, t_hit);
-      for (size_t i = 0; i < bvh::kWidth; i += lanes) {
-        const auto nx = hn::Mul(hn::Sub(hn::Load(d, n.box[n0] + i), ox), ix);
-        const auto ny = hn::Mul(hn::Sub(hn::Load(d, n.box[n1] + i), oy), iy);
-        const auto nz = hn::Mul(hn::Sub(hn::Load(d, n.box[n2] + i), oz), iz);
-        const auto fx = hn::Mul(hn::Sub(hn::Load(d, n.box[f0] + i), ox), ix);
-        const auto fy = hn::Mul(hn::Sub(hn::Load(d, n.box[f1] + i), oy), iy);
-        const auto fz = hn::Mul(hn::Sub(hn::Load(d, n.box[f2] + i), oz), iz);
-        const auto in = hn::Max(hn::Max(nx, ny), hn::Max(nz, tnear));
-        const auto leave = hn::Min(hn::Min(fx, fy), fz);
-        const auto out = hn::Max(hn::Mul(leave, widen), hn::Mul(leave, widen_negative));
-        hn::Store(in, d, enter + i);
-        uint8_t mask[8] = {};
-        hn::StoreMaskBits(d, hn::Le(in, hn::Min(out, tmax)), mask);
-        bits |= uint32_t(mask[0]) << i;
+  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + 1];
+
+  WideWalk(const Ray& r, Hit& h, std::vector<Hit>* a, uint32_t start)
+      : ox(r.org.x),
+        oy(r.org.y),
+        oz(r.org.z),
+        ix(r.inv.x),
+        iy(r.inv.y),
+        iz(r.inv.z),
+        tnear(r.tnear),
+        n0(r.near[0]),
+        n1(r.near[1]),
+        n2(r.near[2]),
+        f0(r.far[0]),
+        f1(r.far[1]),
+        f2(r.far[2]),
+        ray(&r),
+        hit(&h),
+        all(a),
+        ref(start),
+        t_hit(h.t) {}
+
+  // Visits interior node `ref`: false when no child may be entered (then pop()), else ref is the
+  // child to visit next (the nearest) and the others are stacked.
+  HWY_INLINE bool node(const PrimTree& tree) {
+    const hn::CappedTag<float, bvh::kWidth> d;
+    const size_t lanes = hn::Lanes(d);
+    const auto widen = hn::Set(d, kSlabWiden), widen_negative = hn::Set(d, kSlabWidenNegative);
+    const auto vox = hn::Set(d, ox), voy = hn::Set(d, oy), voz = hn::Set(d, oz);
+    const auto vix = hn::Set(d, ix), viy = hn::Set(d, iy), viz = hn::Set(d, iz);
+    const auto vtnear = hn::Set(d, tnear);
+    const bvh::WideNode& n = tree.wide[ref];
+    ++visited;
+    alignas(64) float enter[bvh::kWidth];
+    uint32_t bits = 0;
+    const auto tmax = hn::Set(d, t_hit);
+    for (size_t i = 0; i < bvh::kWidth; i += lanes) {
+      const auto nx = hn::Mul(hn::Sub(hn::Load(d, n.box[n0] + i), vox), vix);
+      const auto ny = hn::Mul(hn::Sub(hn::Load(d, n.box[n1] + i), voy), viy);
+      const auto nz = hn::Mul(hn::Sub(hn::Load(d, n.box[n2] + i), voz), viz);
+      const auto fx = hn::Mul(hn::Sub(hn::Load(d, n.box[f0] + i), vox), vix);
+      const auto fy = hn::Mul(hn::Sub(hn::Load(d, n.box[f1] + i), voy), viy);
+      const auto fz = hn::Mul(hn::Sub(hn::Load(d, n.box[f2] + i), voz), viz);
+      const auto in = hn::Max(hn::Max(nx, ny), hn::Max(nz, vtnear));
+      const auto leave = hn::Min(hn::Min(fx, fy), fz);
+      const auto out = hn::Max(hn::Mul(leave, widen), hn::Mul(leave, widen_negative));
+      hn::Store(in, d, enter + i);
+      uint8_t mask[8] = {};
+      hn::StoreMaskBits(d, hn::Le(in, hn::Min(out, tmax)), mask);
+      bits |= uint32_t(mask[0]) << i;
+    }
+    if (bits == 0) return false;
+    int k = std::countr_zero(bits);
+    bits &= bits - 1;
+    if (bits == 0) {  // one child: no ordering, no stack
+      ref = n.child[k];
+      return true;
+    }
+    if constexpr (kMode == Mode::kAll) {
+      ref = n.child[k];
+      for (; bits != 0; bits &= bits - 1) {
+        const int j = std::countr_zero(bits);
+        prefetch_child(tree, n.child[j]);
+        stack[sp++] = {n.child[j], enter[j]};
       }
-      if (bits == 0) goto pop;
-      int k = std::countr_zero(bits);
+      return true;
+    }
+    // Two or more: insertion sort by entry distance, farthest first, then push all but the
+    // nearest, which is visited next.
+    Entry hits[bvh::kWidth];
+    int m = 0;
+    for (;;) {
+      const Entry e{n.child[k], enter[k]};
+      int j = m++;
+      for (; j > 0 && hits[j - 1].t < e.t; --j) hits[j] = hits[j - 1];
+      hits[j] = e;
+      if (bits == 0) break;
+      k = std::countr_zero(bits);
       bits &= bits - 1;
-      if (bits == 0) {  // one child: no ordering, no stack
-        ref = n.child[k];
-        continue;
-      }
-      if constexpr (kMode == Mode::kAll) {
-        ref = n.child[k];
-        for (; bits != 0; bits &= bits - 1) {
-          const int j = std::countr_zero(bits);
-          prefetch_child(tree, n.child[j]);
-          stack[sp++] = {n.child[j], enter[j]};
-        }
-        continue;
-      }
-      // Two or more: insertion sort by entry distance, farthest first, then push all but the
-      // nearest, which is visited next.
-      Entry hits[bvh::kWidth];
-      int m = 0;
-      for (;;) {
-        const Entry e{n.child[k], enter[k]};
-        int j = m++;
-        for (; j > 0 && hits[j - 1].t < e.t; --j) hits[j] = hits[j - 1];
-        hits[j] = e;
-        if (bits == 0) break;
-        k = std::countr_zero(bits);
-        bits &= bits - 1;
-      }
-      for (int j = 0; j + 1 < m; ++j) {
-        prefetch_child(tree, hits[j].ref);
-        stack[sp++] = hits[j];
-      }
-      ref = hits[m - 1].ref;
     }
-    {
-      const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
-      tested += end - first;
-      if constexpr (kMode == Mode::kAll) {
-        const size_t before = all->size();
-        for (uint32_t i = first; i < end; ++i)
-          intersect_prim_all<KX, KY, KZ>(tree, ray, i, t_hit, *all);
-        found = found || all->size() > before;
-      } else {
-        for (uint32_t i = first; i < end; ++i) {
-          if (intersect_prim<KX, KY, KZ>(tree, ray, i, hit)) {
-            found = true;
-            if constexpr (kMode == Mode::kAny) break;
-          }
-        }
-        t_hit = hit.t;
-        if (kMode == Mode::kAny && found) break;
-      }
+    for (int j = 0; j + 1 < m; ++j) {
+      prefetch_child(tree, hits[j].ref);
+      stack[sp++] = hits[j];
     }
-  pop:
+    ref = hits[m - 1].ref;
+    return true;
+  }
+
+  // Tests leaf `ref`'s primitives: false when the walk is over (kAny: a hit found).
+  HWY_INLINE bool leaf(const PrimTree& tree) {
+    const uint32_t first = bvh::leaf_first(ref), end = first + bvh::leaf_count(ref);
+    tested += end - first;
+    if constexpr (kMode == Mode::kAll) {
+      const size_t before = all->size();
+      for (uint32_t i = first; i < end; ++i)
+        intersect_prim_all<KX, KY, KZ>(tree, *ray, i, t_hit, *all);
+      found = found || all->size() > before;
+    } else {
+      for (uint32_t i = first; i < end; ++i) {
+        if (intersect_prim<KX, KY, KZ>(tree, *ray, i, *hit)) {
+          found = true;
+          if constexpr (kMode == Mode::kAny) break;
+        }
+      }
+      t_hit = hit->t;
+      if (kMode == Mode::kAny && found) return false;
+    }
+    return true;
+  }
+
+  // Takes the next stacked child that may hold a nearer hit into ref: false when none is left.
+  HWY_INLINE bool pop() {
     do {
-      if (sp == 0) goto done;
+      if (sp == 0) return false;
       --sp;
     } while (stack[sp].t > t_hit);
     ref = stack[sp].ref;
+    return true;
   }
-done:
-  counts.nodes += visited;
-  counts.tests += tested;
-  return found;
+
+  void add_counts(RayCounts& counts) const {
+    counts.nodes += visited;
+    counts.tests += tested;
+  }
+};
+
+// One ray down the wide tree from `start`, as WideWalk says.
+template <Mode kMode, int KX, int KY, int KZ>
+bool traverse_wide(const PrimTree& tree, const Ray& ray, Hit& hit, std::vector<Hit>* all,
+                   RayCounts& counts, uint32_t start) {
+  WideWalk<kMode, KX, KY, KZ> w(ray, hit, all, start);
+  for (;;) {
+    bool down = true;
+    while (down && !bvh::is_leaf(w.ref)) down = w.node(tree);
+    if (down && !w.leaf(tree)) break;
+    if (!w.pop()) break;
+  }
+  w.add_counts(counts);
+  return w.found;
+}
+
+// Up to kInterleave rays of one axis permutation down the wide tree from the root, each exactly
+// as traverse_wide takes it (the same nodes in the same order, the same hit), a step of each in
+// turn. One ray's walk is a chain of dependent loads, and on a scene bigger than the caches each
+// is a miss; with several rays in turn, the node a ray goes to next (fetched when it was chosen)
+// arrives while the others are worked on.
+constexpr int kInterleave = 16;
+template <Mode kMode, int KX, int KY, int KZ>
+void traverse_interleaved(const PrimTree& tree, const Ray* rays, Hit* hits, RayCounts* counts,
+                          const uint32_t* which, int n) {
+  using Walk = WideWalk<kMode, KX, KY, KZ>;
+  alignas(Walk) unsigned char room[kInterleave][sizeof(Walk)];
+  Walk* walk[kInterleave];
+  RayCounts* count[kInterleave];
+  for (int k = 0; k < n; ++k) {
+    walk[k] = new (room[k]) Walk(rays[which[k]], hits[which[k]], nullptr, 0);
+    count[k] = &counts[which[k]];
+  }
+  int live = n;
+  while (live > 0) {
+    for (int k = 0; k < live;) {
+      Walk& w = *walk[k];
+      // One step: a node, or a leaf and the pop after it (or the pop after a node that leads
+      // nowhere).
+      bool more = true;
+      if (!bvh::is_leaf(w.ref)) {
+        if (w.node(tree)) {
+          prefetch_child(tree, w.ref);
+          ++k;
+          continue;
+        }
+      } else if (!w.leaf(tree)) {
+        more = false;
+      }
+      if (more && w.pop()) {
+        prefetch_child(tree, w.ref);
+        ++k;
+        continue;
+      }
+      w.add_counts(*count[k]);
+      // This walk is over: the last live one takes its place.
+      std::swap(walk[k], walk[live - 1]);
+      std::swap(count[k], count[live - 1]);
+      --live;
+    }
+  }
 }
 
 // The mask's lanes as bits (lane i: bit i), for up to 16 lanes.
@@ -677,6 +771,38 @@ bool Traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
   });
 }
 
+// The valid rays [0, n) from the root, each as Traverse gives it, kInterleave of one axis
+// permutation at a time.
+void TraverseMany(const PrimTree& tree, const Ray* rays, Hit* hits, RayCounts* counts, size_t n,
+                  bool any_hit) {
+  constexpr size_t kChunk = 256;
+  for (size_t first = 0; first < n; first += kChunk) {
+    const size_t end = std::min(n, first + kChunk);
+    // By permutation (with_permutation's numbering), in order.
+    uint32_t by[6][kChunk];
+    int count[6] = {};
+    for (size_t i = first; i < end; ++i) {
+      const Ray& r = rays[i];
+      if (!r.valid) continue;
+      const int c = r.kz * 2 + (r.kx == (r.kz + 1) % 3 ? 0 : 1);
+      by[c][count[c]++] = uint32_t(i);
+    }
+    for (int c = 0; c < 6; ++c) {
+      for (int k = 0; k < count[c]; k += kInterleave) {
+        const int m = std::min(kInterleave, count[c] - k);
+        with_permutation(rays[by[c][k]], [&]<int KX, int KY, int KZ>() {
+          if (any_hit) {
+            traverse_interleaved<Mode::kAny, KX, KY, KZ>(tree, rays, hits, counts, by[c] + k, m);
+          } else {
+            traverse_interleaved<Mode::kNearest, KX, KY, KZ>(tree, rays, hits, counts, by[c] + k,
+                                                             m);
+          }
+        });
+      }
+    }
+  }
+}
+
 void TraverseAll(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,
                  RayCounts& counts) {
   with_permutation(ray, [&]<int KX, int KY, int KZ>() {
@@ -693,6 +819,7 @@ HWY_AFTER_NAMESPACE();
 namespace vsd::raycast {
 
 HWY_EXPORT(Traverse);
+HWY_EXPORT(TraverseMany);
 HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
 HWY_EXPORT(PixelPacket);
@@ -785,6 +912,13 @@ bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts,
               bool any_hit) {
   if (!ray.valid || tree.wide == nullptr) return false;
   return HWY_DYNAMIC_DISPATCH(Traverse)(tree, ray, hit, counts, start, any_hit);
+}
+
+void traverse_many(const PrimTree& tree, std::span<const Ray> rays, std::span<Hit> hits,
+                   std::span<RayCounts> counts, bool any_hit) {
+  if (tree.wide == nullptr) return;
+  HWY_DYNAMIC_DISPATCH(TraverseMany)
+  (tree, rays.data(), hits.data(), counts.data(), rays.size(), any_hit);
 }
 
 void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<Hit>& out,

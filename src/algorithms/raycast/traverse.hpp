@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "algorithms/raycast/intersect.hpp"
@@ -95,6 +96,12 @@ uint32_t tile_entry(const PrimTree& tree, const PixelRays& rays, int x0, int y0,
 // True if it found one; false for an invalid ray or an empty tree.
 bool traverse(const PrimTree& tree, const Ray& ray, Hit& hit, RayCounts& counts, uint32_t start,
               bool any_hit);
+
+// Each valid ray of `rays` from the root, as traverse() takes it alone (the same hit, and counts
+// added), several at a time: their steps interleaved, so that one ray's cache misses overlap
+// another's work (rays that go nowhere together, on scenes bigger than the caches).
+void traverse_many(const PrimTree& tree, std::span<const Ray> rays, std::span<Hit> hits,
+                   std::span<RayCounts> counts, bool any_hit);
 
 // Every hit of one ray with ray.tnear <= t < tmax, appended to `out` in no particular order: each
 // triangle and polygon hit at most once (so a ray through an edge or a vertex of a consistently

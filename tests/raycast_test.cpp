@@ -401,6 +401,78 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
 // one at a time (origin, direction, shear, inverse, permutation), on every SIMD target; a block
 // whose rays do not share a permutation is refused. The views include one looking along a
 // diagonal (|x| = |y| for some rays: the permutation's tie) and axis-aligned directions.
+// Pixel packets cast together by traverse_packets (their frustum walks interleaved, four at a
+// time) get exactly what each gets alone from traverse_packet, hits bit for bit and node and test
+// counts, on every SIMD target: rows of up to eight blocks (two groups) over real meshes, from
+// framed and close views, perspective and orthographic, culled and not, from the root and from
+// a tile's entry.
+TEST(RayCast, PacketsTogetherFindWhatEachFindsAlone) {
+  const std::string mesh = std::string(VSD_MESH_DIR) + "/bunny00.off";
+  ASSERT_TRUE(std::filesystem::exists(mesh)) << "run `make deps` to fetch CGAL's meshes";
+  const Scene s = load_scene(mesh);
+  raycast::RayScene rs;
+  rs.build(s);
+  std::vector<View> views = {test::framed(s, 61, 45)};
+  View close = views[0];
+  close.camera.eye = close.camera.target + (close.camera.eye - close.camera.target) * 0.4;
+  views.push_back(close);
+  View ortho = views[0];
+  ortho.camera.projection = Projection::kOrthographic;
+  ortho.camera.ortho = s.bounds().radius() * 0.6;
+  views.push_back(ortho);
+  for (const auto& [name, target] : simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    size_t differ = 0, lanes = 0, hits = 0;
+    for (const View& v : views) {
+      const raycast::PixelRays rays(v, rs.space());
+      const auto tnear = float(v.camera.near * rs.space().scale);
+      const float tmax = float(v.camera.far * rs.space().scale);
+      for (const Cull cull : {Cull::kNone, Cull::kBack}) {
+        for (int y = 0; y < v.height; y += 4) {
+          const int h = std::min(4, v.height - y);
+          const bvh::Entry entry{raycast::tile_entry(rs.tree(), rays, 0, y, v.width, y + h, tnear,
+                                                     tmax, cull),
+                                 0};
+          for (const bvh::Entry& start : {bvh::Entry{}, entry}) {
+            if (start.wide == bvh::kNoNode) continue;
+            for (int x0 = 0; x0 < v.width; x0 += 32) {
+              std::vector<raycast::PacketRays> alone, together;
+              for (int x = x0; x < std::min(v.width, x0 + 32); x += 4) {
+                raycast::PacketRays p;
+                if (!raycast::pixel_packet(rays, x, y, std::min(4, v.width - x), h, tnear, tmax,
+                                           cull, p)) {
+                  continue;
+                }
+                if (!alone.empty() && (p.kx != alone[0].kx || p.ky != alone[0].ky)) continue;
+                alone.push_back(p);
+                together.push_back(p);
+              }
+              std::vector<raycast::PacketRays*> group;
+              for (raycast::PacketRays& p : together) group.push_back(&p);
+              raycast::traverse_packets(rs.tree(), group, start);
+              for (size_t k = 0; k < alone.size(); ++k) {
+                raycast::traverse_packet(rs.tree(), alone[k], start);
+                for (int l = 0; l < alone[k].size; ++l) {
+                  const raycast::PacketRays &a = alone[k], &b = together[k];
+                  ++lanes;
+                  hits += a.prim[l] != raycast::kTriangle;
+                  differ += a.prim[l] != b.prim[l] || a.t[l] != b.t[l] || a.u[l] != b.u[l] ||
+                            a.v[l] != b.v[l] || a.nodes[l] != b.nodes[l] ||
+                            a.tests[l] != b.tests[l];
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    EXPECT_EQ(differ, 0u) << "of " << lanes << " lanes";
+    EXPECT_GT(hits, lanes / 10);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 TEST(RayCast, PixelPacketsEqualPixelRays) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

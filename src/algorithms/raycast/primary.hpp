@@ -50,11 +50,31 @@ void cast_primary(const RayScene& scene, const View& view, Cull cull, F&& on_pix
       return;
     }
     for (int by = y0; by < y1; by += 4) {
-      for (int bx = x0; bx < x1; bx += 4) {
-        const int bw = std::min(4, x1 - bx), bh = std::min(4, y1 - by);
-        PacketRays packet;
-        if (packets && pixel_packet(rays, bx, by, bw, bh, tnear, tmax, cull, packet)) {
-          scene.intersect(packet, start);
+      const int bh = std::min(4, y1 - by);
+      // A row of the tile's blocks: those that make packets go down together.
+      PacketRays row[kTile / 4];
+      PacketRays* together[kTile / 4];
+      int blocks = 0, n = 0;
+      bool made[kTile / 4];
+      for (int bx = x0; bx < x1; bx += 4, ++blocks) {
+        const int bw = std::min(4, x1 - bx);
+        made[blocks] =
+            packets && pixel_packet(rays, bx, by, bw, bh, tnear, tmax, cull, row[blocks]);
+        if (made[blocks]) together[n++] = &row[blocks];
+      }
+      // One permutation for all (else each alone).
+      bool same = true;
+      for (int k = 1; k < n; ++k)
+        same = same && together[k]->kx == together[0]->kx && together[k]->ky == together[0]->ky;
+      if (same && n > 0) {
+        scene.intersect(std::span<PacketRays* const>(together, size_t(n)), start);
+      } else {
+        for (int k = 0; k < n; ++k) scene.intersect(*together[k], start);
+      }
+      for (int b = 0; b < blocks; ++b) {
+        const int bx = x0 + 4 * b, bw = std::min(4, x1 - bx);
+        if (made[b]) {
+          const PacketRays& packet = row[b];
           if constexpr (requires { on_pixel.packet(tile, bx, by, bw, bh, packet); }) {
             on_pixel.packet(tile, bx, by, bw, bh, packet);
           } else {

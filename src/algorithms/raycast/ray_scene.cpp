@@ -262,6 +262,14 @@ bool RayScene::coherent(const Packet& packet) const {
   return glm::length(glm::dvec3(hi - lo)) <= coherent_spread();
 }
 
+void RayScene::intersect(std::span<PacketRays* const> packets, const bvh::Entry& start) const {
+  if (!planes_.empty() || start.wide == bvh::kNoNode || wide_.nodes.empty()) {
+    for (PacketRays* p : packets) intersect(*p, start);
+    return;
+  }
+  traverse_packets(tree(), packets, start);
+}
+
 bool RayScene::occluded(Packet& packet) const {
   if (!planes_.empty() || packet.size == 0 || !together(packet)) return false;
   for (int l = 0; l < packet.size; ++l) {

@@ -187,6 +187,8 @@ class RayScene {
   bool intersect(Packet& packet, const bvh::Entry& start) const;
   // The same for a packet made ready (pixel_packet): its rays always go down together.
   void intersect(PacketRays& packet, const bvh::Entry& start) const;
+  // The same for several such packets of one axis permutation, their walks interleaved.
+  void intersect(std::span<PacketRays* const> packets, const bvh::Entry& start) const;
   // Whether the packet's rays are close enough to go down the tree together faster than one at a
   // time: valid, tnear >= 0, directions within about 2.5 degrees of the first's (cosine >=
   // kCoherentCos) and origins within coherent_spread() of each other, so that their frustum

@@ -518,91 +518,171 @@ inline uint32_t active_lanes(const PacketRays& p) {
 // lane takes the exact slab test of the leaf's box, and the lanes that enter it test its
 // primitives, as in traverse_packet. kAnyHit: a lane that finds a hit (its prim set) stops there
 // (its t becomes -inf), and the packet stops when all have. False (nothing done) when the signs
-// differ across the packet or the start is a leaf.
-template <int KX, int KY, int KZ, bool kAnyHit = false>
-bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
-  if (bvh::is_leaf(start)) return false;
-  const uint32_t active = active_lanes(p);
-  if (active == 0) return true;
-  PacketFrustum frustum;
-  if (!frustum.make(p, active)) return false;
-  const hn::CappedTag<float, kPacket> d;
-  const size_t lanes = hn::Lanes(d);
-  const bvh::WideNode* nodes = tree.wide;
-  // The farthest nearest hit of any lane: a box entered beyond it holds nothing for the packet.
-  const auto farthest_hit = [&] {
-    auto m = hn::Load(d, p.t);
-    for (size_t g = lanes; g < kPacket; g += lanes) m = hn::Max(m, hn::Load(d, p.t + g));
-    return hn::GetLane(hn::MaxOfLanes(d, m));
-  };
-  float t_max = farthest_hit();
-  uint32_t visited = 0;
-
+// differ across the packet or the start is a leaf. FrustumWalk is that walk a step at a time:
+// traverse_frustum takes one packet's steps in a row, traverse_frustum_interleaved several
+// packets' in turn.
+template <int KX, int KY, int KZ, bool kAnyHit>
+struct FrustumWalk {
   struct Entry {
     uint32_t ref;
     float t;
     uint32_t box;  // where the child's box is: its parent's index x kWidth + its slot
   };
-  // Room for a node's children placed on top before the nearest is taken off again.
-  Entry stack[(bvh::kWidth - 1) * bvh::kMaxDepth + bvh::kWidth];
+  PacketRays* p;
+  PacketFrustum frustum;
+  uint32_t active;
+  float t_max;  // the farthest nearest hit of any lane: a box entered beyond it holds nothing
+  uint32_t visited = 0;
   int sp = 0;
-  Entry cur{start, 0, 0};
-  for (;;) {
-    while (!bvh::is_leaf(cur.ref)) {
-      const bvh::WideNode& n = nodes[cur.ref];
-      ++visited;
-      alignas(64) float enter[bvh::kWidth];
-      uint32_t bits = frustum.children(n, t_max, enter);
-      if (bits == 0) goto pop;
-      {
-        // Nearest bound first: the children are sorted on top of the stack, farthest first, and
-        // the nearest is taken off again.
-        Entry* top = stack + sp;
-        int m = 0;
-        for (; bits != 0; bits &= bits - 1) {
-          const int k = std::countr_zero(bits);
-          const Entry e{n.child[k], enter[k], cur.ref * bvh::kWidth + uint32_t(k)};
-          prefetch_child(tree, e.ref);
-          int j = m++;
-          for (; j > 0 && top[j - 1].t < e.t; --j) top[j] = top[j - 1];
-          top[j] = e;
-        }
-        sp += m - 1;
-        cur = top[m - 1];
-      }
+  Entry cur;
+  // Room for a node's children placed on top before the nearest is taken off again.
+  static constexpr int kStack = (bvh::kWidth - 1) * bvh::kMaxDepth + bvh::kWidth;
+  Entry* stack;
+
+  // Starts at `start` with `room` (kStack entries) for the stack: false (the walk unusable) when
+  // the signs differ across the packet or the start is a leaf; `done` when no lane holds a ray.
+  bool begin(PacketRays& packet, Entry* room, uint32_t start, bool& done) {
+    p = &packet;
+    stack = room;
+    done = false;
+    if (bvh::is_leaf(start)) return false;
+    active = active_lanes(packet);
+    if (active == 0) return done = true;
+    if (!frustum.make(packet, active)) return false;
+    t_max = farthest_hit();
+    cur = {start, 0, 0};
+    return true;
+  }
+  // The farthest nearest hit of any lane.
+  float farthest_hit() const {
+    const hn::CappedTag<float, kPacket> d;
+    const size_t lanes = hn::Lanes(d);
+    auto m = hn::Load(d, p->t);
+    for (size_t g = lanes; g < kPacket; g += lanes) m = hn::Max(m, hn::Load(d, p->t + g));
+    return hn::GetLane(hn::MaxOfLanes(d, m));
+  }
+  // Visits interior node cur: false when no child may be entered (then pop()), else cur is the
+  // nearest child and the others are stacked.
+  HWY_INLINE bool node(const PrimTree& tree) {
+    const bvh::WideNode& n = tree.wide[cur.ref];
+    ++visited;
+    alignas(64) float enter[bvh::kWidth];
+    uint32_t bits = frustum.children(n, t_max, enter);
+    if (bits == 0) return false;
+    // Nearest bound first: the children are sorted on top of the stack, farthest first, and the
+    // nearest is taken off again.
+    Entry* top = stack + sp;
+    int m = 0;
+    for (; bits != 0; bits &= bits - 1) {
+      const int k = std::countr_zero(bits);
+      const Entry e{n.child[k], enter[k], cur.ref * bvh::kWidth + uint32_t(k)};
+      prefetch_child(tree, e.ref);
+      int j = m++;
+      for (; j > 0 && top[j - 1].t < e.t; --j) top[j] = top[j - 1];
+      top[j] = e;
     }
-    {
-      // A leaf: each lane's own slab test of its box, as traverse_packet's.
-      const bvh::WideNode& n = nodes[cur.box / bvh::kWidth];
-      float box[6];
-      for (int k = 0; k < 6; ++k) box[k] = n.box[k][cur.box % bvh::kWidth];
-      const uint32_t count = bvh::leaf_count(cur.ref);
-      const uint32_t in_bits = packet_enters(p, box, false, count);
-      if (in_bits != 0) {
-        const uint32_t first = bvh::leaf_first(cur.ref);
-        packet_leaf<KX, KY, KZ>(tree, p, first, first + count, in_bits);
-        if constexpr (kAnyHit) {
-          bool all = true;
-          for (uint32_t b = active; b != 0; b &= b - 1) {
-            const int l = std::countr_zero(b);
-            if (p.prim[l] != kTriangle) p.t[l] = -std::numeric_limits<float>::infinity();
-            all = all && p.prim[l] != kTriangle;
-          }
-          if (all) goto done;
-        }
-        t_max = farthest_hit();
+    sp += m - 1;
+    cur = top[m - 1];
+    return true;
+  }
+  // Leaf cur: each lane's own slab test of its box, as traverse_packet's, and its primitives for
+  // the lanes that enter it. False when the walk is over (kAnyHit: every lane has a hit).
+  HWY_INLINE bool leaf(const PrimTree& tree) {
+    const bvh::WideNode& n = tree.wide[cur.box / bvh::kWidth];
+    float box[6];
+    for (int k = 0; k < 6; ++k) box[k] = n.box[k][cur.box % bvh::kWidth];
+    const uint32_t count = bvh::leaf_count(cur.ref);
+    const uint32_t in_bits = packet_enters(*p, box, false, count);
+    if (in_bits == 0) return true;
+    const uint32_t first = bvh::leaf_first(cur.ref);
+    packet_leaf<KX, KY, KZ>(tree, *p, first, first + count, in_bits);
+    if constexpr (kAnyHit) {
+      bool all = true;
+      for (uint32_t b = active; b != 0; b &= b - 1) {
+        const int l = std::countr_zero(b);
+        if (p->prim[l] != kTriangle) p->t[l] = -std::numeric_limits<float>::infinity();
+        all = all && p->prim[l] != kTriangle;
       }
+      if (all) return false;
     }
-  pop:
+    t_max = farthest_hit();
+    return true;
+  }
+  // Takes the next stacked child that may still be entered before t_max into cur: false when
+  // none is left.
+  HWY_INLINE bool pop() {
     do {
-      if (sp == 0) goto done;
+      if (sp == 0) return false;
       --sp;
     } while (stack[sp].t > t_max);
     cur = stack[sp];
+    return true;
   }
-done:
-  for (uint32_t b = active; b != 0; b &= b - 1) p.nodes[std::countr_zero(b)] += visited;
+  void finish() const {
+    for (uint32_t b = active; b != 0; b &= b - 1) p->nodes[std::countr_zero(b)] += visited;
+  }
+};
+
+// One packet's walk, its steps in a row.
+template <int KX, int KY, int KZ, bool kAnyHit = false>
+bool traverse_frustum(const PrimTree& tree, PacketRays& p, uint32_t start) {
+  using Walk = FrustumWalk<KX, KY, KZ, kAnyHit>;
+  Walk w;
+  typename Walk::Entry stack[Walk::kStack];
+  bool done;
+  if (!w.begin(p, stack, start, done)) return false;
+  if (done) return true;
+  for (;;) {
+    bool down = true;
+    while (down && !bvh::is_leaf(w.cur.ref)) down = w.node(tree);
+    if (down && !w.leaf(tree)) break;
+    if (!w.pop()) break;
+  }
+  w.finish();
   return true;
+}
+
+// Up to kMaxPacketsTogether packets of one axis permutation from `start`, each exactly as
+// traverse_frustum takes it, a step of each in turn: the nodes one packet goes to next (fetched
+// when chosen) arrive while the others are worked on. Bit k of the result is set for each packet
+// it took (where traverse_frustum would have returned true).
+constexpr int kInterleavePackets = int(kMaxPacketsTogether);
+template <int KX, int KY, int KZ>
+uint32_t traverse_frustum_interleaved(const PrimTree& tree, PacketRays* const* packets, int n,
+                                      uint32_t start) {
+  using Walk = FrustumWalk<KX, KY, KZ, false>;
+  Walk walks[kInterleavePackets];
+  typename Walk::Entry stacks[kInterleavePackets][Walk::kStack];
+  Walk* live[kInterleavePackets];
+  int m = 0;
+  uint32_t taken = 0;
+  for (int k = 0; k < n; ++k) {
+    bool done;
+    if (!walks[k].begin(*packets[k], stacks[k], start, done)) continue;
+    taken |= 1u << k;
+    if (!done) live[m++] = &walks[k];
+  }
+  while (m > 0) {
+    for (int k = 0; k < m;) {
+      Walk& w = *live[k];
+      bool more = true;
+      if (!bvh::is_leaf(w.cur.ref)) {
+        if (w.node(tree)) {
+          ++k;
+          continue;
+        }
+      } else if (!w.leaf(tree)) {
+        more = false;
+      }
+      if (more && w.pop()) {
+        ++k;
+        continue;
+      }
+      w.finish();
+      live[k] = live[--m];
+    }
+  }
+  return taken;
 }
 
 // The deepest wide node below which lies every box some lane of `corners` may enter, descending
@@ -622,6 +702,20 @@ uint32_t TileEntry(const PrimTree& tree, const PacketRays& corners) {
     if (bvh::is_leaf(child)) return ref;
     ref = child;
   }
+}
+
+void TraversePackets(const PrimTree& tree, PacketRays* const* packets, int n,
+                     const bvh::Entry& start) {
+  Ray permutation;
+  permutation.kx = packets[0]->kx, permutation.ky = packets[0]->ky, permutation.kz = packets[0]->kz;
+  with_permutation(permutation, [&]<int KX, int KY, int KZ>() {
+    const uint32_t taken = tree.wide == nullptr ? 0u
+                                                : traverse_frustum_interleaved<KX, KY, KZ>(
+                                                      tree, packets, n, start.wide);
+    for (int k = 0; k < n; ++k) {
+      if (!(taken >> k & 1)) traverse_packet<KX, KY, KZ>(tree, *packets[k], start.binary);
+    }
+  });
 }
 
 void TraversePacket(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
@@ -822,6 +916,7 @@ HWY_EXPORT(Traverse);
 HWY_EXPORT(TraverseMany);
 HWY_EXPORT(TraverseAll);
 HWY_EXPORT(TraversePacket);
+HWY_EXPORT(TraversePackets);
 HWY_EXPORT(PixelPacket);
 HWY_EXPORT(TileEntry);
 HWY_EXPORT(OccludedPacket);
@@ -852,6 +947,14 @@ uint32_t tile_entry(const PrimTree& tree, const PixelRays& rays, int x0, int y0,
 
 void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start) {
   HWY_DYNAMIC_DISPATCH(TraversePacket)(tree, packet, start);
+}
+
+void traverse_packets(const PrimTree& tree, std::span<PacketRays* const> packets,
+                      const bvh::Entry& start) {
+  for (size_t first = 0; first < packets.size(); first += kMaxPacketsTogether) {
+    const size_t n = std::min(packets.size() - first, kMaxPacketsTogether);
+    HWY_DYNAMIC_DISPATCH(TraversePackets)(tree, packets.data() + first, int(n), start);
+  }
 }
 
 namespace {

@@ -114,6 +114,13 @@ void traverse_all(const PrimTree& tree, const Ray& ray, float tmax, std::vector<
 // direction signs differ across its lanes), each lane getting bit for bit the hit traverse() finds
 // for its ray alone. Every lane's tnear must be >= 0 (the camera's rays: the near plane).
 void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry& start);
+// Several packets made ready (pixel_packet) of one axis permutation and culling mode, from the
+// same start, each as traverse_packet takes it alone (the same hits and counts), with the walks
+// of up to kMaxPacketsTogether of them interleaved (a step of each in turn), so that one packet's
+// cache misses overlap the others' work.
+constexpr size_t kMaxPacketsTogether = 4;
+void traverse_packets(const PrimTree& tree, std::span<PacketRays* const> packets,
+                      const bvh::Entry& start);
 // The same for up to kPacket rays given one by one, which must share an axis permutation and a
 // culling mode.
 void traverse_packet(const PrimTree& tree, Packet& packet, const bvh::Entry& start);

@@ -431,9 +431,8 @@ TEST(RayCast, PacketsTogetherFindWhatEachFindsAlone) {
       for (const Cull cull : {Cull::kNone, Cull::kBack}) {
         for (int y = 0; y < v.height; y += 4) {
           const int h = std::min(4, v.height - y);
-          const bvh::Entry entry{raycast::tile_entry(rs.tree(), rays, 0, y, v.width, y + h, tnear,
-                                                     tmax, cull),
-                                 0};
+          const bvh::Entry entry{
+              raycast::tile_entry(rs.tree(), rays, 0, y, v.width, y + h, tnear, tmax, cull), 0};
           for (const bvh::Entry& start : {bvh::Entry{}, entry}) {
             if (start.wide == bvh::kNoNode) continue;
             for (int x0 = 0; x0 < v.width; x0 += 32) {

@@ -1,6 +1,7 @@
-// The camera's rays, one through every pixel centre, cast the fast way: 16 x 16 tiles in parallel
+// The camera's rays, one through every pixel centre, cast the fast way: 32 x 32 tiles in parallel
 // (oneTBB, in the caller's task arena), each tile starting at the deepest node of the wide tree its
-// rays need (none: the tile is background without a ray), its rays in 4 x 4 packets.
+// rays need (none: the tile is background without a ray), its rays in 4 x 4 packets, a row of
+// eight packets at a time with their walks interleaved.
 #pragma once
 
 #include <algorithm>
@@ -13,7 +14,7 @@
 
 namespace vsd::raycast {
 
-constexpr int kTile = 16;
+constexpr int kTile = 32;
 
 inline int tile_count(const View& view) {
   return ((view.width + kTile - 1) / kTile) * ((view.height + kTile - 1) / kTile);

@@ -5,7 +5,7 @@
 // binned SAH BVH (Wald 2007, see bvh/bvh.hpp).
 //
 // The ray's direction has view-axis component 1 (core/ray_generator), so its parameter t is
-// view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 16 x 16
+// view-axis depth and the near and far planes are t = near and t = far. Rays are cast in 32 x 32
 // tiles in parallel; each pixel is written by one ray alone, so the frame does not depend on the
 // thread count. It is the reference the other algorithms are checked against. With samples > 1 or
 // max_depth > 0 it also resolves colour by recursive ray tracing (trace.hpp).

@@ -118,7 +118,7 @@ void traverse_packet(const PrimTree& tree, PacketRays& packet, const bvh::Entry&
 // same start, each as traverse_packet takes it alone (the same hits and counts), with the walks
 // of up to kMaxPacketsTogether of them interleaved (a step of each in turn), so that one packet's
 // cache misses overlap the others' work.
-constexpr size_t kMaxPacketsTogether = 4;
+constexpr size_t kMaxPacketsTogether = 8;
 void traverse_packets(const PrimTree& tree, std::span<PacketRays* const> packets,
                       const bvh::Entry& start);
 // The same for up to kPacket rays given one by one, which must share an axis permutation and a

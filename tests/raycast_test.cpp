@@ -401,9 +401,9 @@ TEST(RayCast, PacketLanesOutsideALeafsBoxTakeNoHit) {
 // one at a time (origin, direction, shear, inverse, permutation), on every SIMD target; a block
 // whose rays do not share a permutation is refused. The views include one looking along a
 // diagonal (|x| = |y| for some rays: the permutation's tie) and axis-aligned directions.
-// Pixel packets cast together by traverse_packets (their frustum walks interleaved, four at a
-// time) get exactly what each gets alone from traverse_packet, hits bit for bit and node and test
-// counts, on every SIMD target: rows of up to eight blocks (two groups) over real meshes, from
+// Pixel packets cast together by traverse_packets (their frustum walks interleaved) get exactly
+// what each gets alone from traverse_packet, hits bit for bit and node and test counts, on every
+// SIMD target: rows of up to eight blocks over a real mesh, from
 // framed and close views, perspective and orthographic, culled and not, from the root and from
 // a tile's entry.
 TEST(RayCast, PacketsTogetherFindWhatEachFindsAlone) {

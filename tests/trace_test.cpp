@@ -394,6 +394,12 @@ TEST(RayTrace, PacketsGiveTheSameColoursAndCounts) {
   cases.push_back({facing_mirrors(), {18}, 0.2, between});
   for (const Case& k : cases) {
     const View v = k.view.value_or(test::framed(k.scene, 141, 87));
+    // Built once for all the renders of the scene (the BVH build was most of this test's time).
+    const auto tracer = make_algorithm("raycast");
+    tracer->build(k.scene);
+    const auto render = [&](const Scene&, const View& view, const RenderOptions& o) {
+      return tracer->render(view, o);
+    };
     for (const int depth : k.depths) {
       for (const int samples : {1, 2}) {
         if (depth == 0 && samples == 1) continue;  // not traced: the plain ray caster's frame

@@ -51,10 +51,10 @@ fi
   "${embree_flags[@]}" --json bench-results/raycast_vs_embree_city_t1.json
 # Query batches (vsd::SceneQuery against Embree's ray streams): camera rays in image order and
 # shuffled, shadow rays to a point light, random rays, 1024 x 1024 of each.
-for scene in "$meshes/armadillo.off" "--city 8"; do
-  name=$(basename "${scene#--}" .off)
-  "$build/bin/vsd_bench_embree" $scene --queries --width 1024 --height 1024 --frames 5 \
-    --json "bench-results/queries_vs_embree_${name// /}.json"
+for name in armadillo city; do
+  if [ "$name" = city ]; then scene=(--city 8); else scene=("$meshes/armadillo.off"); fi
+  "$build/bin/vsd_bench_embree" "${scene[@]}" --queries --width 1024 --height 1024 --frames 5 \
+    --json "bench-results/queries_vs_embree_$name.json"
 done
 # The list-priority algorithms against the z-buffer on the same view (the BSP's target: a frame
 # within 3x of the z-buffer's), then how their fragments grow with the input (the notes warn of

@@ -26,8 +26,6 @@ using raycast::Cull;
 using raycast::Hit;
 using raycast::RayCounts;
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
 using Prepared = raycast::QueryRay;
 
 }  // namespace

@@ -188,7 +188,11 @@ class Rasterizer {
     for (const Chunk& c : chunks_) {
       const uint32_t end = c.tile_begin[t + 1];
       for (uint32_t i = c.tile_begin[t]; i < end; ++i) {
-        if (i + kAhead < end) __builtin_prefetch(&c.triangles[c.order[i + kAhead]]);
+        if (i + kAhead < end) {  // both cache lines of the 96-byte record
+          const char* ahead = reinterpret_cast<const char*>(&c.triangles[c.order[i + kAhead]]);
+          __builtin_prefetch(ahead);
+          __builtin_prefetch(ahead + sizeof(RasterTriangle) - 1);
+        }
         fn(c.triangles[c.order[i]]);
       }
     }

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/ray_generator.hpp"
+#include "core/stream_store.hpp"
 #include "raster/resolve_simd.hpp"
 #include "raster/setup_simd.hpp"
 #include "raster/vertex_simd.hpp"
@@ -168,9 +169,12 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     for (const RasterTriangle& r : triangles) {
       const Tiles b = tiles_under(r);
       const uint32_t at = chunk.first_begin[first_tile(b)]++;
-      chunk.triangles[at] = r;
+      // Streamed: the chunks' records outgrow the cache, and a tile reads them only after
+      // every chunk is set up (400k random triangles, 1 thread: 38.6 -> 37.5 ms).
+      stream_store(&chunk.triangles[at], r);
       each_tile(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
     }
+    stream_fence();
     for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];
     chunk.tile_begin[0] = 0;
   });

@@ -155,12 +155,19 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffe
   counts.written += closer;
 }
 
+// A lambda inlined where it is called (GCC's attribute; others decide alone).
+#if defined(__GNUC__)
+#define VSD_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define VSD_INLINE_LAMBDA
+#endif
+
 template <bool kReversed>
 void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
                 DepthTestCounts& counts, WinnerTable* winners) {
   const DI di;
   const int n = int(hn::Lanes(di));
-  raster.for_each_triangle(tile, [&](const RasterTriangle& t) {
+  const auto test = [&](const RasterTriangle& t) VSD_INLINE_LAMBDA {
     const uint64_t written = counts.written;
     // What the winner buffer holds: the triangle's slot in the table, or its primitive.
     const int32_t id = winners ? winners->next() : int32_t(t.prim);
@@ -186,7 +193,12 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
       });
     }
     if (winners) winners->claim(t.prim, counts.written != written);
-  });
+  };
+  // Rasterizer::for_each_triangle by hand, so that `test` is inlined (TileRun).
+  for (size_t c = 0; c < raster.chunks(); ++c) {
+    const Rasterizer::TileRun run = raster.tile_run(c, tile);
+    for (uint32_t i = run.begin; i < run.end; ++i) test(run.at(i));
+  }
 }
 
 void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,

@@ -184,18 +184,38 @@ class Rasterizer {
   // (triangle.prim is the primitive's index in the input).
   template <class Fn>
   void for_each_triangle(int t, Fn&& fn) const {
-    constexpr uint32_t kAhead = 8;  // a tile's triangles are scattered: fetch them early
-    for (const Chunk& c : chunks_) {
-      const uint32_t end = c.tile_begin[t + 1];
-      for (uint32_t i = c.tile_begin[t]; i < end; ++i) {
-        if (i + kAhead < end) {  // both cache lines of the 96-byte record
-          const char* ahead = reinterpret_cast<const char*>(&c.triangles[c.order[i + kAhead]]);
-          __builtin_prefetch(ahead);
-          __builtin_prefetch(ahead + sizeof(RasterTriangle) - 1);
-        }
-        fn(c.triangles[c.order[i]]);
-      }
+    for (size_t c = 0; c < chunks_.size(); ++c) {
+      const TileRun run = tile_run(c, t);
+      for (uint32_t i = run.begin; i < run.end; ++i) fn(run.at(i));
     }
+  }
+  // The same loop by hand, for code compiled for a SIMD target: GCC does not inline a function
+  // of such a target into one of the default target, so for_each_triangle would call fn for
+  // every triangle, and read what fn keeps in registers back from memory each time (the
+  // z-buffer's depth test). For each chunk c < chunks(), tile_run(c, t) gives its triangles in
+  // tile t, run.at(i) for i in [run.begin, run.end).
+  struct TileRun {
+    const RasterTriangle* triangles;
+    const uint32_t* order;
+    uint32_t begin, end;
+
+    // Triangle i, and the one a few ahead fetched (a tile's are scattered over the chunk): both
+    // cache lines of its 96-byte record.
+    const RasterTriangle& at(uint32_t i) const {
+      constexpr uint32_t kAhead = 8;
+      if (i + kAhead < end) {
+        const char* ahead = reinterpret_cast<const char*>(&triangles[order[i + kAhead]]);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + sizeof(RasterTriangle) - 1);
+      }
+      return triangles[order[i]];
+    }
+  };
+  size_t chunks() const { return chunks_.size(); }
+  TileRun tile_run(size_t c, int t) const {
+    const Chunk& chunk = chunks_[c];
+    return {chunk.triangles.data(), chunk.order.data(), chunk.tile_begin[size_t(t)],
+            chunk.tile_begin[size_t(t) + 1]};
   }
 
   // Calls span(y, x_first, x_last) for every scan line of the tile the triangle covers, with the

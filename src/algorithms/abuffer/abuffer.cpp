@@ -158,7 +158,7 @@ class ABuffer final : public Algorithm {
     for (const glm::vec3& c : colors_) srgb_.push_back(encode_srgb(glm::dvec3(c)));
     background_srgb_ = encode_srgb(glm::dvec3(background_));
 
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     std::vector<TileCounts> tile_counts;
     tbb::enumerable_thread_specific<FragmentBuffer> buffers;
     tbb::enumerable_thread_specific<TileDepthBuffers<float>> centres;
@@ -333,6 +333,7 @@ class ABuffer final : public Algorithm {
   Rgba8 background_srgb_;
   Rasterizer raster_;
   std::vector<uint32_t> counts_;  // explain: fragments per pixel
+  FrameArena arena_;
 };
 
 // Pixels whose lists the explain picture shows: the one with the most fragments, then others with

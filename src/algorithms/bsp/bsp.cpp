@@ -82,7 +82,7 @@ class Bsp final : public Algorithm {
                   std::to_string(dynamic_objects_) +
                   "] is dynamic (z-buffered apart); drop its \"dynamic\" or use --algo depthsort");
     }
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     arena.execute([&] { ensure_tree(option(options, "splitter")); });
     const bool front_to_back = option(options, "traversal") == "front-to-back";
     const auto start = std::chrono::steady_clock::now();
@@ -258,6 +258,7 @@ class Bsp final : public Algorithm {
   Painter painter_;
   std::vector<uint32_t> order_;
   std::vector<int32_t> winners_;
+  FrameArena arena_;
 };
 
 }  // namespace

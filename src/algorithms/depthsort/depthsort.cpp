@@ -578,7 +578,7 @@ class DepthSort final : public Algorithm {
 
     painter_.set_fragments(sorter_.fragments());
     PaintCounts painted;
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     arena.execute([&] { painted = painter_.paint(view, sorter_.order(), frame); });
     if (options.vector_output) {
       project_fragments(view, sorter_.fragments(), sorter_.order(), frame.polygons);
@@ -638,6 +638,7 @@ class DepthSort final : public Algorithm {
   double magnitude_ = 0;
   Sorter sorter_;
   Painter painter_;
+  FrameArena arena_;
 };
 
 }  // namespace

@@ -140,7 +140,7 @@ class RayCast final : public Algorithm {
     if (count) visited_.resize(size_t(w) * h);
     tile_counts_.assign(size_t(raycast::tile_count(view)), TileCounts{});
     const Cull cull = to_cull(options.cull);
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     const PixelWriter writer{scene_,
                              frame.face.data(),
                              frame.depth.data(),
@@ -316,6 +316,7 @@ class RayCast final : public Algorithm {
   double build_ms_ = 0;
   std::vector<uint32_t> visited_;  // nodes visited per pixel
   std::vector<TileCounts> tile_counts_;
+  FrameArena arena_;
 };
 
 }  // namespace

@@ -486,7 +486,7 @@ TraceCounts Tracer::render(const RayScene& rays, const View& view, const RenderO
   frame.color.resize(size_t(w) * h);
   std::vector<uint64_t> row_rays(size_t(h), 0), row_packed(size_t(h), 0);
   ProgressReporter progress(options.progress, h);
-  tbb::task_arena arena(arena_threads(options.threads));
+  tbb::task_arena& arena = arena_(options.threads);
   if (packets) {  // strips of four rows, in 4 x 4 blocks, a packet for each sample
     arena.execute([&] {
       tbb::parallel_for(0, (h + 3) / 4, [&](int strip) {

@@ -82,7 +82,7 @@ class ScanLine final : public Algorithm {
       frame.reshape(w, h);
     }
 
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     ScanStats total;
     uint64_t covered = 0;
     std::atomic<int> held{0}, held_max{0};
@@ -289,6 +289,7 @@ class ScanLine final : public Algorithm {
   std::string explain_text_;
   std::vector<uint8_t> kinds_;
   std::vector<int32_t> explain_winners_;
+  FrameArena arena_;
 };
 
 }  // namespace

@@ -298,7 +298,7 @@ class Warnock final : public Algorithm {
     const bool explain = !options.explain_dir.empty();
     if (explain) rules_.assign(size_t(w) * h, 0), leaves_.assign(size_t(w) * h, 0);
     Counts total;
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     const auto subdivide = [&](const PolygonList& list, const std::vector<Polygon>& polys, int sw,
                                int sh, int32_t* winner, bool pictures, Counts& into) {
       arena.execute([&] {
@@ -484,6 +484,7 @@ class Warnock final : public Algorithm {
   std::vector<ResolvePrimitive> prims_;  // per projected polygon: its depth range and face id
   std::vector<uint8_t> rules_;
   std::vector<uint32_t> leaves_;
+  FrameArena arena_;
 };
 
 }  // namespace

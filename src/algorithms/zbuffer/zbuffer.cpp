@@ -89,7 +89,7 @@ class ZBuffer final : public Algorithm {
     const RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
     const bool bands = option(options, "bins") == "bands";
 
-    tbb::task_arena arena(arena_threads(options.threads));
+    tbb::task_arena& arena = arena_(options.threads);
     Rasterizer& raster = raster_;
     std::vector<TileCounts> tile_counts;
     auto& stores = tile_stores<Stored>();
@@ -194,6 +194,7 @@ class ZBuffer final : public Algorithm {
   std::vector<float> zbuf32_;
   std::vector<uint32_t> zbuf32u_;
   std::vector<uint32_t> tested_;
+  FrameArena arena_;
 };
 
 }  // namespace

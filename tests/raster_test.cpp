@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -311,6 +312,45 @@ TEST(Rasterizer, DrawsInTheGivenOrderInEveryTile) {
     EXPECT_EQ(bands.fragments, tiles.fragments);
     // The pentagon's centre pixel: painted by whichever of the three comes last.
     EXPECT_EQ(bands.prim[size_t(15) * 40 + 20], int32_t(order.back()));
+  }
+}
+
+// Binning small triangles, many of them over two bands (or two tiles of a column, the binning's
+// branch-free path), keeps each tile's drawing order and every fragment: bands and 2-D tiles
+// paint what one tile over the whole picture paints.
+TEST(Rasterizer, SmallTrianglesOverTwoTilesKeepTheirOrderInEach) {
+  const int w = 64, h = 48;
+  const View v = test::pixel_view(w, h);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> x(0, float(w)), y(0, float(h)), d(-3.0f, 3.0f);
+  std::vector<glm::vec3> pos;
+  for (int t = 0; t < 3000; ++t) {
+    const float cx = x(rng), cy = y(rng);
+    const auto more =
+        pixels_to_world({{cx, cy}, {cx + d(rng), cy + d(rng)}, {cx + d(rng), cy + d(rng)}});
+    pos.insert(pos.end(), more.begin(), more.end());
+  }
+  std::vector<uint32_t> corners(pos.size());
+  std::iota(corners.begin(), corners.end(), 0u);
+  std::vector<int32_t> face(pos.size() / 3);
+  std::iota(face.begin(), face.end(), 0);
+  const RasterInput in{pos, corners, {}, {}, face, {}};
+  // Triangles over two bands of 4 lines: the path under test is taken.
+  Rasterizer bands;
+  bands.setup(v, in, w, 4);
+  size_t crossing = 0;
+  for (int t = 0; t < bands.tiles(); ++t) {
+    bands.for_each_triangle(t, [&](const RasterTriangle& tri) {
+      crossing += tri.ymin / 4 == t && tri.ymax / 4 == t + 1;
+    });
+  }
+  ASSERT_GT(crossing, 300u);
+  const Painted whole = paint(v, in, w, h);
+  for (const auto& [tw, th] : {std::pair{w, 4}, std::pair{8, 8}, std::pair{16, 2}}) {
+    SCOPED_TRACE(std::to_string(tw) + " x " + std::to_string(th));
+    const Painted p = paint(v, in, tw, th);
+    EXPECT_EQ(p.prim, whole.prim);
+    EXPECT_EQ(p.fragments, whole.fragments);
   }
 }
 

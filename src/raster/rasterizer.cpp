@@ -152,12 +152,24 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
         for (int tx = b.x0; tx <= b.x1; ++tx) fn(ty * tiles_x_ + tx);
       }
     };
+    // Most triangles are in one tile or in two of a column (a band and the next): those without
+    // a branch on which, since a triangle's crossing into the next band is a coin toss to the
+    // branch predictor. `one` is the first tile's index, `two` the second's, or the first's again.
+    const auto one_or_two = [&](const Tiles& b) { return b.x0 == b.x1 && b.y1 - b.y0 <= 1; };
+    const auto second_tile = [&](const Tiles& b) { return size_t(b.y1 * tiles_x_ + b.x0); };
     chunk.tile_begin.assign(size_t(tiles) + 1, 0);
     chunk.first_begin.assign(size_t(tiles) + 1, 0);
     for (const RasterTriangle& r : triangles) {
       const Tiles b = tiles_under(r);
-      ++chunk.first_begin[first_tile(b) + 1];
-      each_tile(b, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
+      const size_t one = first_tile(b);
+      ++chunk.first_begin[one + 1];
+      if (one_or_two(b)) {
+        const size_t two = second_tile(b);
+        ++chunk.tile_begin[one + 1];
+        chunk.tile_begin[two + 1] += two != one;
+      } else {
+        each_tile(b, [&](int t) { ++chunk.tile_begin[size_t(t) + 1]; });
+      }
     }
     for (int t = 0; t < tiles; ++t) {
       chunk.tile_begin[size_t(t) + 1] += chunk.tile_begin[size_t(t)];
@@ -168,11 +180,19 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
     // tile_begin[t] runs up to tile t's end while filling, then shifts back by one tile.
     for (const RasterTriangle& r : triangles) {
       const Tiles b = tiles_under(r);
-      const uint32_t at = chunk.first_begin[first_tile(b)]++;
+      const size_t one = first_tile(b);
+      const uint32_t at = chunk.first_begin[one]++;
       // Streamed: the chunks' records outgrow the cache, and a tile reads them only after
       // every chunk is set up (400k random triangles, 1 thread: 38.6 -> 37.5 ms).
       stream_store(&chunk.triangles[at], r);
-      each_tile(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
+      if (one_or_two(b)) {  // the second first: where it is the first again, one slot takes both
+        const size_t two = second_tile(b);
+        chunk.order[chunk.tile_begin[two]] = at;
+        chunk.tile_begin[two] += two != one;
+        chunk.order[chunk.tile_begin[one]++] = at;
+      } else {
+        each_tile(b, [&](int t) { chunk.order[chunk.tile_begin[size_t(t)]++] = at; });
+      }
     }
     stream_fence();
     for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];

@@ -2,7 +2,8 @@
 #pragma once
 
 #include <algorithm>
-#include <memory>
+#include <map>
+#include <mutex>
 
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
@@ -16,23 +17,20 @@ inline int arena_threads(int threads) {
                      : tbb::task_arena::automatic;
 }
 
-// The task arena a render runs in, kept from frame to frame while the thread count stays: a new
-// one each frame cost about 30 us on two cores (a percent of a small frame), a kept one 1 us. One
-// per algorithm, which renders one frame at a time.
-class FrameArena {
+// Task arenas kept for the thread counts asked (RenderOptions::threads, SceneQuery's batches):
+// making one each frame cost about 30 us on two cores (a percent of a small frame), reusing one
+// 1 us. Safe to call from several threads at once; each arena lives as long as the cache.
+class ArenaCache {
  public:
   tbb::task_arena& operator()(int threads) {
-    const int want = arena_threads(threads);
-    if (!arena_ || want != threads_) {
-      arena_ = std::make_unique<tbb::task_arena>(want);
-      threads_ = want;
-    }
-    return *arena_;
+    const int n = arena_threads(threads);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return arenas_.try_emplace(n, n).first->second;
   }
 
  private:
-  std::unique_ptr<tbb::task_arena> arena_;
-  int threads_ = 0;
+  std::mutex mutex_;
+  std::map<int, tbb::task_arena> arenas_;
 };
 
 }  // namespace vsd

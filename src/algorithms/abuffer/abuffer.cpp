@@ -333,7 +333,7 @@ class ABuffer final : public Algorithm {
   Rgba8 background_srgb_;
   Rasterizer raster_;
   std::vector<uint32_t> counts_;  // explain: fragments per pixel
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 // Pixels whose lists the explain picture shows: the one with the most fragments, then others with

@@ -258,7 +258,7 @@ class Bsp final : public Algorithm {
   Painter painter_;
   std::vector<uint32_t> order_;
   std::vector<int32_t> winners_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

@@ -638,7 +638,7 @@ class DepthSort final : public Algorithm {
   double magnitude_ = 0;
   Sorter sorter_;
   Painter painter_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -163,10 +161,8 @@ std::vector<uint32_t> stream_order(const RayScene& scene, std::span<const vsd::R
 struct SceneQuery::Impl {
   raycast::RayScene scene;
   size_t faces = 0;
-  // Arenas of a fixed worker count, kept from batch to batch (never removed, so a reference stays
-  // valid while other threads add theirs).
-  mutable std::mutex arenas_mutex;
-  mutable std::map<int, tbb::task_arena> arenas;
+  // The arenas of the batches' worker counts, kept from batch to batch.
+  mutable ArenaCache arenas;
 
   // A query ray prepared for the ray caster's space (RayScene::space), and its nearest (kAnyHit:
   // any) hit within its bounds.
@@ -203,13 +199,7 @@ struct SceneQuery::Impl {
     if (threads < 0)
       throw Error("SceneQuery: threads must be >= 0, not " + std::to_string(threads));
     if (threads == 0) return f();
-    tbb::task_arena* arena;
-    {
-      const std::lock_guard<std::mutex> lock(arenas_mutex);
-      const int n = arena_threads(threads);
-      arena = &arenas.try_emplace(n, n).first->second;
-    }
-    arena->execute(f);
+    arenas(threads).execute(f);
   }
 
   // Answers a batch. A run of kPacket rays (by index) goes down the tree as one packet where

@@ -316,7 +316,7 @@ class RayCast final : public Algorithm {
   double build_ms_ = 0;
   std::vector<uint32_t> visited_;  // nodes visited per pixel
   std::vector<TileCounts> tile_counts_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

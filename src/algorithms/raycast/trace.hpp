@@ -97,7 +97,7 @@ class Tracer {
   FaceSurfaces face_surface_;
   DirectionalLight light_;
   std::vector<PointLight> point_lights_;
-  mutable FrameArena arena_;  // render() is const
+  mutable ArenaCache arena_;  // render() is const
   glm::dvec3 background_{0.0};
   bool any_transmissive_ = false;  // else shadow rays need only an any-hit test
 };

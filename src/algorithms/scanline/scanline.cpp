@@ -289,7 +289,7 @@ class ScanLine final : public Algorithm {
   std::string explain_text_;
   std::vector<uint8_t> kinds_;
   std::vector<int32_t> explain_winners_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

@@ -484,7 +484,7 @@ class Warnock final : public Algorithm {
   std::vector<ResolvePrimitive> prims_;  // per projected polygon: its depth range and face id
   std::vector<uint8_t> rules_;
   std::vector<uint32_t> leaves_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

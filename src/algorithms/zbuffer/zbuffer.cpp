@@ -194,7 +194,7 @@ class ZBuffer final : public Algorithm {
   std::vector<float> zbuf32_;
   std::vector<uint32_t> zbuf32u_;
   std::vector<uint32_t> tested_;
-  FrameArena arena_;
+  ArenaCache arena_;
 };
 
 }  // namespace

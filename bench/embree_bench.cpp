@@ -459,20 +459,26 @@ int run(const Args& args) {
       missing = e.what();
     }
   }
-  // Each side's build is the median of three: a process's first build pays for fresh memory,
-  // which on a VM can cost as much as the build itself. vsd's second and third come after the
-  // timed frames, which thus run on the memory of the first, as Embree's run on its third.
-  std::vector<double> vsd_builds;
-  if (raycast) {
-    start = Clock::now();
-    arena.execute([&] { raycast->build(scene); });
-    vsd_builds.push_back(ms_since(start));
-  }
-
+  // Each side's build is the median of five, taken in turns (who goes first alternating), so that
+  // a slow spell of the machine (a VM's neighbours, the kernel finding huge pages) falls on both
+  // sides alike. Each side's first build pays for fresh memory, which on a VM can cost as much as
+  // the build itself; the frames run on the memory of the last.
   EmbreeBench embree(ts, args.threads);
-  std::vector<double> builds;
-  for (int i = 0; i < 3; ++i) builds.push_back(arena.execute([&] { return embree.build(); }));
+  std::vector<double> vsd_builds, builds;
+  for (int i = 0; i < 5; ++i) {
+    for (int turn = 0; turn < 2; ++turn) {
+      if ((turn == 0) == (i % 2 == 0)) {
+        if (!raycast) continue;
+        start = Clock::now();
+        arena.execute([&] { raycast->build(scene); });
+        vsd_builds.push_back(ms_since(start));
+      } else {
+        builds.push_back(arena.execute([&] { return embree.build(); }));
+      }
+    }
+  }
   const double embree_build_ms = vsd::bench::summarise(builds).median;
+  const double vsd_build_ms = raycast ? vsd::bench::summarise(vsd_builds).median : 0.0;
 
   // Warm-up (caches, thread pools), and a check that both see the same picture, so the race is
   // between equals.
@@ -519,12 +525,6 @@ int run(const Args& args) {
   for (int i = 0; raycast && i < args.profile_frames; ++i) {
     arena.execute([&] { raycast->render(view, options, ours); });
   }
-  for (int i = 0; raycast && i < 2; ++i) {
-    start = Clock::now();
-    arena.execute([&] { raycast->build(scene); });
-    vsd_builds.push_back(ms_since(start));
-  }
-  const double vsd_build_ms = raycast ? vsd::bench::summarise(vsd_builds).median : 0.0;
   const double rays = static_cast<double>(args.width) * args.height;
   auto mrays = [&](const Timing& t) { return rays / (t.median * 1e3); };
   const Timing e = vsd::bench::summarise(embree_ms);
@@ -574,6 +574,19 @@ int run(const Args& args) {
                 ours.stats.get("bvh_collapse_ms"));
   }
   std::printf(")\n");
+  auto list = [](const std::vector<double>& ms) {
+    std::string out;
+    char one[32];
+    for (const double m : ms) {
+      std::snprintf(one, sizeof one, "%s%.1f", out.empty() ? "" : ", ", m);
+      out += one;
+    }
+    return out;
+  };
+  if (raycast) {
+    std::printf("builds, in order: vsd %s ms; embree %s ms\n", list(vsd_builds).c_str(),
+                list(builds).c_str());
+  }
 
   if (!args.json.empty()) {
     auto result = [&](const char* algo, const Timing& t, double build_ms) {

@@ -2,6 +2,8 @@
 // 256 KiB and more are rounded up to whole 2 MiB pages and marked for transparent huge pages,
 // because first-touch page faults of 4 KiB pages otherwise cost about as much as the BVH build
 // itself (measured: ~10 us each in a VM). Smaller blocks come from operator new as usual.
+// A freed big block is kept for the next request of its size (huge_pages.cpp), so a rebuild or a
+// new frame of the same scene runs on memory already mapped rather than faulting it in again.
 // resize() default-initialises: elements of trivial types (BVH nodes, indices, positions) are left
 // unwritten for the caller to fill, so a big array is not first zeroed on one thread and then
 // written again; its pages are first touched by the (parallel) code that fills it.
@@ -14,11 +16,13 @@
 #include <utility>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace vsd {
+
+// Blocks of kHugeThreshold bytes or more, rounded up to whole 2 MiB pages (huge_pages.cpp).
+constexpr size_t kHugePage = size_t(1) << 21;
+constexpr size_t kHugeThreshold = size_t(1) << 18;
+void* allocate_huge(size_t bytes);
+void deallocate_huge(void* p, size_t bytes);
 
 // construct() without arguments default-initialises: a trivial element is left unwritten for the
 // code that fills it (std::allocator would zero it first).
@@ -52,8 +56,6 @@ struct DefaultInitAllocator : std::allocator<T>, DefaultInitConstruct {
 template <class T>
 struct HugePageAllocator : DefaultInitConstruct {
   using value_type = T;
-  static constexpr size_t kHuge = size_t(1) << 21;
-  static constexpr size_t kThreshold = size_t(1) << 18;
 
   HugePageAllocator() = default;
   template <class U>
@@ -61,21 +63,15 @@ struct HugePageAllocator : DefaultInitConstruct {
 
   T* allocate(size_t n) {
     const size_t bytes = n * sizeof(T);
-    if (bytes < kThreshold)
+    if (bytes < kHugeThreshold)
       return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
-    const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-    void* p = std::aligned_alloc(kHuge, rounded);
-    if (p == nullptr) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
-#endif
-    return static_cast<T*>(p);
+    return static_cast<T*>(allocate_huge(bytes));
   }
   void deallocate(T* p, size_t n) {
-    if (n * sizeof(T) < kThreshold) {
+    if (n * sizeof(T) < kHugeThreshold) {
       ::operator delete(p, std::align_val_t(alignof(T)));
     } else {
-      std::free(p);
+      deallocate_huge(p, n * sizeof(T));
     }
   }
   template <class U>

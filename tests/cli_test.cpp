@@ -459,6 +459,10 @@ TEST(Cli, EmptyPictureWarnsWhy) {
                  "");
   const CliRun seen = vsd("render " + c + " --width 64 --height 48");
   EXPECT_TRUE(seen.err.empty()) << seen.err;
+  // A depth-only frame has no face ids, but its depth shows the cube: no warning.
+  const CliRun depth = vsd("render " + c + " --width 64 --height 48 --option output=depth");
+  EXPECT_EQ(depth.exit_code, 0) << depth.err;
+  EXPECT_TRUE(depth.err.empty()) << depth.err;
 }
 
 // `-` is standard output for the JSON outputs; nothing named `-` appears.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "test_util.hpp"
+#include "vsd/algorithm.hpp"
 #include "vsd/io.hpp"
 #include "vsd/shade.hpp"
 
@@ -54,6 +55,31 @@ TEST(RowShader, DepthNeedsTheWholeFrame) {
   const vsd::Scene scene = vsd::default_scene();
   EXPECT_THROW(vsd::RowShader(scene, vsd::test::framed(scene, 8, 8), vsd::ShadeMode::kDepth),
                vsd::Error);
+}
+
+// Depth colouring needs depth alone: a depth-only frame (zbuffer's output=depth, face ids all -1)
+// shows the same picture as the full frame, grey levels within one step (its depths are within
+// about 1e-5 of the full frame's), background the same.
+TEST(Shade, DepthColouringOfADepthOnlyFrame) {
+  const vsd::Scene scene = vsd::default_scene();
+  const vsd::View view = vsd::test::framed(scene, 160, 120);
+  auto zb = vsd::make_algorithm("zbuffer");
+  zb->build(scene);
+  vsd::RenderOptions o;
+  vsd::Frame full = zb->render(view, o);
+  o.params["output"] = "depth";
+  vsd::Frame depth = zb->render(view, o);
+  ASSERT_EQ(std::count(depth.face.begin(), depth.face.end(), -1),
+            std::ptrdiff_t(depth.face.size()));
+  vsd::shade(full, scene, view, vsd::ShadeMode::kDepth);
+  vsd::shade(depth, scene, view, vsd::ShadeMode::kDepth);
+  size_t lit = 0;
+  for (size_t i = 0; i < full.color.size(); ++i) {
+    lit += full.face[i] >= 0;
+    EXPECT_LE(std::abs(int(full.color[i].r) - int(depth.color[i].r)), 1) << "pixel " << i;
+    EXPECT_EQ(full.face[i] < 0, std::isinf(depth.depth[i])) << "pixel " << i;
+  }
+  EXPECT_GT(lit, full.color.size() / 8);
 }
 
 }  // namespace

@@ -412,6 +412,91 @@ TEST(ZBuffer, FramesEqualTheScalarTestAndThePlaneResolve) {
   }
 }
 
+// The scalar depth test's buffer of the whole picture (window z or 1 - window z, as format F
+// stores it) for view v, taken back to view-axis depth (+inf where it stayed clear): what a
+// depth-only frame must hold.
+template <DepthFormat F>
+std::vector<float> depth_of_scalar_buffer(const SimdCase& c, const View& v) {
+  using Traits = DepthTraits<F>;
+  Rasterizer raster;
+  raster.setup(v, c.rs.input, c.w, 16, Traits::kReversed);
+  const size_t pixels = size_t(c.w) * size_t(c.h);
+  std::vector<typename Traits::Stored> key(pixels, Traits::kClear);
+  std::vector<int32_t> winner(pixels, -1);
+  DepthTestCounts counts;
+  for (int t = 0; t < raster.tiles(); ++t) {
+    const DepthBuffers<typename Traits::Stored> b{key.data(), winner.data(), nullptr, 0,
+                                                  0,          c.w,           pixels};
+    depth_test_tile<Traits>(raster, t, raster.tile(t), b, counts);
+  }
+  const Viewport vp(v, Traits::kReversed);
+  std::vector<float> depth(pixels);
+  for (size_t i = 0; i < pixels; ++i) {
+    depth[i] = key[i] == Traits::kClear ? std::numeric_limits<float>::infinity()
+                                        : float(vp.depth_of_key(Traits::decode(key[i])));
+  }
+  return depth;
+}
+
+// zbuffer's output=depth: the depth buffer alone, bit for bit the scalar test's buffer taken
+// back to view-axis depth, on every instruction set and either binning, with no face ids; and
+// within the format's step of the full frame's exact depth, over exactly its covered pixels.
+TEST(ZBuffer, DepthOnlyFramesHoldTheDepthBufferWithinItsStepOfTheFullFrame) {
+  const SimdCase c;
+  auto zb = make_algorithm("zbuffer");
+  zb->build(c.scene);
+  const size_t pixels = size_t(c.w) * size_t(c.h);
+  for (const View& v : c.views) {
+    for (const DepthFormat f : kDepthFormats) {
+      const std::vector<float> want =
+          f == DepthFormat::kReversedFloat32
+              ? depth_of_scalar_buffer<DepthFormat::kReversedFloat32>(c, v)
+          : f == DepthFormat::kFloat32 ? depth_of_scalar_buffer<DepthFormat::kFloat32>(c, v)
+          : f == DepthFormat::kUnorm24 ? depth_of_scalar_buffer<DepthFormat::kUnorm24>(c, v)
+                                       : depth_of_scalar_buffer<DepthFormat::kUnorm16>(c, v);
+      RenderOptions o;
+      o.depth_format = f;
+      const Frame full = zb->render(v, o);
+      o.params["output"] = "depth";
+      for (const auto& [name, target] : test::simd_targets()) {
+        for (const char* bins : {"bands", "tiles"}) {
+          SCOPED_TRACE(name + " " + bins + " " + std::string(depth_format_name(f)));
+          hwy::SetSupportedTargetsForTest(target);
+          o.params["bins"] = bins;
+          const Frame got = zb->render(v, o);
+          EXPECT_EQ(std::memcmp(got.depth.data(), want.data(), pixels * sizeof(float)), 0);
+          EXPECT_EQ(std::count(got.face.begin(), got.face.end(), -1), std::ptrdiff_t(pixels));
+          EXPECT_EQ(got.stats.get("pixels_covered"), full.stats.get("pixels_covered"));
+        }
+      }
+      hwy::SetSupportedTargetsForTest(0);
+      // Against the exact depth (the pixel-centre ray on the winner's plane): the buffer holds the
+      // plane of the triangle as snapped to 1/256 pixel, rounded to the format's step. On this
+      // scene's steepest triangles (depth changing by up to about 1 a pixel at depth 5 to 85) the
+      // snap moves depth by up to about 6e-5 of itself: measured, orthographic 6.3e-5 at most
+      // (median 1e-7), perspective 1.6e-5 (median 2.5e-6).
+      const Viewport vp(v, f == DepthFormat::kReversedFloat32);
+      size_t far_off = 0, covered = 0;
+      for (size_t i = 0; i < pixels; ++i) {
+        ASSERT_EQ(std::isinf(want[i]), std::isinf(full.depth[i])) << "pixel " << i;
+        if (std::isinf(want[i])) continue;
+        ++covered;
+        const double key = vp.depth_key(full.depth[i]);
+        const double step = f == DepthFormat::kUnorm24 ? 1.0 / 16777215
+                            : f == DepthFormat::kUnorm16
+                                ? 1.0 / 65535
+                                : std::abs(double(std::nextafter(float(key), 2.0f)) - float(key));
+        const double bound = std::abs(vp.depth_of_key(std::clamp(key + 2 * step, 0.0, 1.0)) -
+                                      vp.depth_of_key(std::clamp(key - 2 * step, 0.0, 1.0))) +
+                             1e-4 * full.depth[i];
+        far_off += std::abs(double(want[i]) - full.depth[i]) > bound;
+      }
+      EXPECT_GT(covered, pixels / 4);
+      EXPECT_EQ(far_off, 0u) << depth_format_name(f);
+    }
+  }
+}
+
 // The SIMD resolve (raster/resolve_simd) gives resolve_pixels' face ids and depths bit for bit, on
 // every instruction set this CPU runs, with and without filling the background.
 TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {

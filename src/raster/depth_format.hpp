@@ -20,6 +20,7 @@ struct DepthTraits<DepthFormat::kFloat32> {
   static constexpr bool kReversed = false;
   static constexpr Stored kClear = std::numeric_limits<float>::infinity();
   static Stored encode(double z) { return static_cast<float>(z); }
+  static double decode(Stored v) { return v; }  // the depth key a stored value stands for
   static bool closer(Stored a, Stored b) { return a < b; }
 };
 
@@ -30,6 +31,7 @@ struct DepthTraits<DepthFormat::kReversedFloat32> {
   static constexpr bool kReversed = true;
   static constexpr Stored kClear = -std::numeric_limits<float>::infinity();
   static Stored encode(double r) { return static_cast<float>(r); }
+  static double decode(Stored v) { return v; }
   static bool closer(Stored a, Stored b) { return a > b; }
 };
 
@@ -43,6 +45,7 @@ struct UnormTraits {
     const double v = z * kMax + 0.5;
     return v <= 0 ? 0u : (v >= kMax ? static_cast<Stored>(kMax) : static_cast<Stored>(v));
   }
+  static double decode(Stored v) { return double(v) / kMax; }
   static bool closer(Stored a, Stored b) { return a < b; }
 };
 

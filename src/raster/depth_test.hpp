@@ -4,12 +4,17 @@
 // triangle's plane evaluated at each pixel, stored as the DepthTraits format encodes it.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "raster/depth_format.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/resolve_simd.hpp"
+#include "vsd/frame.hpp"
 
 namespace vsd {
 
@@ -39,15 +44,22 @@ struct TileDepthBuffers {
   std::vector<int32_t> winner;
   std::vector<uint32_t> tested;
 
-  // Clears them for tile r: depth to `clear`, no winner and, with `count`, no fragment counted
-  // (without, DepthBuffers::tested is null).
-  DepthBuffers<Stored> reset(const TileRect& r, Stored clear, bool count) {
+  // Clears them for tile r: depth to `clear`, no winner (without `winners`, DepthBuffers::winner
+  // is null: a depth-only test) and, with `count`, no fragment counted (without,
+  // DepthBuffers::tested is null).
+  DepthBuffers<Stored> reset(const TileRect& r, Stored clear, bool count, bool winners = true) {
     const int w = r.x1 - r.x0;
     const size_t n = size_t(w) * size_t(r.y1 - r.y0);
     depth.assign(n, clear);
-    winner.assign(n, -1);
+    if (winners) winner.assign(n, -1);
     tested.assign(count ? n : 0, 0u);
-    return {depth.data(), winner.data(), count ? tested.data() : nullptr, r.x0, r.y0, w, n};
+    return {depth.data(),
+            winners ? winner.data() : nullptr,
+            count ? tested.data() : nullptr,
+            r.x0,
+            r.y0,
+            w,
+            n};
   }
 };
 
@@ -77,6 +89,33 @@ void depth_test_tile(const Rasterizer& raster, int t, const TileRect& r,
       counts.tested += uint64_t(x1 - x0 + 1);
     });
   });
+}
+
+// A depth-only frame's resolve of tile r from its depth buffer: frame.depth is the view-axis depth
+// each stored value stands for (Viewport::depth_of_key: the plane of the triangle as snapped to
+// 1/256 pixel, rounded to the format's step, where the full resolve meets the winner's own plane),
+// +inf where the buffer is still clear, and frame.face is -1 everywhere (no winners were kept).
+// Returns the pixels covered.
+template <class Traits>
+size_t resolve_depth_only(const Viewport& vp, const TileRect& r,
+                          const DepthBuffers<typename Traits::Stored>& b, Frame& frame) {
+  size_t covered = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    const typename Traits::Stored* d = b.depth + b.at(r.x0, y);
+    float* out = frame.depth.data() + frame.pixel(r.x0, y);
+    std::fill_n(frame.face.data() + frame.pixel(r.x0, y), r.x1 - r.x0, -1);
+    if constexpr (std::is_same_v<typename Traits::Stored, float>) {
+      covered += depth_of_keys_simd(vp, d, Traits::kClear, size_t(r.x1 - r.x0), out);
+    } else {
+      for (int x = 0; x < r.x1 - r.x0; ++x) {
+        const bool hit = d[x] != Traits::kClear;
+        covered += hit;
+        out[x] = hit ? float(vp.depth_of_key(Traits::decode(d[x])))
+                     : std::numeric_limits<float>::infinity();
+      }
+    }
+  }
+  return covered;
 }
 
 }  // namespace vsd

@@ -40,7 +40,8 @@ HWY_INLINE hn::Vec<DD> across(const RasterTriangle& t, int x) {
 
 // Depth-tests the pixels x .. x + lanes - 1 of row y where `inside` holds: z = c + a (x - xmin)
 // + b (y - ymin) per lane, as z_at evaluates it, with c + a (x - xmin) given (across(t, x)).
-template <bool kReversed>
+// kIds: `id` is stored in the winner buffer where the fragment is closer (without, depth alone).
+template <bool kReversed, bool kIds>
 HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn::Mask<DI> inside,
                            hn::Vec<DD> row_z, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
@@ -59,7 +60,8 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn
       const float v = float(t.z_at(x + int(i), y));
       if (b.tested) ++b.tested[at + i];
       if (kReversed ? v > b.depth[at + i] : v < b.depth[at + i]) {
-        b.depth[at + i] = v, b.winner[at + i] = id;
+        b.depth[at + i] = v;
+        if constexpr (kIds) b.winner[at + i] = id;
         ++counts.written;
       }
     }
@@ -80,12 +82,13 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn
   // close armadillo 11.8 -> 10 ms).
   counts.written += hn::CountTrue(df, closer);
   hn::BlendedStore(key, closer, df, b.depth + at);
-  hn::BlendedStore(hn::Set(di, id), hn::RebindMask(di, closer), di, b.winner + at);
+  if constexpr (kIds)
+    hn::BlendedStore(hn::Set(di, id), hn::RebindMask(di, closer), di, b.winner + at);
 }
 
 // A small triangle: every lane of its bounding box (within the tile) tested by its three edge
 // functions, E >= 0 inside with the top-left bias folded in, as the span walker decides.
-template <bool kReversed>
+template <bool kReversed, bool kIds>
 HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& r,
                            const DepthBuffers<float>& b, DepthTestCounts& counts) {
   const DI di;
@@ -115,7 +118,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& 
     for (int y = y0; y <= y1; ++y) {
       const auto inside = hn::And(hn::And(width, hn::Gt(e[0], minus_one)),
                                   hn::And(hn::Gt(e[1], minus_one), hn::Gt(e[2], minus_one)));
-      test_lanes<kReversed>(t, id, y, x0, inside, row_z, b, counts);
+      test_lanes<kReversed, kIds>(t, id, y, x0, inside, row_z, b, counts);
       for (int i = 0; i < 3; ++i) e[i] = hn::Add(e[i], down[i]);
     }
     return;
@@ -129,7 +132,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& 
             hn::Add(hn::Set(di, int32_t(row[i] + int64_t(step_x[i]) * dx)), lane_step[i]);
         inside = hn::And(inside, hn::Gt(e, minus_one));
       }
-      test_lanes<kReversed>(t, id, y, x, inside, across(t, x), b, counts);  // even empty: no branch
+      test_lanes<kReversed, kIds>(t, id, y, x, inside, across(t, x), b, counts);  // even empty
     }
     for (int i = 0; i < 3; ++i) row[i] += step_y[i];
   }
@@ -139,7 +142,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& 
 // as most are in a mesh seen whole: that centre tested alone, without vectors. The same edge
 // functions and depth as test_small's lane would compute. Without branches too: whether the
 // centre is inside, and nearer, is a coin toss to the branch predictor.
-template <bool kReversed>
+template <bool kReversed, bool kIds>
 HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
   const int x = t.xmin, y = t.ymin;
@@ -151,7 +154,7 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffe
   const float v = float(t.z_at(x, y)), old = b.depth[at];
   const bool closer = inside & (kReversed ? v > old : v < old);
   b.depth[at] = closer ? v : old;
-  b.winner[at] = closer ? id : b.winner[at];
+  if constexpr (kIds) b.winner[at] = closer ? id : b.winner[at];
   counts.written += closer;
 }
 
@@ -162,7 +165,8 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffe
 #define VSD_INLINE_LAMBDA
 #endif
 
-template <bool kReversed>
+// kIds false: depth alone (b.winner and `winners` unused), for a depth-only frame.
+template <bool kReversed, bool kIds>
 void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
                 DepthTestCounts& counts, WinnerTable* winners) {
   const DI di;
@@ -170,7 +174,7 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
   const auto test = [&](const RasterTriangle& t) VSD_INLINE_LAMBDA {
     const uint64_t written = counts.written;
     // What the winner buffer holds: the triangle's slot in the table, or its primitive.
-    const int32_t id = winners ? winners->next() : int32_t(t.prim);
+    const int32_t id = !kIds ? 0 : winners ? winners->next() : int32_t(t.prim);
     const auto small = [&] {
       for (int i = 0; i < 3; ++i) {
         if (std::abs(t.ea[i]) > kSmallExtent * kSubpixel ||
@@ -181,18 +185,18 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
     };
     if (t.xmin == t.xmax && t.ymin == t.ymax) {
       if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1)
-        test_pixel<kReversed>(t, id, b, counts);
+        test_pixel<kReversed, kIds>(t, id, b, counts);
     } else if (small()) {
-      test_small<kReversed>(t, id, r, b, counts);
+      test_small<kReversed, kIds>(t, id, r, b, counts);
     } else {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {
         for (int x = x0; x <= x1; x += n) {
-          test_lanes<kReversed>(t, id, y, x, hn::FirstN(di, size_t(x1 - x + 1)), across(t, x), b,
-                                counts);
+          test_lanes<kReversed, kIds>(t, id, y, x, hn::FirstN(di, size_t(x1 - x + 1)), across(t, x),
+                                      b, counts);
         }
       });
     }
-    if (winners) winners->claim(t.prim, counts.written != written);
+    if (kIds && winners) winners->claim(t.prim, counts.written != written);
   };
   // Rasterizer::for_each_triangle by hand, so that `test` is inlined (TileRun).
   for (size_t c = 0; c < raster.chunks(); ++c) {
@@ -204,11 +208,19 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
 void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,
                        const DepthBuffers<float>& b, DepthTestCounts& counts,
                        WinnerTable* winners) {
-  depth_test<true>(raster, tile, r, b, counts, winners);
+  depth_test<true, true>(raster, tile, r, b, counts, winners);
 }
 void DepthTestFloat(const Rasterizer& raster, int tile, const TileRect& r,
                     const DepthBuffers<float>& b, DepthTestCounts& counts, WinnerTable* winners) {
-  depth_test<false>(raster, tile, r, b, counts, winners);
+  depth_test<false, true>(raster, tile, r, b, counts, winners);
+}
+void DepthOnlyReversed(const Rasterizer& raster, int tile, const TileRect& r,
+                       const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  depth_test<true, false>(raster, tile, r, b, counts, nullptr);
+}
+void DepthOnlyFloat(const Rasterizer& raster, int tile, const TileRect& r,
+                    const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  depth_test<false, false>(raster, tile, r, b, counts, nullptr);
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -219,6 +231,8 @@ namespace vsd {
 
 HWY_EXPORT(DepthTestReversed);
 HWY_EXPORT(DepthTestFloat);
+HWY_EXPORT(DepthOnlyReversed);
+HWY_EXPORT(DepthOnlyFloat);
 
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
@@ -227,6 +241,16 @@ void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, con
     HWY_DYNAMIC_DISPATCH(DepthTestReversed)(raster, tile, r, b, counts, winners);
   } else {
     HWY_DYNAMIC_DISPATCH(DepthTestFloat)(raster, tile, r, b, counts, winners);
+  }
+}
+
+void depth_only_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
+                               const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  if (raster.tile_triangles(tile) == 0) return;
+  if (reversed) {
+    HWY_DYNAMIC_DISPATCH(DepthOnlyReversed)(raster, tile, r, b, counts);
+  } else {
+    HWY_DYNAMIC_DISPATCH(DepthOnlyFloat)(raster, tile, r, b, counts);
   }
 }
 

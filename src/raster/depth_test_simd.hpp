@@ -25,6 +25,11 @@ void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const 
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
                           WinnerTable* winners = nullptr);
 
+// The same without winners (b.winner is not touched): the depth buffer alone, as a depth-only
+// frame, a depth pre-pass or occluders want it.
+void depth_only_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
+                               const DepthBuffers<float>& b, DepthTestCounts& counts);
+
 // depth_test_tile_simd of tile r = raster.tile(t) with winners by slot in `winners` (reset here),
 // then its resolve into `frame` from the table (Rasterizer::gather_winners, then resolve): what
 // the z-buffer and the A-buffer's pixel centres do per tile. `view` and `planes` are those of

@@ -187,6 +187,39 @@ size_t ResolveRow(const RowRays& rays, std::span<const WorldPlane> planes,
          });
 }
 
+// Viewport::depth_of_key of each stored float key that is not `clear`, in its order of operations
+// (so bit for bit), +inf for the others; a depth-only frame's row.
+size_t DepthOfKeys(const Viewport& vp, const float* key, float clear, size_t n, float* depth) {
+  const DD dd;
+  const DF df;
+  const size_t lanes = hn::Lanes(dd);
+  const auto near = hn::Set(dd, vp.near), span = hn::Set(dd, vp.far - vp.near);
+  const auto near_far = hn::Set(dd, vp.near * vp.far), far = hn::Set(dd, vp.far);
+  const auto one = hn::Set(dd, 1.0);
+  const auto inf = hn::Set(df, std::numeric_limits<float>::infinity());
+  size_t covered = 0, x = 0;
+  for (; x + lanes <= n; x += lanes) {
+    const auto stored = hn::LoadU(df, key + x);
+    const auto hit = hn::Ne(stored, hn::Set(df, clear));
+    covered += hn::CountTrue(df, hit);
+    const auto k = hn::PromoteTo(dd, stored);
+    hn::Vec<DD> d;
+    if (!vp.perspective) {
+      d = hn::Add(near, hn::Mul(vp.reversed ? hn::Sub(one, k) : k, span));
+    } else {
+      const auto ks = hn::Mul(k, span);
+      d = hn::Div(near_far, vp.reversed ? hn::Add(near, ks) : hn::Sub(far, ks));
+    }
+    hn::StoreU(hn::IfThenElse(hit, hn::DemoteTo(df, d), inf), df, depth + x);
+  }
+  for (; x < n; ++x) {
+    const bool hit = key[x] != clear;
+    covered += hit;
+    depth[x] = hit ? float(vp.depth_of_key(key[x])) : std::numeric_limits<float>::infinity();
+  }
+  return covered;
+}
+
 }  // namespace vsd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -194,6 +227,12 @@ HWY_AFTER_NAMESPACE();
 namespace vsd {
 
 HWY_EXPORT(ResolveRow);
+HWY_EXPORT(DepthOfKeys);
+
+size_t depth_of_keys_simd(const Viewport& vp, const float* key, float clear, size_t n,
+                          float* depth) {
+  return HWY_DYNAMIC_DISPATCH(DepthOfKeys)(vp, key, clear, n, depth);
+}
 
 size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
                         std::span<const ResolvePrimitive> prims, int x0, int x1,

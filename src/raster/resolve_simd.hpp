@@ -22,4 +22,10 @@ size_t resolve_row_simd(const RowRays& rays, std::span<const WorldPlane> planes,
                         std::span<const ResolvePrimitive> prims, int x0, int x1,
                         const int32_t* winner, int32_t* face, float* depth, bool fill_empty);
 
+// depth[x] = Viewport::depth_of_key(key[x]) as a float, bit for bit, where key[x] is not `clear`,
+// and +inf where it is, for x < n: a depth-only frame's row from its float depth buffer. Returns
+// the pixels covered.
+size_t depth_of_keys_simd(const Viewport& vp, const float* key, float clear, size_t n,
+                          float* depth);
+
 }  // namespace vsd

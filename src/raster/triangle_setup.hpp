@@ -77,17 +77,22 @@ struct Viewport {
   double near = 0, far = 1;
   Viewport(const View& view, bool reversed_z, bool area = false);
 
-  // The depth key of the view-axis depth d (near <= d <= far): what a triangle at that depth
-  // interpolates, for a pass that depth-tests against depths another pass left.
   // The view-axis depth of a clip-space position.
   double depth_of(const glm::dvec4& c) const {
     return perspective ? c.w : 0.5 * (c.z * (far - near) + (far + near));
   }
+  // The depth key of the view-axis depth d (near <= d <= far): what a triangle at that depth
+  // interpolates, for a pass that depth-tests against depths another pass left.
   double depth_key(double d) const {
     const double z = perspective
                          ? (reversed ? near * (far - d) : far * (d - near)) / ((far - near) * d)
                          : (d - near) / (far - near);
     return !reversed || perspective ? z : 1.0 - z;
+  }
+  // Its inverse: the view-axis depth whose key is `key` (in [0, 1]), for a frame of depth alone.
+  double depth_of_key(double key) const {
+    if (!perspective) return near + (reversed ? 1.0 - key : key) * (far - near);
+    return near * far / (reversed ? near + key * (far - near) : far - key * (far - near));
   }
 };
 

@@ -37,10 +37,12 @@ Rgba8 id_color(int32_t id) {
   return {to_byte(rgb[sector][0]), to_byte(rgb[sector][1]), to_byte(rgb[sector][2])};
 }
 
+// Covered pixels are those with a finite depth (background is +inf): a depth-only frame has no
+// face ids.
 void shade_depth(Frame& frame) {
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (size_t i = 0; i < frame.face.size(); ++i) {
-    if (frame.face[i] >= 0 && std::isfinite(frame.depth[i])) {
+    if (std::isfinite(frame.depth[i])) {
       lo = std::min(lo, frame.depth[i]);
       hi = std::max(hi, frame.depth[i]);
     }
@@ -48,7 +50,7 @@ void shade_depth(Frame& frame) {
   const double range = static_cast<double>(hi) - static_cast<double>(lo);
   for (size_t i = 0; i < frame.face.size(); ++i) {
     const float d = frame.depth[i];
-    if (frame.face[i] < 0 || !std::isfinite(d)) {
+    if (!std::isfinite(d)) {
       frame.color[i] = Rgba8{0, 0, 0};
       continue;
     }

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -96,8 +97,11 @@ void report_empty_picture(bool any_face, const Frame& frame, const Scene& scene,
   print_message("warning", "nothing is in view: " + why);
 }
 
-bool any_face(std::span<const int32_t> ids) {
-  return std::any_of(ids.begin(), ids.end(), [](int32_t id) { return id >= 0; });
+// A face id >= 0 anywhere, or a finite depth (a depth-only frame, zbuffer's output=depth, has no
+// face ids).
+bool anything_seen(std::span<const int32_t> ids, std::span<const float> depth) {
+  return std::any_of(ids.begin(), ids.end(), [](int32_t id) { return id >= 0; }) ||
+         std::any_of(depth.begin(), depth.end(), [](float d) { return std::isfinite(d); });
 }
 
 // The pictures (--out, --ids, --depth), written row by row whether the frame streams or not.
@@ -180,18 +184,18 @@ void run_render(const RenderFlags& f, Progress& progress) {
     progress.update(rendering + ", rows", done, total);
   };
   std::optional<RowShader> shader;
-  bool seen = false;  // a face id >= 0 anywhere
+  bool seen = false;  // anything_seen anywhere
   if (stream) {
     if (outputs.png()) shader.emplace(scene, view, mode);
     options.rows = [&](const FrameRow& row) {
-      seen = seen || any_face(row.face);
+      seen = seen || anything_seen(row.face, row.depth);
       if (shader) shader->shade(row, outputs.color());
       outputs.write(row, outputs.color());
     };
   }
   Frame frame = algo->render(view, options);
   report_depth_precision(frame, view, options, algo->info(), progress);
-  if (!stream) seen = any_face(frame.face);
+  if (!stream) seen = anything_seen(frame.face, frame.depth);
   report_empty_picture(seen, frame, scene, f, progress);
   if (!stream) {
     progress.update("shading");

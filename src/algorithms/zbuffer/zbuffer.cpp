@@ -11,7 +11,9 @@
 // own, so the frame never depends on the thread count. The float formats go through the SIMD
 // depth test (raster/depth_test_simd), the fixed-point ones through the scalar loop it equals
 // (raster/depth_test). After a tile is done, the rasteriser's resolve gives each pixel's winning
-// triangle's face id and exact view-axis depth along the pixel-centre ray.
+// triangle's face id and exact view-axis depth along the pixel-centre ray. With the option
+// output=depth no winners are kept and the depth buffer itself becomes the frame's depth (a depth
+// pre-pass, a shadow map, occluders).
 #include "algorithms/zbuffer/zbuffer.hpp"
 
 #include <algorithm>
@@ -88,6 +90,8 @@ class ZBuffer final : public Algorithm {
     std::vector<uint8_t> drawn;
     const RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
     const bool bands = option(options, "bins") == "bands";
+    const bool depth_only = option(options, "output") == "depth";
+    const Viewport viewport(view, Traits::kReversed);
 
     tbb::task_arena& arena = arena_(options.threads);
     Rasterizer& raster = raster_;
@@ -102,8 +106,17 @@ class ZBuffer final : public Algorithm {
         const int tw = r.x1 - r.x0;
         TileCounts& counts = tile_counts[size_t(tile)];
         TileDepthBuffers<Stored>& store = stores.local();
-        const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count);
-        if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
+        // The fixed-point formats' scalar test always writes winners.
+        const bool winners = !depth_only || !std::is_same_v<Stored, float>;
+        const DepthBuffers<Stored> b = store.reset(r, Traits::kClear, count, winners);
+        if (depth_only) {
+          if constexpr (std::is_same_v<Stored, float>) {
+            depth_only_test_tile_simd(Traits::kReversed, raster, tile, r, b, counts.depth);
+          } else if (raster.tile_triangles(tile) > 0) {
+            depth_test_tile<Traits>(raster, tile, r, b, counts.depth);
+          }
+          counts.covered = resolve_depth_only<Traits>(viewport, r, b, frame);
+        } else if constexpr (std::is_same_v<Stored, float>) {  // float32 and reversed-Z: SIMD
           // Winners by slot in a table of the tile's own, gathered before the resolve.
           counts.covered =
               depth_test_and_resolve_simd(Traits::kReversed, raster, tile, r, b, counts.depth,
@@ -213,7 +226,13 @@ const AlgorithmInfo& zbuffer_info() {
                                "how the picture is cut for the threads: bands of 32 scan lines, or "
                                "64 x 64 tiles (the frame is the same)",
                                {"bands", "tiles"},
-                               "bands"}};
+                               "bands"},
+                              {"output",
+                               "what the frame holds: face ids and exact depth, or depth alone "
+                               "(faster: no winners kept; the depth buffer's own values taken back "
+                               "to view-axis depth, face ids all -1)",
+                               {"all", "depth"},
+                               "all"}};
     return i;
   }();
   return info;

@@ -3,12 +3,14 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 //                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
-//                  [--city N] [--png OUT] [--profile-frames N]
+//                  [--city N] [--depth-only] [--png OUT] [--profile-frames N]
 //
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
 // (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
 // --city N generates a city of N x N blocks (city.hpp) seen from street level.
+// --depth-only races depth alone: vsd's z-buffer with output=depth, llvmpipe with its colour
+// writes masked off, each read back as depth only; agreement is then on depth.
 // --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
@@ -40,7 +42,7 @@ namespace {
 
 struct Args : vsd::bench::Args {
   int random = 0, area = 10, city = 0;
-  bool front_to_back = false, fill = false;
+  bool front_to_back = false, fill = false, depth_only = false;
 };
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
@@ -86,6 +88,10 @@ int run(const Args& args) {
 
   vsd::RenderOptions options;
   options.threads = args.threads;
+  if (args.depth_only) {
+    options.params["output"] = "depth";
+    mesa.set_depth_only(true);
+  }
   // Each side fills buffers it keeps from frame to frame (ids and depth in memory); llvmpipe's
   // draw (with glFinish) is timed alone too.
   std::vector<uint32_t> mesa_ids(size_t(args.width) * size_t(args.height));
@@ -107,7 +113,8 @@ int run(const Args& args) {
     mesa_frame(false);
   }
   mesa.read(theirs);
-  const vsd::Agreement agreement = vsd::compare(ours, theirs, 1e-3);
+  const vsd::Agreement agreement =
+      args.depth_only ? vsd::compare_depth(ours, theirs, 1e-3) : vsd::compare(ours, theirs, 1e-3);
   if (!args.png.empty()) {  // vsd's picture of what was timed
     vsd::Frame picture = ours;
     vsd::shade(picture, scene, view, vsd::ShadeMode::kLambert);
@@ -141,8 +148,9 @@ int run(const Args& args) {
   std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", what.c_str(),
               scene.face_count(), ts.triangles.size(), args.width, args.height, args.frames,
               args.threads, mesa.gl_renderer().c_str());
-  std::printf("agreement: %.4f%% of %zu covered pixels the same face\n", agreement.fraction * 100.0,
-              agreement.covered);
+  std::printf(
+      "agreement: %.4f%% of %zu covered pixels %s\n", agreement.fraction * 100.0, agreement.covered,
+      args.depth_only ? "covered on both sides, depths within 1e-3 relative" : "the same face");
   std::printf(
       "vsd zbuffer median %.3f ms (min %.3f) | llvmpipe draw+finish+read-back median %.3f ms "
       "(min %.3f), draw+finish alone %.3f ms | ratio llvmpipe/vsd = %.2f (draw alone: %.2f; "
@@ -171,13 +179,15 @@ int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
-      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--png OUT] "
-      "[--profile-frames N]",
+      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--depth-only] "
+      "[--png OUT] [--profile-frames N]",
       [&](Args& args) {
         args.frames = 20;
         args.mesh_optional = true;
         vsd::bench::parse_args(argc, argv, args,
-                               {{{"--front-to-back", &args.front_to_back}, {"--fill", &args.fill}},
+                               {{{"--front-to-back", &args.front_to_back},
+                                 {"--fill", &args.fill},
+                                 {"--depth-only", &args.depth_only}},
                                 {{"--random-triangles", &args.random, 1},
                                  {"--triangle-area", &args.area, 1},
                                  {"--city", &args.city, 1}}});

@@ -15,7 +15,8 @@ mkdir -p bench-results
 # The z-buffer against llvmpipe: each mesh framed by its bounds (vsd's default camera: the mesh
 # small in the picture, many tiny triangles) and seen from closer (--fill: it fills the picture's
 # height, where llvmpipe's per-pixel work pays off), then the small-triangle fill test (400,000
-# random 10-pixel triangles, back to front and front to back), on one thread and on two.
+# random 10-pixel triangles, back to front and front to back, and depth alone), on one thread and
+# on two.
 for threads in 1 2; do
   for mesh in armadillo.off bunny00.off; do
     for view in "" --fill; do
@@ -29,6 +30,10 @@ for threads in 1 2; do
       --width 1920 --height 1080 --frames 10 --threads "$threads" \
       --json "bench-results/zbuffer_vs_llvmpipe_random${order:+_f2b}_t$threads.json"
   done
+  # Depth alone on both sides (vsd's output=depth, llvmpipe's colour writes masked off).
+  "$build/bin/vsd_bench_mesa" --random-triangles 400000 --triangle-area 10 --depth-only \
+    --width 1920 --height 1080 --frames 10 --threads "$threads" \
+    --json "bench-results/zbuffer_vs_llvmpipe_random_depth_only_t$threads.json"
   # The generated city (bench/city.hpp: 8 x 8 blocks, 3.2 million triangles) from street level.
   "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 \
     --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_city_t$threads.json"

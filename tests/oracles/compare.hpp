@@ -44,4 +44,21 @@ inline Agreement compare(const Frame& a, const Frame& b, double depth_rel_tol,
   return r;
 }
 
+// The same for frames of depth alone (no face ids): covered means a finite depth, and a covered
+// pixel agrees (counts in same_face) when both are covered with depths equal within the
+// tolerance.
+inline Agreement compare_depth(const Frame& a, const Frame& b, double depth_rel_tol) {
+  Agreement r;
+  for (size_t i = 0; i < a.depth.size() && i < b.depth.size(); ++i) {
+    const double da = a.depth[i], db = b.depth[i];
+    if (std::isinf(da) && std::isinf(db)) continue;
+    ++r.covered;
+    const bool same = std::fabs(da - db) <= depth_rel_tol * std::fmax(std::fabs(da), std::fabs(db));
+    r.same_face += same;
+    r.depth_bad += !same;
+  }
+  if (r.covered > 0) r.fraction = static_cast<double>(r.same_face) / static_cast<double>(r.covered);
+  return r;
+}
+
 }  // namespace vsd

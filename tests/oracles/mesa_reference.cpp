@@ -40,7 +40,7 @@ struct MesaRenderer::Impl {
   GLsizei vertices = 0;
   int width = 0, height = 0;
   Camera camera;
-  bool has_view = false;
+  bool has_view = false, depth_only = false;
   std::string renderer;
 
   void make_current() {
@@ -210,7 +210,7 @@ void MesaRenderer::draw() {
   Impl& m = *impl_;
   if (!m.has_view) throw Error("MesaRenderer: draw() before set_view()");
   m.make_current();
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClear(m.depth_only ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (m.vertices > 0) glDrawArrays(GL_TRIANGLES, 0, m.vertices);
   glFinish();
 }
@@ -229,13 +229,13 @@ void MesaRenderer::read(Frame& frame) {
   const double n = m.camera.near, f = m.camera.far;
   const bool perspective = m.camera.projection == Projection::kPerspective;
   for (size_t i = 0; i < w * h; ++i) {
-    const int32_t code = frame.face[i];
+    const int32_t code = m.depth_only ? (frame.depth[i] < 1.0f ? 1 : 0) : frame.face[i];
     if (code == 0) {
       frame.face[i] = -1;
       frame.depth[i] = std::numeric_limits<float>::infinity();
       continue;
     }
-    frame.face[i] = code - 1;
+    frame.face[i] = m.depth_only ? -1 : code - 1;
     const double z = frame.depth[i];
     frame.depth[i] = static_cast<float>(perspective ? n * f / (f - z * (f - n)) : n + z * (f - n));
   }
@@ -245,9 +245,18 @@ void MesaRenderer::read(Frame& frame) {
 void MesaRenderer::read_raw(uint32_t* ids, float* window_z) {
   Impl& m = *impl_;
   m.make_current();
-  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, ids);
+  if (!m.depth_only) glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, ids);
   glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, window_z);
   check_gl("reading back");
+}
+
+void MesaRenderer::set_depth_only(bool on) {
+  Impl& m = *impl_;
+  m.make_current();
+  m.depth_only = on;
+  const GLboolean write = on ? GL_FALSE : GL_TRUE;
+  glColorMask(write, write, write, write);
+  check_gl("setting the colour mask");
 }
 
 Frame MesaRenderer::render(const View& view, CullMode cull) {

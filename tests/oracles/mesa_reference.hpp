@@ -43,6 +43,9 @@ class MesaRenderer {
   // as GL gives them, bottom row first, without their conversion (what a benchmark times), into
   // width x height values each.
   void read_raw(uint32_t* ids, float* window_z);
+  // Depth alone (colour writes masked off, as a depth pre-pass draws): read() then gives face -1
+  // everywhere and background where the depth buffer is still clear, read_raw() leaves `ids`.
+  void set_depth_only(bool on);
 
   int width() const;
   int height() const;

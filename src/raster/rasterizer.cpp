@@ -43,6 +43,73 @@ struct ExactDivider {
 
 void Rasterizer::setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
                        bool reversed_z, bool area_bounds, int bin_margin) {
+  project(view, input, reversed_z, area_bounds);
+  setup_primitives(view, input, tile_width, tile_height, reversed_z, area_bounds, bin_margin);
+}
+
+void Rasterizer::project(const View& view, const RasterInput& input, bool reversed_z,
+                         bool area_bounds) {
+  const Viewport vp(view, reversed_z, area_bounds);
+  const glm::dmat4 mvp =
+      projection_matrix(view.camera, double(view.width) / view.height) * view_matrix(view.camera);
+  // Every vertex once: its outcode against the view volume and where it is inside, its
+  // projection to the image (shared by the triangles around it). Its clip-space position is not
+  // kept: the few triangles that need clipping compute their corners' again (project_vertex's
+  // product, the same bits), and writing every vertex's was a tenth of a small-triangle frame.
+  const size_t vertices = input.positions.size();
+  outcode_.resize(vertices);
+  screen_.resize(vertices);
+  tbb::parallel_for(size_t{0}, vertices, kVertexBlock, [&](size_t begin) {
+    const size_t count = std::min(kVertexBlock, vertices - begin);
+    project_vertices_simd(vp, mvp, input.positions.subspan(begin, count), nullptr, &outcode_[begin],
+                          &screen_[begin]);
+  });
+}
+
+void Rasterizer::project_none(const RasterInput& input) {
+  const size_t vertices = input.positions.size();
+  outcode_.resize(vertices);
+  screen_.resize(vertices);
+  projected_.assign((vertices + 63) / 64, 0);
+}
+
+void Rasterizer::project_used(const View& view, const RasterInput& input, bool reversed_z,
+                              bool area_bounds) {
+  const Viewport vp(view, reversed_z, area_bounds);
+  const glm::dmat4 mvp =
+      projection_matrix(view.camera, double(view.width) / view.height) * view_matrix(view.camera);
+  to_project_.clear();
+  for (const uint32_t prim : input.order) {
+    const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
+    const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
+    for (uint32_t k = first; k < last; ++k) {
+      const uint32_t v = input.corners[k];
+      uint64_t& word = projected_[v / 64];
+      const uint64_t bit = uint64_t(1) << (v % 64);
+      if (word & bit) continue;
+      word |= bit;
+      to_project_.push_back(v);
+    }
+  }
+  const size_t n = to_project_.size();
+  gathered_.resize(n);
+  gathered_code_.resize(n);
+  gathered_screen_.resize(n);
+  tbb::parallel_for(size_t{0}, n, kVertexBlock, [&](size_t begin) {
+    const size_t count = std::min(kVertexBlock, n - begin);
+    for (size_t i = begin; i < begin + count; ++i) gathered_[i] = input.positions[to_project_[i]];
+    project_vertices_simd(vp, mvp, std::span(gathered_).subspan(begin, count), nullptr,
+                          &gathered_code_[begin], &gathered_screen_[begin]);
+    for (size_t i = begin; i < begin + count; ++i) {
+      outcode_[to_project_[i]] = gathered_code_[i];
+      screen_[to_project_[i]] = gathered_screen_[i];
+    }
+  });
+}
+
+void Rasterizer::setup_primitives(const View& view, const RasterInput& input, int tile_width,
+                                  int tile_height, bool reversed_z, bool area_bounds,
+                                  int bin_margin) {
   counts_ = SetupCounts{};
   width_ = view.width, height_ = view.height;
   tile_w_ = std::clamp(tile_width, 1, width_), tile_h_ = std::clamp(tile_height, 1, height_);
@@ -56,19 +123,6 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
   const glm::dmat4 mvp =
       projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
   const Camera& cam = view.camera;
-
-  // Every vertex once: its outcode against the view volume and where it is inside, its
-  // projection to the image (shared by the triangles around it). Its clip-space position is not
-  // kept: the few triangles that need clipping compute their corners' again (project_vertex's
-  // product, the same bits), and writing every vertex's was a tenth of a small-triangle frame.
-  const size_t vertices = input.positions.size();
-  outcode_.resize(vertices);
-  screen_.resize(vertices);
-  tbb::parallel_for(size_t{0}, vertices, kVertexBlock, [&](size_t begin) {
-    const size_t count = std::min(kVertexBlock, vertices - begin);
-    project_vertices_simd(vp, mvp, input.positions.subspan(begin, count), nullptr, &outcode_[begin],
-                          &screen_[begin]);
-  });
   const auto clip_of = [&](uint32_t v) {
     return mvp * glm::dvec4(glm::dvec3(input.positions[v]), 1.0);
   };

@@ -164,6 +164,21 @@ class Rasterizer {
   // whose pixels depend on their neighbours', as a filter wider than the pixel).
   void setup(const View& view, const RasterInput& input, int tile_width, int tile_height,
              bool reversed_z = false, bool area_bounds = false, int bin_margin = 0);
+  // setup() in its two steps, for a caller that sets up several lists of primitives of the same
+  // positions and view one after another (the hierarchical z-buffer's batches): project() the
+  // input's vertices once, then setup_primitives() for each list (input.order), with the same
+  // view, positions, reversed_z and area_bounds.
+  void project(const View& view, const RasterInput& input, bool reversed_z = false,
+               bool area_bounds = false);
+  // project() of only the vertices of input.order's primitives that no call since the last
+  // project_none() projected: for a caller that draws a small part of a big scene in batches
+  // (the hierarchical z-buffer), whose other vertices are never looked at. The same bits as
+  // project().
+  void project_none(const RasterInput& input);
+  void project_used(const View& view, const RasterInput& input, bool reversed_z = false,
+                    bool area_bounds = false);
+  void setup_primitives(const View& view, const RasterInput& input, int tile_width, int tile_height,
+                        bool reversed_z = false, bool area_bounds = false, int bin_margin = 0);
 
   int tiles() const { return tiles_x_ * tiles_y_; }
   TileRect tile(int t) const {
@@ -277,8 +292,15 @@ class Rasterizer {
 
   std::vector<Chunk> chunks_;
   tbb::enumerable_thread_specific<RasterTriangles> scratch_;  // a chunk's set-up, before binning
-  std::vector<uint8_t> outcode_;        // each vertex's outcode against the view volume
-  std::vector<ScreenVertex> screen_;    // each vertex's depth and, inside, its projection
+  std::vector<uint8_t> outcode_;      // each vertex's outcode against the view volume
+  std::vector<ScreenVertex> screen_;  // each vertex's depth and, inside, its projection
+  // project_used(): the vertices projected since project_none(), as a bit each, and those of
+  // one call gathered (positions in order, then their results) for the SIMD stage.
+  std::vector<uint64_t> projected_;
+  std::vector<uint32_t> to_project_;
+  std::vector<glm::vec3> gathered_;
+  std::vector<uint8_t> gathered_code_;
+  std::vector<ScreenVertex> gathered_screen_;
   HugeVector<ResolvePrimitive> prims_;  // per primitive set up: its depth range and face id
   SetupCounts counts_;
   int width_ = 0, height_ = 0, tile_w_ = 1, tile_h_ = 1, tiles_x_ = 0, tiles_y_ = 0;

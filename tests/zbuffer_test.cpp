@@ -497,6 +497,52 @@ TEST(ZBuffer, DepthOnlyFramesHoldTheDepthBufferWithinItsStepOfTheFullFrame) {
   }
 }
 
+// The lowest-id depth test (the hierarchical z-buffer's), drawing in reverse order, gives the
+// winners and depths of the scalar test drawing in index order, on every instruction set: of equal
+// depths the lowest index wins. Every triangle is there twice, so every covered pixel is a tie.
+TEST(ZBuffer, LowestIdDepthTestEqualsDrawingInIndexOrderOnEveryTarget) {
+  const int w = 203, h = 131;
+  Scene s = depth_test_triangles(w, h);
+  s.objects.push_back(s.objects.front());
+  RasterScene rs;
+  rs.build(s, flatten(s));
+  const size_t n = rs.input.primitives(), pixels = size_t(w) * h;
+  std::vector<uint32_t> reversed(n);
+  for (size_t i = 0; i < n; ++i) reversed[i] = uint32_t(n - 1 - i);
+  using Traits = DepthTraits<DepthFormat::kReversedFloat32>;
+  for (const View& v : {test::pixel_view(w, h), test::framed(s, w, h)}) {
+    Rasterizer raster;
+    raster.setup(v, rs.input, w, 16, true);
+    std::vector<float> want_depth(pixels, Traits::kClear);
+    std::vector<int32_t> want(pixels, -1);
+    DepthTestCounts counts;
+    for (int t = 0; t < raster.tiles(); ++t) {
+      depth_test_tile<Traits>(raster, t, raster.tile(t),
+                              {want_depth.data(), want.data(), nullptr, 0, 0, w, pixels}, counts);
+    }
+    size_t ties_won_by_the_first = 0;
+    for (const int32_t p : want) ties_won_by_the_first += p >= 0 && size_t(p) < n / 2;
+    EXPECT_GT(ties_won_by_the_first, pixels / 8);
+    RasterInput backwards = rs.input;
+    backwards.order = reversed;
+    for (const auto& [name, target] : test::simd_targets()) {
+      SCOPED_TRACE(name);
+      hwy::SetSupportedTargetsForTest(target);
+      raster.setup(v, backwards, 64, 64, true);
+      std::vector<float> depth(pixels, Traits::kClear);
+      std::vector<int32_t> got(pixels, -1);
+      DepthTestCounts c;
+      for (int t = 0; t < raster.tiles(); ++t) {
+        depth_test_lowest_id_tile_simd(raster, t, raster.tile(t),
+                                       {depth.data(), got.data(), nullptr, 0, 0, w, pixels}, c);
+      }
+      EXPECT_EQ(got, want);
+      EXPECT_EQ(std::memcmp(depth.data(), want_depth.data(), pixels * sizeof(float)), 0);
+    }
+    hwy::SetSupportedTargetsForTest(0);
+  }
+}
+
 // The SIMD resolve (raster/resolve_simd) gives resolve_pixels' face ids and depths bit for bit, on
 // every instruction set this CPU runs, with and without filling the background.
 TEST(ZBuffer, SimdResolveEqualsTheScalarOneOnEveryTarget) {

@@ -38,10 +38,16 @@ HWY_INLINE hn::Vec<DD> across(const RasterTriangle& t, int x) {
   return hn::Add(hn::Set(dd, t.z.c), hn::Mul(hn::Set(dd, t.z.a), dx));
 }
 
+// What the winner buffer gets where a fragment wins its pixel: nothing (depth alone); `id` where
+// it is strictly nearer, so that of equal depths the one drawn first keeps the pixel; or `id`
+// where it is nearer, or as near with a lower id, so that of equal depths the lowest id keeps it
+// whatever the drawing order (the hierarchical z-buffer draws front to back, and gets the frame
+// the z-buffer gets drawing in id order).
+enum class Ids { kNone, kFirstDrawn, kLowest };
+
 // Depth-tests the pixels x .. x + lanes - 1 of row y where `inside` holds: z = c + a (x - xmin)
 // + b (y - ymin) per lane, as z_at evaluates it, with c + a (x - xmin) given (across(t, x)).
-// kIds: `id` is stored in the winner buffer where the fragment is closer (without, depth alone).
-template <bool kReversed, bool kIds>
+template <bool kReversed, Ids kIds>
 HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn::Mask<DI> inside,
                            hn::Vec<DD> row_z, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
@@ -59,9 +65,11 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn
       if (!in[i]) continue;
       const float v = float(t.z_at(x + int(i), y));
       if (b.tested) ++b.tested[at + i];
-      if (kReversed ? v > b.depth[at + i] : v < b.depth[at + i]) {
+      bool tie = false;
+      if constexpr (kIds == Ids::kLowest) tie = v == b.depth[at + i] && id < b.winner[at + i];
+      if ((kReversed ? v > b.depth[at + i] : v < b.depth[at + i]) || tie) {
         b.depth[at + i] = v;
-        if constexpr (kIds) b.winner[at + i] = id;
+        if constexpr (kIds != Ids::kNone) b.winner[at + i] = id;
         ++counts.written;
       }
     }
@@ -71,7 +79,12 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn
   const auto key = hn::DemoteTo(df, z);
   const auto in_f = hn::RebindMask(df, inside);
   const auto old = hn::MaskedLoad(in_f, df, b.depth + at);
-  const auto closer = hn::And(in_f, kReversed ? hn::Gt(key, old) : hn::Lt(key, old));
+  auto closer = hn::And(in_f, kReversed ? hn::Gt(key, old) : hn::Lt(key, old));
+  if constexpr (kIds == Ids::kLowest) {
+    const auto old_id = hn::MaskedLoad(inside, di, b.winner + at);
+    const auto lower = hn::RebindMask(df, hn::Lt(hn::Set(di, id), old_id));
+    closer = hn::Or(closer, hn::And(in_f, hn::And(hn::Eq(key, old), lower)));
+  }
   if (b.tested) {
     const auto in_u = hn::RebindMask(du, inside);
     const auto c = hn::MaskedLoad(in_u, du, b.tested + at);
@@ -82,13 +95,13 @@ HWY_INLINE void test_lanes(const RasterTriangle& t, int32_t id, int y, int x, hn
   // close armadillo 11.8 -> 10 ms).
   counts.written += hn::CountTrue(df, closer);
   hn::BlendedStore(key, closer, df, b.depth + at);
-  if constexpr (kIds)
+  if constexpr (kIds != Ids::kNone)
     hn::BlendedStore(hn::Set(di, id), hn::RebindMask(di, closer), di, b.winner + at);
 }
 
 // A small triangle: every lane of its bounding box (within the tile) tested by its three edge
 // functions, E >= 0 inside with the top-left bias folded in, as the span walker decides.
-template <bool kReversed, bool kIds>
+template <bool kReversed, Ids kIds>
 HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& r,
                            const DepthBuffers<float>& b, DepthTestCounts& counts) {
   const DI di;
@@ -142,7 +155,7 @@ HWY_INLINE void test_small(const RasterTriangle& t, int32_t id, const TileRect& 
 // as most are in a mesh seen whole: that centre tested alone, without vectors. The same edge
 // functions and depth as test_small's lane would compute. Without branches too: whether the
 // centre is inside, and nearer, is a coin toss to the branch predictor.
-template <bool kReversed, bool kIds>
+template <bool kReversed, Ids kIds>
 HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffers<float>& b,
                            DepthTestCounts& counts) {
   const int x = t.xmin, y = t.ymin;
@@ -152,9 +165,11 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffe
   counts.tested += inside;
   if (b.tested) b.tested[at] += inside;
   const float v = float(t.z_at(x, y)), old = b.depth[at];
-  const bool closer = inside & (kReversed ? v > old : v < old);
+  bool tie = false;
+  if constexpr (kIds == Ids::kLowest) tie = (v == old) & (id < b.winner[at]);
+  const bool closer = inside & ((kReversed ? v > old : v < old) | tie);
   b.depth[at] = closer ? v : old;
-  if constexpr (kIds) b.winner[at] = closer ? id : b.winner[at];
+  if constexpr (kIds != Ids::kNone) b.winner[at] = closer ? id : b.winner[at];
   counts.written += closer;
 }
 
@@ -165,8 +180,9 @@ HWY_INLINE void test_pixel(const RasterTriangle& t, int32_t id, const DepthBuffe
 #define VSD_INLINE_LAMBDA
 #endif
 
-// kIds false: depth alone (b.winner and `winners` unused), for a depth-only frame.
-template <bool kReversed, bool kIds>
+// Ids::kNone: depth alone (b.winner and `winners` unused), for a depth-only frame; kLowest: the
+// winner buffer holds primitives (`winners` unused).
+template <bool kReversed, Ids kIds>
 void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const DepthBuffers<float>& b,
                 DepthTestCounts& counts, WinnerTable* winners) {
   const DI di;
@@ -174,7 +190,9 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
   const auto test = [&](const RasterTriangle& t) VSD_INLINE_LAMBDA {
     const uint64_t written = counts.written;
     // What the winner buffer holds: the triangle's slot in the table, or its primitive.
-    const int32_t id = !kIds ? 0 : winners ? winners->next() : int32_t(t.prim);
+    const int32_t id = kIds == Ids::kNone                    ? 0
+                       : kIds == Ids::kFirstDrawn && winners ? winners->next()
+                                                             : int32_t(t.prim);
     const auto small = [&] {
       for (int i = 0; i < 3; ++i) {
         if (std::abs(t.ea[i]) > kSmallExtent * kSubpixel ||
@@ -196,7 +214,7 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
         }
       });
     }
-    if (kIds && winners) winners->claim(t.prim, counts.written != written);
+    if (kIds == Ids::kFirstDrawn && winners) winners->claim(t.prim, counts.written != written);
   };
   // Rasterizer::for_each_triangle by hand, so that `test` is inlined (TileRun).
   for (size_t c = 0; c < raster.chunks(); ++c) {
@@ -208,19 +226,23 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
 void DepthTestReversed(const Rasterizer& raster, int tile, const TileRect& r,
                        const DepthBuffers<float>& b, DepthTestCounts& counts,
                        WinnerTable* winners) {
-  depth_test<true, true>(raster, tile, r, b, counts, winners);
+  depth_test<true, Ids::kFirstDrawn>(raster, tile, r, b, counts, winners);
 }
 void DepthTestFloat(const Rasterizer& raster, int tile, const TileRect& r,
                     const DepthBuffers<float>& b, DepthTestCounts& counts, WinnerTable* winners) {
-  depth_test<false, true>(raster, tile, r, b, counts, winners);
+  depth_test<false, Ids::kFirstDrawn>(raster, tile, r, b, counts, winners);
 }
 void DepthOnlyReversed(const Rasterizer& raster, int tile, const TileRect& r,
                        const DepthBuffers<float>& b, DepthTestCounts& counts) {
-  depth_test<true, false>(raster, tile, r, b, counts, nullptr);
+  depth_test<true, Ids::kNone>(raster, tile, r, b, counts, nullptr);
 }
 void DepthOnlyFloat(const Rasterizer& raster, int tile, const TileRect& r,
                     const DepthBuffers<float>& b, DepthTestCounts& counts) {
-  depth_test<false, false>(raster, tile, r, b, counts, nullptr);
+  depth_test<false, Ids::kNone>(raster, tile, r, b, counts, nullptr);
+}
+void DepthLowestIdReversed(const Rasterizer& raster, int tile, const TileRect& r,
+                           const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  depth_test<true, Ids::kLowest>(raster, tile, r, b, counts, nullptr);
 }
 
 }  // namespace vsd::HWY_NAMESPACE
@@ -233,6 +255,7 @@ HWY_EXPORT(DepthTestReversed);
 HWY_EXPORT(DepthTestFloat);
 HWY_EXPORT(DepthOnlyReversed);
 HWY_EXPORT(DepthOnlyFloat);
+HWY_EXPORT(DepthLowestIdReversed);
 
 void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int tile, const TileRect& r,
                           const DepthBuffers<float>& b, DepthTestCounts& counts,
@@ -252,6 +275,12 @@ void depth_only_test_tile_simd(bool reversed, const Rasterizer& raster, int tile
   } else {
     HWY_DYNAMIC_DISPATCH(DepthOnlyFloat)(raster, tile, r, b, counts);
   }
+}
+
+void depth_test_lowest_id_tile_simd(const Rasterizer& raster, int tile, const TileRect& r,
+                                    const DepthBuffers<float>& b, DepthTestCounts& counts) {
+  if (raster.tile_triangles(tile) == 0) return;
+  HWY_DYNAMIC_DISPATCH(DepthLowestIdReversed)(raster, tile, r, b, counts);
 }
 
 size_t depth_test_and_resolve_simd(bool reversed, const Rasterizer& raster, int t,

@@ -30,6 +30,13 @@ void depth_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const 
 void depth_only_test_tile_simd(bool reversed, const Rasterizer& raster, int t, const TileRect& r,
                                const DepthBuffers<float>& b, DepthTestCounts& counts);
 
+// Reversed-Z with the primitive index in the winner buffer where a fragment is nearer, or as
+// near with a lower index: the frame depth_test_tile_simd gives drawing in index order, whatever
+// order raster's triangles were drawn in (the hierarchical z-buffer's front-to-back batches,
+// each drawn into the same whole-picture buffers).
+void depth_test_lowest_id_tile_simd(const Rasterizer& raster, int t, const TileRect& r,
+                                    const DepthBuffers<float>& b, DepthTestCounts& counts);
+
 // depth_test_tile_simd of tile r = raster.tile(t) with winners by slot in `winners` (reset here),
 // then its resolve into `frame` from the table (Rasterizer::gather_winners, then resolve): what
 // the z-buffer and the A-buffer's pixel centres do per tile. `view` and `planes` are those of

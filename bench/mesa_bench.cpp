@@ -3,7 +3,7 @@
 //
 //   vsd_bench_mesa MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT]
 //                  [--fill] [--random-triangles N [--triangle-area A] [--front-to-back]]
-//                  [--city N] [--depth-only] [--png OUT] [--profile-frames N]
+//                  [--city N] [--depth-only] [--hzb] [--png OUT] [--profile-frames N]
 //
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
@@ -11,6 +11,9 @@
 // --city N generates a city of N x N blocks (city.hpp) seen from street level.
 // --depth-only races depth alone: vsd's z-buffer with output=depth, llvmpipe with its colour
 // writes masked off, each read back as depth only; agreement is then on depth.
+// --hzb times vsd's hierarchical z-buffer too, in turn with the z-buffer, checks that its frame is
+// the z-buffer's bit for bit and prints zbuffer/hzb (the speed-up occlusion culling gives) and the
+// share of triangles it culled; --profile-frames then renders hzb frames.
 // --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
@@ -22,6 +25,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,7 +46,7 @@ namespace {
 
 struct Args : vsd::bench::Args {
   int random = 0, area = 10, city = 0;
-  bool front_to_back = false, fill = false, depth_only = false;
+  bool front_to_back = false, fill = false, depth_only = false, hzb = false;
 };
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
@@ -81,6 +85,14 @@ int run(const Args& args) {
   auto zbuffer = vsd::make_algorithm("zbuffer");
   zbuffer->build(scene);
   const double vsd_build_ms = ms_since(start);
+  std::unique_ptr<vsd::Algorithm> hzb;
+  double hzb_build_ms = 0;
+  if (args.hzb) {
+    start = Clock::now();
+    hzb = vsd::make_algorithm("hzb");
+    hzb->build(scene);
+    hzb_build_ms = ms_since(start);
+  }
   start = Clock::now();
   vsd::MesaRenderer mesa(ts, args.width, args.height);
   const double mesa_build_ms = ms_since(start);
@@ -96,7 +108,7 @@ int run(const Args& args) {
   // draw (with glFinish) is timed alone too.
   std::vector<uint32_t> mesa_ids(size_t(args.width) * size_t(args.height));
   std::vector<float> mesa_z(mesa_ids.size());
-  std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms;
+  std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms, hzb_ms;
   auto mesa_frame = [&](bool timed) {
     const auto t0 = Clock::now();
     mesa.draw();
@@ -113,6 +125,13 @@ int run(const Args& args) {
     mesa_frame(false);
   }
   mesa.read(theirs);
+  vsd::Frame culled;
+  bool hzb_equal = true;
+  if (hzb) {
+    hzb->render(view, options, culled);
+    hzb_equal = culled.face == ours.face && std::memcmp(culled.depth.data(), ours.depth.data(),
+                                                        ours.depth.size() * sizeof(float)) == 0;
+  }
   const vsd::Agreement agreement =
       args.depth_only ? vsd::compare_depth(ours, theirs, 1e-3) : vsd::compare(ours, theirs, 1e-3);
   if (!args.png.empty()) {  // vsd's picture of what was timed
@@ -132,8 +151,13 @@ int run(const Args& args) {
         mesa_frame(true);
       }
     }
+    if (hzb) {
+      start = Clock::now();
+      hzb->render(view, options, culled);
+      hzb_ms.push_back(ms_since(start));
+    }
   }
-  for (int i = 0; i < args.profile_frames; ++i) zbuffer->render(view, options, ours);
+  for (int i = 0; i < args.profile_frames; ++i) (hzb ? hzb : zbuffer)->render(view, options, ours);
   const Timing v = vsd::bench::summarise(vsd_ms), m = vsd::bench::summarise(mesa_ms),
                md = vsd::bench::summarise(mesa_draw_ms);
   const double ratio = m.median / v.median, draw_ratio = md.median / v.median;
@@ -156,6 +180,15 @@ int run(const Args& args) {
       "(min %.3f), draw+finish alone %.3f ms | ratio llvmpipe/vsd = %.2f (draw alone: %.2f; "
       ">1 means vsd is faster)\n",
       v.median, v.min, m.median, m.min, md.median, ratio, draw_ratio);
+  const Timing hz = hzb ? vsd::bench::summarise(hzb_ms) : Timing{};
+  if (hzb) {
+    std::printf(
+        "vsd hzb median %.3f ms (min %.3f), %.2f%% of the triangles culled (%.0f drawn), frame %s "
+        "the z-buffer's | ratio zbuffer/hzb = %.2f (target >= 5)\n",
+        hz.median, hz.min, 100 * culled.stats.get("culled_share"),
+        culled.stats.get("triangles_drawn"), hzb_equal ? "equal to" : "DIFFERENT FROM",
+        v.median / hz.median);
+  }
 
   if (!args.json.empty()) {
     const size_t faces = scene.face_count();
@@ -168,6 +201,12 @@ int run(const Args& args) {
     j["ratio_llvmpipe_over_vsd"] = ratio;
     j["ratio_llvmpipe_draw_over_vsd"] = draw_ratio;
     j["agreement"] = agreement.fraction;
+    if (hzb) {
+      j["results"].push_back(result_json(args, "hzb", faces, hz, hzb_build_ms));
+      j["ratio_zbuffer_over_hzb"] = v.median / hz.median;
+      j["hzb_culled_share"] = culled.stats.get("culled_share");
+      j["hzb_frame_equal"] = hzb_equal;
+    }
     write_json(args.json, j);
   }
   return 0;
@@ -180,14 +219,15 @@ int main(int argc, char** argv) {
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
       "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--depth-only] "
-      "[--png OUT] [--profile-frames N]",
+      "[--hzb] [--png OUT] [--profile-frames N]",
       [&](Args& args) {
         args.frames = 20;
         args.mesh_optional = true;
         vsd::bench::parse_args(argc, argv, args,
                                {{{"--front-to-back", &args.front_to_back},
                                  {"--fill", &args.fill},
-                                 {"--depth-only", &args.depth_only}},
+                                 {"--depth-only", &args.depth_only},
+                                 {"--hzb", &args.hzb}},
                                 {{"--random-triangles", &args.random, 1},
                                  {"--triangle-area", &args.area, 1},
                                  {"--city", &args.city, 1}}});

@@ -34,8 +34,9 @@ for threads in 1 2; do
   "$build/bin/vsd_bench_mesa" --random-triangles 400000 --triangle-area 10 --depth-only \
     --width 1920 --height 1080 --frames 10 --threads "$threads" \
     --json "bench-results/zbuffer_vs_llvmpipe_random_depth_only_t$threads.json"
-  # The generated city (bench/city.hpp: 8 x 8 blocks, 3.2 million triangles) from street level.
-  "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 \
+  # The generated city (bench/city.hpp: 8 x 8 blocks, 3.2 million triangles) from street level,
+  # with the hierarchical z-buffer against the z-buffer too.
+  "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 --hzb \
     --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_city_t$threads.json"
 done
 "$build/bin/vsd" bench "$meshes/armadillo.off" --algo zbuffer --frames 30 --width 1920 --height 1080 \

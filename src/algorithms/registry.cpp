@@ -4,6 +4,7 @@
 #include "algorithms/abuffer/abuffer.hpp"
 #include "algorithms/bsp/bsp.hpp"
 #include "algorithms/depthsort/depthsort.hpp"
+#include "algorithms/hzb/hzb.hpp"
 #include "algorithms/raycast/raycast.hpp"
 #include "algorithms/scanline/scanline.hpp"
 #include "algorithms/warnock/warnock.hpp"
@@ -20,10 +21,10 @@ struct Entry {
   std::unique_ptr<Algorithm> (*make)();
 };
 
-constexpr Entry kEntries[] = {{zbuffer_info, make_zbuffer},     {raycast_info, make_raycast},
-                              {depthsort_info, make_depthsort}, {bsp_info, make_bsp},
-                              {scanline_info, make_scanline},   {warnock_info, make_warnock},
-                              {abuffer_info, make_abuffer}};
+constexpr Entry kEntries[] = {{zbuffer_info, make_zbuffer}, {hzb_info, make_hzb},
+                              {raycast_info, make_raycast}, {depthsort_info, make_depthsort},
+                              {bsp_info, make_bsp},         {scanline_info, make_scanline},
+                              {warnock_info, make_warnock}, {abuffer_info, make_abuffer}};
 
 }  // namespace
 

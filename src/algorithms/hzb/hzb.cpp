@@ -1,0 +1,293 @@
+// The hierarchical z-buffer.
+// This work is based on: N. Greene, M. Kass, G. Miller, "Hierarchical Z-Buffer Visibility",
+// SIGGRAPH 1993 — an object-space hierarchy walked front to back, each node's box tested against
+// a z-pyramid of the depth drawn so far (raster/z_pyramid), so one look-up culls a whole hidden
+// subtree before any of it is set up or rasterised (lecture notes 001 and 003).
+//
+// The hierarchy is the shared BVH over the scene's triangles (src/bvh), not an octree: its boxes
+// are tight around the triangles they hold (an octree's cells are not, and a triangle over
+// several cells is either split or referred to from each), it is built in parallel in a few
+// milliseconds per million triangles, and its near child is known from the split axis.
+//
+// Per frame:
+//  1. nothing is projected up front: each batch projects the vertices it is the first to use
+//     (Rasterizer::project_used), so most of a big scene's vertices are never looked at;
+//  2. the BVH is walked front to back; a node whose box is outside the picture is culled by the
+//     view, one whose box lies wholly behind the depth already drawn over its screen rectangle
+//     (ZPyramid::occluded, with the box's nearest depth) is culled with its whole subtree; the
+//     triangles of the leaves reached are gathered into batches, and each batch is rasterised,
+//     depth alone, into the frame's depth buffer, whose pyramid is then brought up to date over
+//     the tiles it drew into (batches grow as the walk goes on: the first, nearest, ones make the
+//     occluders that cull the most);
+//  3. each pixel's winner is resolved (Rasterizer::resolve). The batches' depth test keeps, of
+//     equal depths, the lowest primitive index (depth_test_lowest_id_tile_simd), which is the one
+//     the z-buffer keeps drawing in index order: the frame equals the z-buffer's bit for bit, ties
+//     included, since everything culled is strictly farther than what was drawn over it.
+#include "algorithms/hzb/hzb.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "bvh/bvh.hpp"
+#include "core/threads.hpp"
+#include "raster/depth_format.hpp"
+#include "raster/depth_test.hpp"
+#include "raster/depth_test_simd.hpp"
+#include "raster/rasterizer.hpp"
+#include "raster/triangle_input.hpp"
+#include "raster/z_pyramid.hpp"
+
+namespace vsd {
+
+namespace {
+
+// The batches are binned in 64 x 64 tiles, aligned with the pyramid's level 6, so each tile's
+// levels 1 to 6 are updated on its own thread; the resolve goes in bands of 32 lines.
+constexpr int kTileLog = 6, kTileSize = 1 << kTileLog, kBandHeight = 32;
+// Triangles per batch: the first small, so the nearest occluders are in the pyramid early; then
+// doubling, since each flush costs a set-up pass and a pyramid update.
+constexpr size_t kFirstBatch = 512, kMaxBatch = 8192;
+
+using Reversed = DepthTraits<DepthFormat::kReversedFloat32>;
+
+// A node's box as the view sees it: outside (culled by the view), or its screen rectangle
+// (pixels whose centres it may cover, widened by a pixel for the snapping) and the reversed-Z key
+// of its nearest point, rounded up a float step (triangles' keys are rounded to nearest); or
+// crossing the near plane, where it cannot be culled.
+struct BoxView {
+  enum Kind { kOutside, kOnScreen, kAcrossNear } kind;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  float key = 0;
+};
+
+class Hzb final : public Algorithm {
+ public:
+  Hzb() : Algorithm(hzb_info()) {}
+
+ private:
+  void build_scene(const Scene& scene) override {
+    scene_.build(scene, flatten(scene));
+    const auto& tris = scene_.triangles.triangles;
+    const auto& pos = scene_.triangles.flat.positions;
+    bvh_ = bvh::build_bvh(tris.size(), [&](size_t i) {
+      bvh::Box b;
+      for (int k = 0; k < 3; ++k) b.grow(pos[tris[i][k]]);
+      return b;
+    });
+    // Triangles under each node (nodes are depth first: children after their parent).
+    under_.assign(bvh_.nodes.size(), 0);
+    for (size_t i = bvh_.nodes.size(); i-- > 0;) {
+      const bvh::Node& n = bvh_.nodes[i];
+      under_[i] = n.count > 0 ? n.count : under_[i + 1] + under_[n.offset];
+    }
+  }
+
+  void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
+    const int w = view.width, h = view.height;
+    frame.reshape(w, h);
+    size_t culled = 0;
+    std::vector<uint8_t> drawn;
+    RasterInput input = scene_.culled_input(view.camera, options.cull, drawn, culled);
+    tbb::task_arena& arena = arena_(options.threads);
+    Counts counts;
+    arena.execute([&] {
+      raster_.project_none(input);
+      walk(view, input, counts);
+      // Step 3: each pixel's winner resolved, in bands of rows.
+      const int bands = (h + kBandHeight - 1) / kBandHeight;
+      band_covered_.assign(size_t(bands), 0);
+      tbb::parallel_for(0, bands, [&](int band) {
+        const TileRect r{0, band * kBandHeight, w, std::min(h, (band + 1) * kBandHeight)};
+        band_covered_[size_t(band)] = raster_.resolve(
+            view, scene_.planes, r, winner_.data() + frame.pixel(0, r.y0), size_t(w), frame);
+      });
+    });
+    uint64_t covered = 0;
+    for (const uint64_t c : band_covered_) covered += c;
+    Stats& s = frame.stats;
+    scene_.set_stats(s, culled, raster_.counts());
+    const double triangles = double(scene_.triangles.triangles.size());
+    s.set("pixels_covered", double(covered));
+    s.set("fragments_tested", double(counts.depth.tested));
+    s.set("fragments_written", double(counts.depth.written));
+    s.set("nodes_tested", double(counts.tested));
+    s.set("nodes_culled_occluded", double(counts.occluded));
+    s.set("nodes_culled_view", double(counts.outside));
+    s.set("triangles_drawn", double(visible_.size()));
+    s.set("triangles_culled_occluded", double(counts.triangles_occluded));
+    s.set("triangles_culled_view", double(counts.triangles_outside));
+    s.set("culled_share", triangles > 0 ? (triangles - double(visible_.size())) / triangles : 0.0);
+    s.set("batches", double(counts.batches));
+  }
+
+  struct Counts {
+    DepthTestCounts depth;  // fragments, over the batches
+    uint64_t tested = 0, occluded = 0, outside = 0, batches = 0;
+    uint64_t triangles_occluded = 0, triangles_outside = 0;
+  };
+
+  // Step 2: the walk, front to back, with its batches drawn as it goes.
+  void walk(const View& view, const RasterInput& input, Counts& counts) {
+    const int w = view.width, h = view.height;
+    depth_.assign(size_t(w) * size_t(h), Reversed::kClear);
+    winner_.assign(depth_.size(), -1);
+    pyramid_.reset(depth_.data(), w, h);
+    visible_.clear();
+    if (bvh_.nodes.empty()) return;
+    const Viewport vp(view, true);
+    const glm::dmat4 mvp = projection_matrix(view.camera, double(w) / h) * view_matrix(view.camera);
+    const bool perspective = view.camera.projection == Projection::kPerspective;
+    const glm::dvec3 eye(view.camera.eye),
+        forward = glm::normalize(glm::dvec3(view.camera.target) - eye);
+    size_t batch_begin = 0, batch_limit = kFirstBatch;
+    std::vector<uint32_t> stack{0};
+    while (!stack.empty()) {
+      const uint32_t index = stack.back();
+      stack.pop_back();
+      const bvh::Node& node = bvh_.nodes[index];
+      ++counts.tested;
+      const BoxView box = view_of(node, vp, mvp, w, h);
+      if (box.kind == BoxView::kOutside) {
+        ++counts.outside, counts.triangles_outside += under_[index];
+        continue;
+      }
+      if (box.kind == BoxView::kOnScreen &&
+          pyramid_.occluded(box.x0, box.y0, box.x1, box.y1, box.key)) {
+        ++counts.occluded, counts.triangles_occluded += under_[index];
+        continue;
+      }
+      if (node.count > 0) {
+        for (uint32_t k = 0; k < node.count; ++k) visible_.push_back(bvh_.order[node.offset + k]);
+        if (visible_.size() - batch_begin >= batch_limit) {
+          draw_batch(view, input, batch_begin, counts);
+          batch_begin = visible_.size();
+          batch_limit = std::min(kMaxBatch, 2 * batch_limit);
+        }
+        continue;
+      }
+      // The nearer child is visited first: on the eye's side of the split (perspective), or
+      // first along the view direction (orthographic).
+      const uint32_t left = index + 1, right = node.offset;
+      const int axis = node.axis;
+      const auto centre = [&](uint32_t i) {
+        const bvh::Node& c = bvh_.nodes[i];
+        return 0.5 * (double(c.box[axis]) + double(c.box[axis + 3]));
+      };
+      const bool left_first =
+          perspective ? std::abs(centre(left) - eye[axis]) <= std::abs(centre(right) - eye[axis])
+                      : forward[axis] >= 0;
+      stack.push_back(left_first ? right : left);
+      stack.push_back(left_first ? left : right);
+    }
+    if (visible_.size() > batch_begin) draw_batch(view, input, batch_begin, counts);
+  }
+
+  // Rasterises visible_[begin..] into depth_ and winner_ and updates the pyramid over the tiles
+  // drawn into.
+  void draw_batch(const View& view, const RasterInput& input, size_t begin, Counts& counts) {
+    ++counts.batches;
+    RasterInput batch = input;
+    batch.order = std::span<const uint32_t>(visible_).subspan(begin);
+    raster_.project_used(view, batch, true);
+    raster_.setup_primitives(view, batch, kTileSize, kTileSize, true);
+    const int w = view.width;
+    const size_t pixels = depth_.size();
+    std::vector<uint8_t>& touched = touched_;
+    touched.assign(size_t(raster_.tiles()), 0);
+    tile_counts_.assign(size_t(raster_.tiles()), DepthTestCounts{});
+    tbb::parallel_for(0, raster_.tiles(), [&](int tile) {
+      if (raster_.tile_triangles(tile) == 0) return;
+      touched[size_t(tile)] = 1;
+      const TileRect r = raster_.tile(tile);
+      const DepthBuffers<float> b{depth_.data(), winner_.data(), nullptr, 0, 0, w, pixels};
+      depth_test_lowest_id_tile_simd(raster_, tile, r, b, tile_counts_[size_t(tile)]);
+      pyramid_.update_levels(r.x0, r.y0, r.x1, r.y1, 1, kTileLog);
+    });
+    for (const DepthTestCounts& c : tile_counts_) {
+      counts.depth.tested += c.tested, counts.depth.written += c.written;
+    }
+    // The levels above the tiles', over the tiles drawn into.
+    int x0 = view.width, y0 = view.height, x1 = 0, y1 = 0;
+    for (int t = 0; t < raster_.tiles(); ++t) {
+      if (!touched[size_t(t)]) continue;
+      const TileRect r = raster_.tile(t);
+      x0 = std::min(x0, r.x0), y0 = std::min(y0, r.y0);
+      x1 = std::max(x1, r.x1), y1 = std::max(y1, r.y1);
+    }
+    pyramid_.update_levels(x0, y0, x1, y1, kTileLog + 1, pyramid_.levels());
+  }
+
+  // The node's box projected: its eight corners through the view's matrix, in double.
+  static BoxView view_of(const bvh::Node& node, const Viewport& vp, const glm::dmat4& mvp, int w,
+                         int h) {
+    double sx0 = std::numeric_limits<double>::infinity(), sy0 = sx0, sx1 = -sx0, sy1 = -sx0;
+    double d_lo = std::numeric_limits<double>::infinity(), d_hi = -d_lo;
+    // The corner at the box's low end, and the steps to the others along each axis (the matrix's
+    // columns scaled): clip space is affine in the position.
+    const glm::dvec4 c0 = mvp * glm::dvec4(node.box[0], node.box[1], node.box[2], 1.0);
+    const glm::dvec4 step[3] = {mvp[0] * (double(node.box[3]) - node.box[0]),
+                                mvp[1] * (double(node.box[4]) - node.box[1]),
+                                mvp[2] * (double(node.box[5]) - node.box[2])};
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec4 c = c0 + (k & 1 ? step[0] : glm::dvec4(0.0)) +
+                           (k & 2 ? step[1] : glm::dvec4(0.0)) +
+                           (k & 4 ? step[2] : glm::dvec4(0.0));
+      const double d = vp.depth_of(c);
+      d_lo = std::min(d_lo, d), d_hi = std::max(d_hi, d);
+      if (!(c.w > 0)) continue;
+      const double sx = (c.x / c.w * 0.5 + 0.5) * w, sy = (0.5 - c.y / c.w * 0.5) * h;
+      sx0 = std::min(sx0, sx), sx1 = std::max(sx1, sx);
+      sy0 = std::min(sy0, sy), sy1 = std::max(sy1, sy);
+    }
+    if (!(d_hi >= vp.near) || !(d_lo <= vp.far)) return {BoxView::kOutside};
+    if (!(d_lo > vp.near)) return {BoxView::kAcrossNear};
+    // Pixel x's centre x + 0.5 within [sx0, sx1], a pixel wider each way.
+    BoxView b{BoxView::kOnScreen};
+    b.x0 = int(std::max(-1.0, std::floor(sx0 - 0.5))) - 1;
+    b.x1 = int(std::min(double(w), std::ceil(sx1 - 0.5))) + 1;
+    b.y0 = int(std::max(-1.0, std::floor(sy0 - 0.5))) - 1;
+    b.y1 = int(std::min(double(h), std::ceil(sy1 - 0.5))) + 1;
+    if (b.x1 < 0 || b.y1 < 0 || b.x0 >= w || b.y0 >= h) return {BoxView::kOutside};
+    const float key = float(vp.depth_key(d_lo));
+    b.key = std::nextafter(key, std::numeric_limits<float>::infinity());
+    return b;
+  }
+
+  RasterScene scene_;
+  bvh::Bvh bvh_;
+  std::vector<uint32_t> under_;  // triangles under each node
+  Rasterizer raster_;
+  std::vector<float> depth_;     // the walk's depth buffer, the pyramid's level 0
+  std::vector<int32_t> winner_;  // each pixel's nearest primitive (the lowest of equals)
+  ZPyramid pyramid_;
+  std::vector<uint32_t> visible_;             // triangles drawn, in the walk's order
+  std::vector<uint8_t> touched_;              // per tile of a batch
+  std::vector<DepthTestCounts> tile_counts_;  // per tile of a batch
+  std::vector<uint64_t> band_covered_;        // per band of the resolve
+  ArenaCache arena_;
+};
+
+}  // namespace
+
+const AlgorithmInfo& hzb_info() {
+  static const AlgorithmInfo info = [] {
+    AlgorithmInfo i{"hzb",
+                    "hierarchical z-buffer: a BVH walked front to back, its boxes tested against a "
+                    "z-pyramid, what survives rasterised (Greene, Kass, Miller 1993)",
+                    {}};
+    i.capabilities.depth_formats = {DepthFormat::kReversedFloat32};
+    // The frame's 12, the walk's depth and winner buffers 8, the pyramid's levels 4/3 more.
+    i.capabilities.bytes_per_pixel = 22;
+    return i;
+  }();
+  return info;
+}
+
+std::unique_ptr<Algorithm> make_hzb() { return std::make_unique<Hzb>(); }
+
+}  // namespace vsd

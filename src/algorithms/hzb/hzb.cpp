@@ -6,13 +6,15 @@
 //
 // The hierarchy is the shared BVH over the scene's triangles (src/bvh), not an octree: its boxes
 // are tight around the triangles they hold (an octree's cells are not, and a triangle over
-// several cells is either split or referred to from each), it is built in parallel in a few
-// milliseconds per million triangles, and its near child is known from the split axis.
+// several cells is either split or referred to from each) and it is built in parallel, about
+// 0.2 s per million triangles. It is walked collapsed to 8-wide nodes (bvh/wide_bvh): a node's
+// eight child boxes lie side by side in four cache lines, each tested at its parent (a culled
+// child is never read), the open ones visited nearest first.
 //
 // Per frame:
 //  1. nothing is projected up front: each batch projects the vertices it is the first to use
 //     (Rasterizer::project_used), so most of a big scene's vertices are never looked at;
-//  2. the BVH is walked front to back; a node whose box is outside the picture is culled by the
+//  2. the tree is walked front to back; a node whose box is outside the picture is culled by the
 //     view, one whose box lies wholly behind the depth already drawn over its screen rectangle
 //     (ZPyramid::occluded, with the box's nearest depth) is culled with its whole subtree; the
 //     triangles of the leaves reached are gathered into batches, and each batch is rasterised,
@@ -34,6 +36,7 @@
 #include <tbb/task_arena.h>
 
 #include "bvh/bvh.hpp"
+#include "bvh/wide_bvh.hpp"
 #include "core/threads.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
@@ -63,6 +66,7 @@ struct BoxView {
   enum Kind { kOutside, kOnScreen, kAcrossNear } kind;
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
   float key = 0;
+  double near = 0;  // the view-axis depth of its nearest corner
 };
 
 class Hzb final : public Algorithm {
@@ -79,12 +83,16 @@ class Hzb final : public Algorithm {
       for (int k = 0; k < 3; ++k) b.grow(pos[tris[i][k]]);
       return b;
     });
-    // Triangles under each node (nodes are depth first: children after their parent).
-    under_.assign(bvh_.nodes.size(), 0);
-    for (size_t i = bvh_.nodes.size(); i-- > 0;) {
-      const bvh::Node& n = bvh_.nodes[i];
-      under_[i] = n.count > 0 ? n.count : under_[i + 1] + under_[n.offset];
+    wide_ = bvh::collapse(bvh_);
+    // Triangles under each wide node (children come after their parent).
+    under_.assign(wide_.nodes.size(), 0);
+    for (size_t i = wide_.nodes.size(); i-- > 0;) {
+      for (const uint32_t ref : wide_.nodes[i].child) under_[i] += under(ref);
     }
+  }
+
+  uint32_t under(uint32_t ref) const {
+    return ref == bvh::kEmptyRef ? 0 : bvh::is_leaf(ref) ? bvh::leaf_count(ref) : under_[ref];
   }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
@@ -138,51 +146,56 @@ class Hzb final : public Algorithm {
     winner_.assign(depth_.size(), -1);
     pyramid_.reset(depth_.data(), w, h);
     visible_.clear();
-    if (bvh_.nodes.empty()) return;
+    if (wide_.nodes.empty()) return;
     const Viewport vp(view, true);
     const glm::dmat4 mvp = projection_matrix(view.camera, double(w) / h) * view_matrix(view.camera);
-    const bool perspective = view.camera.projection == Projection::kPerspective;
-    const glm::dvec3 eye(view.camera.eye),
-        forward = glm::normalize(glm::dvec3(view.camera.target) - eye);
     size_t batch_begin = 0, batch_limit = kFirstBatch;
     std::vector<uint32_t> stack{0};
     while (!stack.empty()) {
-      const uint32_t index = stack.back();
+      const bvh::WideNode& node = wide_.nodes[stack.back()];
       stack.pop_back();
-      const bvh::Node& node = bvh_.nodes[index];
-      ++counts.tested;
-      const BoxView box = view_of(node, vp, mvp, w, h);
-      if (box.kind == BoxView::kOutside) {
-        ++counts.outside, counts.triangles_outside += under_[index];
-        continue;
-      }
-      if (box.kind == BoxView::kOnScreen &&
-          pyramid_.occluded(box.x0, box.y0, box.x1, box.y1, box.key)) {
-        ++counts.occluded, counts.triangles_occluded += under_[index];
-        continue;
-      }
-      if (node.count > 0) {
-        for (uint32_t k = 0; k < node.count; ++k) visible_.push_back(bvh_.order[node.offset + k]);
+      // Each child's box tested here, at its parent (a culled child is never read); the inner
+      // children left are visited nearest first.
+      struct Open {
+        double near;
+        uint32_t node;
+      } open[bvh::kWidth];
+      int opened = 0;
+      for (int i = 0; i < bvh::kWidth; ++i) {
+        const uint32_t ref = node.child[i];
+        if (ref == bvh::kEmptyRef) continue;
+        ++counts.tested;
+        const float box[6] = {node.box[0][i], node.box[1][i], node.box[2][i],
+                              node.box[3][i], node.box[4][i], node.box[5][i]};
+        const BoxView b = view_of(box, vp, mvp, w, h);
+        if (b.kind == BoxView::kOutside) {
+          ++counts.outside, counts.triangles_outside += under(ref);
+          continue;
+        }
+        if (b.kind == BoxView::kOnScreen && pyramid_.occluded(b.x0, b.y0, b.x1, b.y1, b.key)) {
+          ++counts.occluded, counts.triangles_occluded += under(ref);
+          continue;
+        }
+        if (!bvh::is_leaf(ref)) {
+          open[opened++] = {b.near, ref};
+          continue;
+        }
+        const uint32_t first = bvh::leaf_first(ref);
+        for (uint32_t k = 0; k < bvh::leaf_count(ref); ++k) {
+          visible_.push_back(bvh_.order[first + k]);
+        }
         if (visible_.size() - batch_begin >= batch_limit) {
           draw_batch(view, input, batch_begin, counts);
           batch_begin = visible_.size();
           batch_limit = std::min(kMaxBatch, 2 * batch_limit);
         }
-        continue;
       }
-      // The nearer child is visited first: on the eye's side of the split (perspective), or
-      // first along the view direction (orthographic).
-      const uint32_t left = index + 1, right = node.offset;
-      const int axis = node.axis;
-      const auto centre = [&](uint32_t i) {
-        const bvh::Node& c = bvh_.nodes[i];
-        return 0.5 * (double(c.box[axis]) + double(c.box[axis + 3]));
-      };
-      const bool left_first =
-          perspective ? std::abs(centre(left) - eye[axis]) <= std::abs(centre(right) - eye[axis])
-                      : forward[axis] >= 0;
-      stack.push_back(left_first ? right : left);
-      stack.push_back(left_first ? left : right);
+      // Farthest pushed first, so the nearest is walked next (an insertion sort of at most 8).
+      for (int k = 1; k < opened; ++k) {
+        for (int j = k; j > 0 && open[j - 1].near < open[j].near; --j)
+          std::swap(open[j - 1], open[j]);
+      }
+      for (int k = 0; k < opened; ++k) stack.push_back(open[k].node);
     }
     if (visible_.size() > batch_begin) draw_batch(view, input, batch_begin, counts);
   }
@@ -222,17 +235,18 @@ class Hzb final : public Algorithm {
     pyramid_.update_levels(x0, y0, x1, y1, kTileLog + 1, pyramid_.levels());
   }
 
-  // The node's box projected: its eight corners through the view's matrix, in double.
-  static BoxView view_of(const bvh::Node& node, const Viewport& vp, const glm::dmat4& mvp, int w,
+  // A box (min x, y, z, max x, y, z) projected: its eight corners through the view's matrix, in
+  // double.
+  static BoxView view_of(const float (&box)[6], const Viewport& vp, const glm::dmat4& mvp, int w,
                          int h) {
     double sx0 = std::numeric_limits<double>::infinity(), sy0 = sx0, sx1 = -sx0, sy1 = -sx0;
     double d_lo = std::numeric_limits<double>::infinity(), d_hi = -d_lo;
     // The corner at the box's low end, and the steps to the others along each axis (the matrix's
     // columns scaled): clip space is affine in the position.
-    const glm::dvec4 c0 = mvp * glm::dvec4(node.box[0], node.box[1], node.box[2], 1.0);
-    const glm::dvec4 step[3] = {mvp[0] * (double(node.box[3]) - node.box[0]),
-                                mvp[1] * (double(node.box[4]) - node.box[1]),
-                                mvp[2] * (double(node.box[5]) - node.box[2])};
+    const glm::dvec4 c0 = mvp * glm::dvec4(box[0], box[1], box[2], 1.0);
+    const glm::dvec4 step[3] = {mvp[0] * (double(box[3]) - box[0]),
+                                mvp[1] * (double(box[4]) - box[1]),
+                                mvp[2] * (double(box[5]) - box[2])};
     for (int k = 0; k < 8; ++k) {
       const glm::dvec4 c = c0 + (k & 1 ? step[0] : glm::dvec4(0.0)) +
                            (k & 2 ? step[1] : glm::dvec4(0.0)) +
@@ -248,6 +262,7 @@ class Hzb final : public Algorithm {
     if (!(d_lo > vp.near)) return {BoxView::kAcrossNear};
     // Pixel x's centre x + 0.5 within [sx0, sx1], a pixel wider each way.
     BoxView b{BoxView::kOnScreen};
+    b.near = d_lo;
     b.x0 = int(std::max(-1.0, std::floor(sx0 - 0.5))) - 1;
     b.x1 = int(std::min(double(w), std::ceil(sx1 - 0.5))) + 1;
     b.y0 = int(std::max(-1.0, std::floor(sy0 - 0.5))) - 1;
@@ -259,8 +274,9 @@ class Hzb final : public Algorithm {
   }
 
   RasterScene scene_;
-  bvh::Bvh bvh_;
-  std::vector<uint32_t> under_;  // triangles under each node
+  bvh::Bvh bvh_;                 // its leaf order maps leaves to triangles
+  bvh::WideBvh wide_;            // the tree walked
+  std::vector<uint32_t> under_;  // triangles under each wide node
   Rasterizer raster_;
   std::vector<float> depth_;     // the walk's depth buffer, the pyramid's level 0
   std::vector<int32_t> winner_;  // each pixel's nearest primitive (the lowest of equals)

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "explain/legend.hpp"
+#include "png_util.hpp"
 #include "raster/z_pyramid.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
@@ -122,6 +124,34 @@ TEST(Hzb, CullsWhatTheWallHidesAndDrawsTheZBuffersFrame) {
   // 400 boxes of 12 triangles behind the wall: nearly all culled before they are set up.
   EXPECT_GE(f.stats.get("triangles_culled_occluded"), 0.9 * 400 * 12) << f.stats.get("batches");
   EXPECT_LT(f.stats.get("triangles_drawn"), 0.15 * f.stats.get("triangles"));
+}
+
+// --explain: culled.png is hot only where something was drawn (the pyramid culls nothing over a
+// pixel still clear), over a good part of the wall; pyramid.png has the picture's size.
+class HzbExplain : public test::ScratchDirTest {};
+
+TEST_F(HzbExplain, CulledBoxesLieBehindWhatWasDrawn) {
+  const Scene s = wall_and_boxes();
+  const View v = facing_the_wall(160, 120);
+  RenderOptions o;
+  o.explain_dir = dir_.string();
+  const Frame f = test::render_with("hzb", s, v, o);
+  const int top = explain_header_height(160);
+  const test::Png culled = test::read_png(dir_ / "culled.png");
+  ASSERT_EQ(culled.width, 160);
+  const Rgba8 none = culled.color[size_t(top) * 160];  // the corner: no box culled there
+  int hot = 0;
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 0; x < 160; ++x) {
+      const Rgba8 c = culled.color[size_t(top + y) * 160 + size_t(x)];
+      if (c.r == none.r && c.g == none.g && c.b == none.b) continue;
+      ++hot;
+      const int32_t face = f.face[f.pixel(x, y)];
+      ASSERT_GE(face, 0) << x << "," << y;  // something nearer hides what was culled
+    }
+  }
+  EXPECT_GT(hot, 160 * 120 / 10);
+  EXPECT_EQ(test::read_png(dir_ / "pyramid.png").width, 160);
 }
 
 TEST(Hzb, FramesEqualTheZBuffersOnTheDefaultScene) {

@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -38,12 +39,14 @@
 #include "bvh/bvh.hpp"
 #include "bvh/wide_bvh.hpp"
 #include "core/threads.hpp"
+#include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
 #include "raster/depth_test.hpp"
 #include "raster/depth_test_simd.hpp"
 #include "raster/rasterizer.hpp"
 #include "raster/triangle_input.hpp"
 #include "raster/z_pyramid.hpp"
+#include "vsd/io.hpp"
 
 namespace vsd {
 
@@ -105,7 +108,8 @@ class Hzb final : public Algorithm {
     Counts counts;
     arena.execute([&] {
       raster_.project_none(input);
-      walk(view, input, counts);
+      culled_rects_.clear();
+      walk(view, input, counts, !options.explain_dir.empty());
       // Step 3: each pixel's winner resolved, in bands of rows.
       const int bands = (h + kBandHeight - 1) / kBandHeight;
       band_covered_.assign(size_t(bands), 0);
@@ -131,6 +135,44 @@ class Hzb final : public Algorithm {
     s.set("triangles_culled_view", double(counts.triangles_outside));
     s.set("culled_share", triangles > 0 ? (triangles - double(visible_.size())) / triangles : 0.0);
     s.set("batches", double(counts.batches));
+    if (!options.explain_dir.empty()) explain(options.explain_dir, view);
+  }
+
+  // culled.png: how many boxes were culled as hidden over each pixel (where the pyramid saved
+  // work); pyramid.png: the pyramid's level 4, the farthest depth over each 16 x 16 pixels.
+  void explain(const std::string& dir, const View& view) const {
+    make_explain_folder(dir);
+    const int w = view.width, h = view.height;
+    std::vector<uint32_t> culled(size_t(w) * size_t(h), 0);
+    uint32_t most = 0;
+    for (const TileRect& r : culled_rects_) {
+      for (int y = std::max(r.y0, 0); y <= std::min(r.y1, h - 1); ++y) {
+        for (int x = std::max(r.x0, 0); x <= std::min(r.x1, w - 1); ++x) {
+          most = std::max(most, ++culled[size_t(y) * size_t(w) + size_t(x)]);
+        }
+      }
+    }
+    write_png(dir + "/culled.png",
+              heatmap_picture(w, h, culled, most,
+                              {"hierarchical z-buffer: boxes culled as hidden over each pixel",
+                               "boxes culled (whole subtrees, before any of them was set up)",
+                               "0: no box culled there"}));
+    const int level = std::min(4, pyramid_.levels());
+    std::vector<double> farthest(culled.size());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const float key = pyramid_.at(level, x >> level, y >> level);
+        farthest[size_t(y) * size_t(w) + size_t(x)] =
+            std::isfinite(key) ? double(key) : std::numeric_limits<double>::infinity();
+      }
+    }
+    write_png(dir + "/pyramid.png",
+              gray_picture(w, h, farthest,
+                           {"z-pyramid level " + std::to_string(level) +
+                                ": the farthest depth drawn over each cell, near = white",
+                            "1 - window z (reversed-Z)",
+                            "a pixel of the cell still clear: it hides nothing"},
+                           {false, true}));
   }
 
   struct Counts {
@@ -140,7 +182,8 @@ class Hzb final : public Algorithm {
   };
 
   // Step 2: the walk, front to back, with its batches drawn as it goes.
-  void walk(const View& view, const RasterInput& input, Counts& counts) {
+  // With `keep_culled`, the screen rectangles of the boxes culled as hidden go to culled_rects_.
+  void walk(const View& view, const RasterInput& input, Counts& counts, bool keep_culled) {
     const int w = view.width, h = view.height;
     depth_.assign(size_t(w) * size_t(h), Reversed::kClear);
     winner_.assign(depth_.size(), -1);
@@ -174,6 +217,7 @@ class Hzb final : public Algorithm {
         }
         if (b.kind == BoxView::kOnScreen && pyramid_.occluded(b.x0, b.y0, b.x1, b.y1, b.key)) {
           ++counts.occluded, counts.triangles_occluded += under(ref);
+          if (keep_culled) culled_rects_.push_back({b.x0, b.y0, b.x1, b.y1});
           continue;
         }
         if (!bvh::is_leaf(ref)) {
@@ -285,6 +329,7 @@ class Hzb final : public Algorithm {
   std::vector<uint8_t> touched_;              // per tile of a batch
   std::vector<DepthTestCounts> tile_counts_;  // per tile of a batch
   std::vector<uint64_t> band_covered_;        // per band of the resolve
+  std::vector<TileRect> culled_rects_;        // for the explain pictures (inclusive)
   ArenaCache arena_;
 };
 

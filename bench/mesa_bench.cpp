@@ -13,7 +13,8 @@
 // writes masked off, each read back as depth only; agreement is then on depth.
 // --hzb times vsd's hierarchical z-buffer too, in turn with the z-buffer, checks that its frame is
 // the z-buffer's bit for bit and prints zbuffer/hzb (the speed-up occlusion culling gives) and the
-// share of triangles it culled; --profile-frames then renders hzb frames.
+// share of triangles it culled, with temporal coherence (the frame after one of the same view) and
+// without; --profile-frames then renders hzb frames.
 // --profile-frames N renders N more vsd frames alone after the race, for a profiler.
 //
 // Each side is timed to its ids and depth in memory: vsd's render, llvmpipe's draw, glFinish and
@@ -108,7 +109,9 @@ int run(const Args& args) {
   // draw (with glFinish) is timed alone too.
   std::vector<uint32_t> mesa_ids(size_t(args.width) * size_t(args.height));
   std::vector<float> mesa_z(mesa_ids.size());
-  std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms, hzb_ms;
+  std::vector<double> vsd_ms, mesa_ms, mesa_draw_ms, hzb_ms, hzb_cold_ms;
+  vsd::RenderOptions cold = options;  // hzb without the last frame's triangles drawn first
+  cold.params["coherence"] = "off";
   auto mesa_frame = [&](bool timed) {
     const auto t0 = Clock::now();
     mesa.draw();
@@ -153,7 +156,10 @@ int run(const Args& args) {
     }
     if (hzb) {
       start = Clock::now();
-      hzb->render(view, options, culled);
+      hzb->render(view, cold, culled);
+      hzb_cold_ms.push_back(ms_since(start));
+      start = Clock::now();
+      hzb->render(view, options, culled);  // after a frame of the same view
       hzb_ms.push_back(ms_since(start));
     }
   }
@@ -180,14 +186,16 @@ int run(const Args& args) {
       "(min %.3f), draw+finish alone %.3f ms | ratio llvmpipe/vsd = %.2f (draw alone: %.2f; "
       ">1 means vsd is faster)\n",
       v.median, v.min, m.median, m.min, md.median, ratio, draw_ratio);
-  const Timing hz = hzb ? vsd::bench::summarise(hzb_ms) : Timing{};
+  const Timing hz = hzb ? vsd::bench::summarise(hzb_ms) : Timing{},
+               hc = hzb ? vsd::bench::summarise(hzb_cold_ms) : Timing{};
   if (hzb) {
     std::printf(
         "vsd hzb median %.3f ms (min %.3f), %.2f%% of the triangles culled (%.0f drawn), frame %s "
-        "the z-buffer's | ratio zbuffer/hzb = %.2f (target >= 5)\n",
+        "the z-buffer's | ratio zbuffer/hzb = %.2f (target >= 5); without temporal coherence "
+        "(coherence=off) %.3f ms, ratio %.2f\n",
         hz.median, hz.min, 100 * culled.stats.get("culled_share"),
         culled.stats.get("triangles_drawn"), hzb_equal ? "equal to" : "DIFFERENT FROM",
-        v.median / hz.median);
+        v.median / hz.median, hc.median, v.median / hc.median);
   }
 
   if (!args.json.empty()) {
@@ -204,6 +212,7 @@ int run(const Args& args) {
     if (hzb) {
       j["results"].push_back(result_json(args, "hzb", faces, hz, hzb_build_ms));
       j["ratio_zbuffer_over_hzb"] = v.median / hz.median;
+      j["ratio_zbuffer_over_hzb_without_coherence"] = v.median / hc.median;
       j["hzb_culled_share"] = culled.stats.get("culled_share");
       j["hzb_frame_equal"] = hzb_equal;
     }

@@ -126,6 +126,33 @@ TEST(Hzb, CullsWhatTheWallHidesAndDrawsTheZBuffersFrame) {
   EXPECT_LT(f.stats.get("triangles_drawn"), 0.15 * f.stats.get("triangles"));
 }
 
+// Temporal coherence: after a frame of the same view, the last frame's winners are drawn first and
+// no more triangles than the first frame's; with it off, or after another view, the frame is the
+// same.
+TEST(Hzb, TheLastFramesTrianglesFirstChangeNothingButTheWork) {
+  const Scene s = wall_and_boxes();
+  View oblique = facing_the_wall(400, 300);
+  oblique.camera.eye = {9, 3, 10};
+  auto zb = make_algorithm("zbuffer"), hzb = make_algorithm("hzb");
+  zb->build(s);
+  hzb->build(s);
+  RenderOptions off;
+  off.params["coherence"] = "off";
+  const Frame first = hzb->render(facing_the_wall(400, 300), {});
+  EXPECT_EQ(first.stats.get("triangles_from_previous_frame"), 0);
+  for (const View& v : {facing_the_wall(400, 300), oblique, oblique, facing_the_wall(400, 300)}) {
+    const Frame want = zb->render(v, {}), on = hzb->render(v, {}), cold = hzb->render(v, off);
+    EXPECT_EQ(on.face, want.face);
+    EXPECT_EQ(cold.face, want.face);
+    EXPECT_EQ(std::memcmp(on.depth.data(), want.depth.data(), want.depth.size() * sizeof(float)),
+              0);
+    EXPECT_GT(on.stats.get("triangles_from_previous_frame"), 0);
+    EXPECT_EQ(cold.stats.get("triangles_from_previous_frame"), 0);
+  }
+  const Frame again = hzb->render(facing_the_wall(400, 300), {});
+  EXPECT_LE(again.stats.get("triangles_drawn"), first.stats.get("triangles_drawn"));
+}
+
 // --explain: culled.png is hot only where something was drawn (the pyramid culls nothing over a
 // pixel still clear), over a good part of the wall; pyramid.png has the picture's size.
 class HzbExplain : public test::ScratchDirTest {};

@@ -28,6 +28,8 @@
 #include "algorithms/hzb/hzb.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -87,6 +89,7 @@ class Hzb final : public Algorithm {
       return b;
     });
     wide_ = bvh::collapse(bvh_);
+    previous_.clear();
     // Triangles under each wide node (children come after their parent).
     under_.assign(wide_.nodes.size(), 0);
     for (size_t i = wide_.nodes.size(); i-- > 0;) {
@@ -96,6 +99,39 @@ class Hzb final : public Algorithm {
 
   uint32_t under(uint32_t ref) const {
     return ref == bvh::kEmptyRef ? 0 : bvh::is_leaf(ref) ? bvh::leaf_count(ref) : under_[ref];
+  }
+
+  // Marks triangle t drawn this frame; false if it was already (drawn first from the last frame).
+  bool mark_drawn(uint32_t t) {
+    uint64_t& word = drawn_[t / 64];
+    const uint64_t bit = uint64_t(1) << (t % 64);
+    const bool fresh = (word & bit) == 0;
+    word |= bit;
+    return fresh;
+  }
+
+  // previous_: every triangle that won a pixel of this frame, for the next one.
+  void keep_winners() {
+    const size_t words = drawn_.size();
+    if (won_.size() != words) won_ = std::vector<std::atomic<uint64_t>>(words);
+    for (auto& w : won_) w.store(0, std::memory_order_relaxed);
+    const size_t pixels = winner_.size();
+    tbb::parallel_for(size_t(0), pixels, size_t(1) << 15, [&](size_t begin) {
+      const size_t end = std::min(pixels, begin + (size_t(1) << 15));
+      int32_t last = -1;  // runs of one winner are common
+      for (size_t i = begin; i < end; ++i) {
+        const int32_t p = winner_[i];
+        if (p < 0 || p == last) continue;
+        last = p;
+        won_[size_t(p) / 64].fetch_or(uint64_t(1) << (p % 64), std::memory_order_relaxed);
+      }
+    });
+    previous_.clear();
+    for (size_t k = 0; k < words; ++k) {
+      for (uint64_t bits = won_[k].load(std::memory_order_relaxed); bits != 0; bits &= bits - 1) {
+        previous_.push_back(uint32_t(k * 64 + size_t(std::countr_zero(bits))));
+      }
+    }
   }
 
   void render_frame(const View& view, const RenderOptions& options, Frame& frame) override {
@@ -109,7 +145,7 @@ class Hzb final : public Algorithm {
     arena.execute([&] {
       raster_.project_none(input);
       culled_rects_.clear();
-      walk(view, input, counts, !options.explain_dir.empty());
+      walk(view, input, counts, !options.explain_dir.empty(), option(options, "coherence") == "on");
       // Step 3: each pixel's winner resolved, in bands of rows.
       const int bands = (h + kBandHeight - 1) / kBandHeight;
       band_covered_.assign(size_t(bands), 0);
@@ -121,6 +157,7 @@ class Hzb final : public Algorithm {
     });
     uint64_t covered = 0;
     for (const uint64_t c : band_covered_) covered += c;
+    arena.execute([&] { keep_winners(); });
     Stats& s = frame.stats;
     scene_.set_stats(s, culled, raster_.counts());
     const double triangles = double(scene_.triangles.triangles.size());
@@ -135,6 +172,7 @@ class Hzb final : public Algorithm {
     s.set("triangles_culled_view", double(counts.triangles_outside));
     s.set("culled_share", triangles > 0 ? (triangles - double(visible_.size())) / triangles : 0.0);
     s.set("batches", double(counts.batches));
+    s.set("triangles_from_previous_frame", double(counts.from_previous));
     if (!options.explain_dir.empty()) explain(options.explain_dir, view);
   }
 
@@ -177,22 +215,33 @@ class Hzb final : public Algorithm {
 
   struct Counts {
     DepthTestCounts depth;  // fragments, over the batches
-    uint64_t tested = 0, occluded = 0, outside = 0, batches = 0;
+    uint64_t tested = 0, occluded = 0, outside = 0, batches = 0, from_previous = 0;
     uint64_t triangles_occluded = 0, triangles_outside = 0;
   };
 
   // Step 2: the walk, front to back, with its batches drawn as it goes.
   // With `keep_culled`, the screen rectangles of the boxes culled as hidden go to culled_rects_.
-  void walk(const View& view, const RasterInput& input, Counts& counts, bool keep_culled) {
+  // With `coherent`, the triangles that won a pixel in the last frame are drawn first, as one
+  // batch, before anything is tested: from one frame to the next of a moving view most of them
+  // are still in front, and the walk then starts with most of the occluders in the pyramid.
+  void walk(const View& view, const RasterInput& input, Counts& counts, bool keep_culled,
+            bool coherent) {
     const int w = view.width, h = view.height;
     depth_.assign(size_t(w) * size_t(h), Reversed::kClear);
     winner_.assign(depth_.size(), -1);
     pyramid_.reset(depth_.data(), w, h);
     visible_.clear();
+    drawn_.assign((scene_.triangles.triangles.size() + 63) / 64, 0);
     if (wide_.nodes.empty()) return;
+    if (coherent && !previous_.empty()) {
+      for (const uint32_t t : previous_) mark_drawn(t);
+      visible_ = previous_;
+      counts.from_previous = previous_.size();
+      draw_batch(view, input, 0, counts);
+    }
     const Viewport vp(view, true);
     const glm::dmat4 mvp = projection_matrix(view.camera, double(w) / h) * view_matrix(view.camera);
-    size_t batch_begin = 0, batch_limit = kFirstBatch;
+    size_t batch_begin = visible_.size(), batch_limit = kFirstBatch;
     std::vector<uint32_t> stack{0};
     while (!stack.empty()) {
       const bvh::WideNode& node = wide_.nodes[stack.back()];
@@ -226,7 +275,8 @@ class Hzb final : public Algorithm {
         }
         const uint32_t first = bvh::leaf_first(ref);
         for (uint32_t k = 0; k < bvh::leaf_count(ref); ++k) {
-          visible_.push_back(bvh_.order[first + k]);
+          const uint32_t t = bvh_.order[first + k];
+          if (mark_drawn(t)) visible_.push_back(t);
         }
         if (visible_.size() - batch_begin >= batch_limit) {
           draw_batch(view, input, batch_begin, counts);
@@ -326,6 +376,9 @@ class Hzb final : public Algorithm {
   std::vector<int32_t> winner_;  // each pixel's nearest primitive (the lowest of equals)
   ZPyramid pyramid_;
   std::vector<uint32_t> visible_;             // triangles drawn, in the walk's order
+  std::vector<uint64_t> drawn_;               // a bit per triangle: in visible_
+  std::vector<uint32_t> previous_;            // the last frame's winners, in index order
+  std::vector<std::atomic<uint64_t>> won_;    // a bit per triangle, for previous_
   std::vector<uint8_t> touched_;              // per tile of a batch
   std::vector<DepthTestCounts> tile_counts_;  // per tile of a batch
   std::vector<uint64_t> band_covered_;        // per band of the resolve
@@ -344,6 +397,11 @@ const AlgorithmInfo& hzb_info() {
     i.capabilities.depth_formats = {DepthFormat::kReversedFloat32};
     // The frame's 12, the walk's depth and winner buffers 8, the pyramid's levels 4/3 more.
     i.capabilities.bytes_per_pixel = 22;
+    i.capabilities.options = {{"coherence",
+                               "draw the triangles seen in the last frame first, then walk the "
+                               "tree (temporal coherence; the frame is the same)",
+                               {"on", "off"},
+                               "on"}};
     return i;
   }();
   return info;

@@ -35,6 +35,9 @@ target_compile_options(vsd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 # The sanitizer builds keep line tables only (-g1): enough for their stack traces, and quicker to
 # build than full debug information.
 if(VSD_SANITIZE)
+  # And -O1: with every check of both sanitizers GCC takes 110 s at -O2 over the ray caster's SIMD
+  # traversal alone, 70 s at -O1; the build was two thirds of `make test-asan`.
+  string(REPLACE "-O2" "-O1" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
                       -g1)
   add_link_options(-fsanitize=address,undefined)

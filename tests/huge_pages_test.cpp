@@ -10,6 +10,21 @@
 namespace vsd {
 namespace {
 
+// Under AddressSanitizer nothing is kept, so that a use after free is still caught: the freed
+// block goes back to ASan, whose quarantine does not hand it out again at once.
+TEST(HugePages, NothingIsKeptUnderAddressSanitizer) {
+#if !defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "only under AddressSanitizer";
+#else
+  const size_t bytes = 4 * kHugePage;
+  void* first = allocate_huge(bytes);
+  deallocate_huge(first, bytes);
+  void* again = allocate_huge(bytes);
+  EXPECT_NE(again, first);
+  deallocate_huge(again, bytes);
+#endif
+}
+
 TEST(HugePages, AFreedBlockServesTheNextRequestOfItsSize) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "blocks are not kept under AddressSanitizer, so that a use after free is caught";

@@ -28,7 +28,7 @@ size_t rounded(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHug
 
 // Under AddressSanitizer blocks are not kept, so that a use after free is still caught.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr bool kKeep = true;
+constexpr bool kKeep = false;
 #else
 constexpr bool kKeep = true;
 #endif

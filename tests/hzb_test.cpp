@@ -181,6 +181,19 @@ TEST_F(HzbExplain, CulledBoxesLieBehindWhatWasDrawn) {
   EXPECT_EQ(test::read_png(dir_ / "pyramid.png").width, 160);
 }
 
+// The set-up counts are every batch's, not the last one's: each triangle drawn is rasterised
+// (in one piece or more), rejected or degenerate.
+TEST(Hzb, SetUpCountsCoverEveryBatch) {
+  const Scene s = default_scene();
+  auto hzb = make_algorithm("hzb");
+  hzb->build(s);
+  const Frame f = hzb->render(test::framed(s, 320, 240), {});
+  ASSERT_GT(f.stats.get("batches"), 1);
+  EXPECT_GE(f.stats.get("triangles_rasterized") + f.stats.get("triangles_rejected") +
+                f.stats.get("triangles_degenerate"),
+            f.stats.get("triangles_drawn"));
+}
+
 TEST(Hzb, FramesEqualTheZBuffersOnTheDefaultScene) {
   const Scene s = default_scene();
   expect_zbuffer_frames("default scene", s, views_of(s, 320, 240));

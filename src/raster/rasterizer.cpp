@@ -252,12 +252,7 @@ void Rasterizer::setup_primitives(const View& view, const RasterInput& input, in
     for (int t = tiles; t > 0; --t) chunk.tile_begin[size_t(t)] = chunk.tile_begin[size_t(t) - 1];
     chunk.tile_begin[0] = 0;
   });
-  for (const SetupCounts& c : chunk_counts) {
-    counts_.clipped += c.clipped;
-    counts_.rejected += c.rejected;
-    counts_.rasterized += c.rasterized;
-    counts_.degenerate += c.degenerate;
-  }
+  for (const SetupCounts& c : chunk_counts) counts_ += c;
 }
 
 size_t Rasterizer::resolve_span(const RayGenerator& rays, std::span<const WorldPlane> planes,

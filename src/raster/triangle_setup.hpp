@@ -101,6 +101,11 @@ struct SetupCounts {
   uint64_t rejected = 0;    // triangles wholly outside the view volume
   uint64_t rasterized = 0;  // triangles (after clipping) handed to scan conversion
   uint64_t degenerate = 0;  // zero area after snapping, or covering no pixel centre
+  SetupCounts& operator+=(const SetupCounts& o) {
+    clipped += o.clipped, rejected += o.rejected, rasterized += o.rasterized;
+    degenerate += o.degenerate;
+    return *this;
+  }
 };
 
 // Sets up one clip-space triangle (corners in their original order); appends 0..7 RasterTriangles.

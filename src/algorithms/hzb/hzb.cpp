@@ -159,7 +159,7 @@ class Hzb final : public Algorithm {
     for (const uint64_t c : band_covered_) covered += c;
     arena.execute([&] { keep_winners(); });
     Stats& s = frame.stats;
-    scene_.set_stats(s, culled, raster_.counts());
+    scene_.set_stats(s, culled, counts.setup);
     const double triangles = double(scene_.triangles.triangles.size());
     s.set("pixels_covered", double(covered));
     s.set("fragments_tested", double(counts.depth.tested));
@@ -215,6 +215,7 @@ class Hzb final : public Algorithm {
 
   struct Counts {
     DepthTestCounts depth;  // fragments, over the batches
+    SetupCounts setup;      // the set-up's, over the batches
     uint64_t tested = 0, occluded = 0, outside = 0, batches = 0, from_previous = 0;
     uint64_t triangles_occluded = 0, triangles_outside = 0;
   };
@@ -302,6 +303,7 @@ class Hzb final : public Algorithm {
     batch.order = std::span<const uint32_t>(visible_).subspan(begin);
     raster_.project_used(view, batch, true);
     raster_.setup_primitives(view, batch, kTileSize, kTileSize, true);
+    counts.setup += raster_.counts();
     const int w = view.width;
     const size_t pixels = depth_.size();
     std::vector<uint8_t>& touched = touched_;

@@ -88,8 +88,7 @@ void project_fragments(const View& view, const Fragments& fragments,
                        std::span<const uint32_t> order, PolygonList& out,
                        std::vector<uint32_t>* source) {
   const Camera& cam = view.camera;
-  const glm::dmat4 mvp =
-      projection_matrix(cam, double(view.width) / view.height) * view_matrix(cam);
+  const glm::dmat4 mvp = view_projection(view);
   const auto planes = view_volume_planes();
   const bool perspective = cam.projection == Projection::kPerspective;
   std::vector<glm::dvec4> poly, next;

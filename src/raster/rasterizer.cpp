@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/bits.hpp"
 #include "core/ray_generator.hpp"
 #include "core/stream_store.hpp"
 #include "raster/resolve_simd.hpp"
@@ -50,8 +51,7 @@ void Rasterizer::setup(const View& view, const RasterInput& input, int tile_widt
 void Rasterizer::project(const View& view, const RasterInput& input, bool reversed_z,
                          bool area_bounds) {
   const Viewport vp(view, reversed_z, area_bounds);
-  const glm::dmat4 mvp =
-      projection_matrix(view.camera, double(view.width) / view.height) * view_matrix(view.camera);
+  const glm::dmat4 mvp = view_projection(view);
   // Every vertex once: its outcode against the view volume and where it is inside, its
   // projection to the image (shared by the triangles around it). Its clip-space position is not
   // kept: the few triangles that need clipping compute their corners' again (project_vertex's
@@ -70,25 +70,20 @@ void Rasterizer::project_none(const RasterInput& input) {
   const size_t vertices = input.positions.size();
   outcode_.resize(vertices);
   screen_.resize(vertices);
-  projected_.assign((vertices + 63) / 64, 0);
+  projected_.assign(bit_words(vertices), 0);
 }
 
 void Rasterizer::project_used(const View& view, const RasterInput& input, bool reversed_z,
                               bool area_bounds) {
   const Viewport vp(view, reversed_z, area_bounds);
-  const glm::dmat4 mvp =
-      projection_matrix(view.camera, double(view.width) / view.height) * view_matrix(view.camera);
+  const glm::dmat4 mvp = view_projection(view);
   to_project_.clear();
   for (const uint32_t prim : input.order) {
     const uint32_t first = input.offsets.empty() ? 3 * prim : input.offsets[prim];
     const uint32_t last = input.offsets.empty() ? first + 3 : input.offsets[prim + 1];
     for (uint32_t k = first; k < last; ++k) {
       const uint32_t v = input.corners[k];
-      uint64_t& word = projected_[v / 64];
-      const uint64_t bit = uint64_t(1) << (v % 64);
-      if (word & bit) continue;
-      word |= bit;
-      to_project_.push_back(v);
+      if (insert_bit(projected_, v)) to_project_.push_back(v);
     }
   }
   const size_t n = to_project_.size();
@@ -120,8 +115,7 @@ void Rasterizer::setup_primitives(const View& view, const RasterInput& input, in
   const ExactDivider by_row{uint32_t(tile_h_), uint32_t(height_)},
       by_column{uint32_t(tile_w_), uint32_t(width_)};
   const Viewport vp(view, reversed_z, area_bounds);
-  const glm::dmat4 mvp =
-      projection_matrix(view.camera, double(width_) / height_) * view_matrix(view.camera);
+  const glm::dmat4 mvp = view_projection(view);
   const Camera& cam = view.camera;
   const auto clip_of = [&](uint32_t v) {
     return mvp * glm::dvec4(glm::dvec3(input.positions[v]), 1.0);

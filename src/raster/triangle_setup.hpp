@@ -62,6 +62,12 @@ static_assert(sizeof(RasterTriangle) == 96);
 // 8192 primitives, about a megabyte each, and huge pages would double that.
 using RasterTriangles = std::vector<RasterTriangle, DefaultInitAllocator<RasterTriangle>>;
 
+// World to clip space for the view: its projection (with the picture's aspect) times its look-at.
+inline glm::dmat4 view_projection(const View& view) {
+  return projection_matrix(view.camera, double(view.width) / view.height) *
+         view_matrix(view.camera);
+}
+
 // Per-view constants of the viewport transform.
 struct Viewport {
   int width, height;

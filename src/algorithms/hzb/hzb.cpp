@@ -40,6 +40,7 @@
 
 #include "bvh/bvh.hpp"
 #include "bvh/wide_bvh.hpp"
+#include "core/bits.hpp"
 #include "core/threads.hpp"
 #include "explain/pictures.hpp"
 #include "raster/depth_format.hpp"
@@ -101,15 +102,6 @@ class Hzb final : public Algorithm {
     return ref == bvh::kEmptyRef ? 0 : bvh::is_leaf(ref) ? bvh::leaf_count(ref) : under_[ref];
   }
 
-  // Marks triangle t drawn this frame; false if it was already (drawn first from the last frame).
-  bool mark_drawn(uint32_t t) {
-    uint64_t& word = drawn_[t / 64];
-    const uint64_t bit = uint64_t(1) << (t % 64);
-    const bool fresh = (word & bit) == 0;
-    word |= bit;
-    return fresh;
-  }
-
   // previous_: every triangle that won a pixel of this frame, for the next one.
   void keep_winners() {
     const size_t words = drawn_.size();
@@ -154,10 +146,10 @@ class Hzb final : public Algorithm {
         band_covered_[size_t(band)] = raster_.resolve(
             view, scene_.planes, r, winner_.data() + frame.pixel(0, r.y0), size_t(w), frame);
       });
+      keep_winners();
     });
     uint64_t covered = 0;
     for (const uint64_t c : band_covered_) covered += c;
-    arena.execute([&] { keep_winners(); });
     Stats& s = frame.stats;
     scene_.set_stats(s, culled, counts.setup);
     const double triangles = double(scene_.triangles.triangles.size());
@@ -232,16 +224,16 @@ class Hzb final : public Algorithm {
     winner_.assign(depth_.size(), -1);
     pyramid_.reset(depth_.data(), w, h);
     visible_.clear();
-    drawn_.assign((scene_.triangles.triangles.size() + 63) / 64, 0);
+    drawn_.assign(bit_words(scene_.triangles.triangles.size()), 0);
     if (wide_.nodes.empty()) return;
     if (coherent && !previous_.empty()) {
-      for (const uint32_t t : previous_) mark_drawn(t);
+      for (const uint32_t t : previous_) insert_bit(drawn_, t);
       visible_ = previous_;
       counts.from_previous = previous_.size();
       draw_batch(view, input, 0, counts);
     }
     const Viewport vp(view, true);
-    const glm::dmat4 mvp = projection_matrix(view.camera, double(w) / h) * view_matrix(view.camera);
+    const glm::dmat4 mvp = view_projection(view);
     size_t batch_begin = visible_.size(), batch_limit = kFirstBatch;
     std::vector<uint32_t> stack{0};
     while (!stack.empty()) {
@@ -277,7 +269,7 @@ class Hzb final : public Algorithm {
         const uint32_t first = bvh::leaf_first(ref);
         for (uint32_t k = 0; k < bvh::leaf_count(ref); ++k) {
           const uint32_t t = bvh_.order[first + k];
-          if (mark_drawn(t)) visible_.push_back(t);
+          if (insert_bit(drawn_, t)) visible_.push_back(t);  // not drawn first already
         }
         if (visible_.size() - batch_begin >= batch_limit) {
           draw_batch(view, input, batch_begin, counts);
@@ -306,12 +298,9 @@ class Hzb final : public Algorithm {
     counts.setup += raster_.counts();
     const int w = view.width;
     const size_t pixels = depth_.size();
-    std::vector<uint8_t>& touched = touched_;
-    touched.assign(size_t(raster_.tiles()), 0);
     tile_counts_.assign(size_t(raster_.tiles()), DepthTestCounts{});
     tbb::parallel_for(0, raster_.tiles(), [&](int tile) {
       if (raster_.tile_triangles(tile) == 0) return;
-      touched[size_t(tile)] = 1;
       const TileRect r = raster_.tile(tile);
       const DepthBuffers<float> b{depth_.data(), winner_.data(), nullptr, 0, 0, w, pixels};
       depth_test_lowest_id_tile_simd(raster_, tile, r, b, tile_counts_[size_t(tile)]);
@@ -323,7 +312,7 @@ class Hzb final : public Algorithm {
     // The levels above the tiles', over the tiles drawn into.
     int x0 = view.width, y0 = view.height, x1 = 0, y1 = 0;
     for (int t = 0; t < raster_.tiles(); ++t) {
-      if (!touched[size_t(t)]) continue;
+      if (raster_.tile_triangles(t) == 0) continue;
       const TileRect r = raster_.tile(t);
       x0 = std::min(x0, r.x0), y0 = std::min(y0, r.y0);
       x1 = std::max(x1, r.x1), y1 = std::max(y1, r.y1);
@@ -381,7 +370,6 @@ class Hzb final : public Algorithm {
   std::vector<uint64_t> drawn_;               // a bit per triangle: in visible_
   std::vector<uint32_t> previous_;            // the last frame's winners, in index order
   std::vector<std::atomic<uint64_t>> won_;    // a bit per triangle, for previous_
-  std::vector<uint8_t> touched_;              // per tile of a batch
   std::vector<DepthTestCounts> tile_counts_;  // per tile of a batch
   std::vector<uint64_t> band_covered_;        // per band of the resolve
   std::vector<TileRect> culled_rects_;        // for the explain pictures (inclusive)

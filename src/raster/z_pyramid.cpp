@@ -69,4 +69,33 @@ bool ZPyramid::occluded(int x0, int y0, int x1, int y1, float key) const {
   return false;
 }
 
+bool ZPyramid::hidden(int x0, int y0, int x1, int y1, float key) const {
+  x0 = std::max(x0, 0), y0 = std::max(y0, 0);
+  x1 = std::min(x1, width(0) - 1), y1 = std::min(y1, height(0) - 1);
+  if (x0 > x1 || y0 > y1 || dims_.empty()) return true;
+  int level = 0;
+  while (level < levels() &&
+         ((x1 >> level) - (x0 >> level) > 1 || (y1 >> level) - (y0 >> level) > 1))
+    ++level;
+  return hidden_below(level, x0 >> level, y0 >> level, x1 >> level, y1 >> level, x0, y0, x1, y1,
+                      key);
+}
+
+bool ZPyramid::hidden_below(int level, int cx0, int cy0, int cx1, int cy1, int x0, int y0, int x1,
+                            int y1, float key) const {
+  for (int y = cy0; y <= cy1; ++y) {
+    for (int x = cx0; x <= cx1; ++x) {
+      if (at(level, x, y) > key) continue;
+      if (level == 0) return false;
+      // The cell's 2 x 2 below, within the rectangle (a cell at the edge of an odd-sized level
+      // has fewer).
+      const int l = level - 1;
+      const int bx0 = std::max(2 * x, x0 >> l), bx1 = std::min(2 * x + 1, x1 >> l);
+      const int by0 = std::max(2 * y, y0 >> l), by1 = std::min(2 * y + 1, y1 >> l);
+      if (!hidden_below(l, bx0, by0, bx1, by1, x0, y0, x1, y1, key)) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace vsd

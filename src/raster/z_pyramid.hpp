@@ -6,9 +6,14 @@
 // cover at most 2 x 2 cells, then, where that is not enough, a level or two finer.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "raster/rasterizer.hpp"
 
 namespace vsd {
 
@@ -30,6 +35,11 @@ class ZPyramid {
   // a key strictly larger (nearer) than `key`: then anything at `key` or farther there is hidden.
   // A rectangle wholly outside the picture is not occluded (the caller culls it by the view).
   bool occluded(int x0, int y0, int x1, int y1, float key) const;
+  // The same, exactly: true when every cell of level 0 in the rectangle (inclusive, clamped; an
+  // empty one is true) is strictly above `key`. From the coarsest level the rectangle spans at most
+  // 2 x 2 cells of, each cell not above `key` is looked into, down to level 0, until one there is
+  // not: occluded regions cost a few cells, a visible one a path down.
+  bool hidden(int x0, int y0, int x1, int y1, float key) const;
 
   int levels() const { return int(dims_.size()) - 1; }  // coarser than level 0
   int width(int level) const { return dims_[size_t(level)].w; }
@@ -50,10 +60,43 @@ class ZPyramid {
   }
   // All cells of `level` over [cx0, cx1] x [cy0, cy1] (clamped) strictly above `key`.
   bool all_above(int level, int cx0, int cy0, int cx1, int cy1, float key) const;
+  // hidden() below level `level`'s cells [cx0, cx1] x [cy0, cy1], within level 0's [x0, x1] x
+  // [y0, y1].
+  bool hidden_below(int level, int cx0, int cy0, int cx1, int cy1, int x0, int y0, int x1, int y1,
+                    float key) const;
 
   const float* depth_ = nullptr;
   std::vector<Dims> dims_;
   std::vector<float> cells_;
 };
+
+// Draws the tiles of `raster` that hold triangles, draw(tile, rect) on the caller's threads in
+// parallel, and brings `pyramid` up to date over them: each tile's own levels right after it is
+// drawn, on its thread, then the levels above over the tiles' union. Level 0's cells are
+// 2^cell_w_log x 2^cell_h_log pixels (1 x 1 for a depth buffer); the tiles, aligned to 2^local
+// cells of level 0 each way, alone own levels 1 to `local`.
+template <class Draw>
+void draw_tiles(const Rasterizer& raster, ZPyramid& pyramid, int cell_w_log, int cell_h_log,
+                int local, Draw&& draw) {
+  const auto cells = [&](const TileRect& r) {  // the tile's cells of level 0, half-open
+    return TileRect{r.x0 >> cell_w_log, r.y0 >> cell_h_log, ((r.x1 - 1) >> cell_w_log) + 1,
+                    ((r.y1 - 1) >> cell_h_log) + 1};
+  };
+  tbb::parallel_for(0, raster.tiles(), [&](int tile) {
+    if (raster.tile_triangles(tile) == 0) return;
+    const TileRect r = raster.tile(tile);
+    draw(tile, r);
+    const TileRect c = cells(r);
+    pyramid.update_levels(c.x0, c.y0, c.x1, c.y1, 1, local);
+  });
+  TileRect all{pyramid.width(0), pyramid.height(0), 0, 0};
+  for (int t = 0; t < raster.tiles(); ++t) {
+    if (raster.tile_triangles(t) == 0) continue;
+    const TileRect c = cells(raster.tile(t));
+    all = {std::min(all.x0, c.x0), std::min(all.y0, c.y0), std::max(all.x1, c.x1),
+           std::max(all.y1, c.y1)};
+  }
+  pyramid.update_levels(all.x0, all.y0, all.x1, all.y1, local + 1, pyramid.levels());
+}
 
 }  // namespace vsd

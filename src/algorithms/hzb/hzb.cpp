@@ -47,6 +47,7 @@
 #include "raster/depth_test.hpp"
 #include "raster/depth_test_simd.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/screen_box.hpp"
 #include "raster/triangle_input.hpp"
 #include "raster/z_pyramid.hpp"
 #include "vsd/io.hpp"
@@ -63,17 +64,6 @@ constexpr int kTileLog = 6, kTileSize = 1 << kTileLog, kBandHeight = 32;
 constexpr size_t kFirstBatch = 512, kMaxBatch = 8192;
 
 using Reversed = DepthTraits<DepthFormat::kReversedFloat32>;
-
-// A node's box as the view sees it: outside (culled by the view), or its screen rectangle
-// (pixels whose centres it may cover, widened by a pixel for the snapping) and the reversed-Z key
-// of its nearest point, rounded up a float step (triangles' keys are rounded to nearest); or
-// crossing the near plane, where it cannot be culled.
-struct BoxView {
-  enum Kind { kOutside, kOnScreen, kAcrossNear } kind;
-  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
-  float key = 0;
-  double near = 0;  // the view-axis depth of its nearest corner
-};
 
 class Hzb final : public Algorithm {
  public:
@@ -250,14 +240,14 @@ class Hzb final : public Algorithm {
         const uint32_t ref = node.child[i];
         if (ref == bvh::kEmptyRef) continue;
         ++counts.tested;
-        const float box[6] = {node.box[0][i], node.box[1][i], node.box[2][i],
-                              node.box[3][i], node.box[4][i], node.box[5][i]};
-        const BoxView b = view_of(box, vp, mvp, w, h);
-        if (b.kind == BoxView::kOutside) {
+        const ScreenBox b =
+            screen_box({node.box[0][i], node.box[1][i], node.box[2][i]},
+                       {node.box[3][i], node.box[4][i], node.box[5][i]}, vp, mvp, w, h);
+        if (b.kind == ScreenBox::kOutside) {
           ++counts.outside, counts.triangles_outside += under(ref);
           continue;
         }
-        if (b.kind == BoxView::kOnScreen && pyramid_.occluded(b.x0, b.y0, b.x1, b.y1, b.key)) {
+        if (b.kind == ScreenBox::kOnScreen && pyramid_.occluded(b.x0, b.y0, b.x1, b.y1, b.key)) {
           ++counts.occluded, counts.triangles_occluded += under(ref);
           if (keep_culled) culled_rects_.push_back({b.x0, b.y0, b.x1, b.y1});
           continue;
@@ -299,63 +289,13 @@ class Hzb final : public Algorithm {
     const int w = view.width;
     const size_t pixels = depth_.size();
     tile_counts_.assign(size_t(raster_.tiles()), DepthTestCounts{});
-    tbb::parallel_for(0, raster_.tiles(), [&](int tile) {
-      if (raster_.tile_triangles(tile) == 0) return;
-      const TileRect r = raster_.tile(tile);
+    draw_tiles(raster_, pyramid_, 0, 0, kTileLog, [&](int tile, const TileRect& r) {
       const DepthBuffers<float> b{depth_.data(), winner_.data(), nullptr, 0, 0, w, pixels};
       depth_test_lowest_id_tile_simd(raster_, tile, r, b, tile_counts_[size_t(tile)]);
-      pyramid_.update_levels(r.x0, r.y0, r.x1, r.y1, 1, kTileLog);
     });
     for (const DepthTestCounts& c : tile_counts_) {
       counts.depth.tested += c.tested, counts.depth.written += c.written;
     }
-    // The levels above the tiles', over the tiles drawn into.
-    int x0 = view.width, y0 = view.height, x1 = 0, y1 = 0;
-    for (int t = 0; t < raster_.tiles(); ++t) {
-      if (raster_.tile_triangles(t) == 0) continue;
-      const TileRect r = raster_.tile(t);
-      x0 = std::min(x0, r.x0), y0 = std::min(y0, r.y0);
-      x1 = std::max(x1, r.x1), y1 = std::max(y1, r.y1);
-    }
-    pyramid_.update_levels(x0, y0, x1, y1, kTileLog + 1, pyramid_.levels());
-  }
-
-  // A box (min x, y, z, max x, y, z) projected: its eight corners through the view's matrix, in
-  // double.
-  static BoxView view_of(const float (&box)[6], const Viewport& vp, const glm::dmat4& mvp, int w,
-                         int h) {
-    double sx0 = std::numeric_limits<double>::infinity(), sy0 = sx0, sx1 = -sx0, sy1 = -sx0;
-    double d_lo = std::numeric_limits<double>::infinity(), d_hi = -d_lo;
-    // The corner at the box's low end, and the steps to the others along each axis (the matrix's
-    // columns scaled): clip space is affine in the position.
-    const glm::dvec4 c0 = mvp * glm::dvec4(box[0], box[1], box[2], 1.0);
-    const glm::dvec4 step[3] = {mvp[0] * (double(box[3]) - box[0]),
-                                mvp[1] * (double(box[4]) - box[1]),
-                                mvp[2] * (double(box[5]) - box[2])};
-    for (int k = 0; k < 8; ++k) {
-      const glm::dvec4 c = c0 + (k & 1 ? step[0] : glm::dvec4(0.0)) +
-                           (k & 2 ? step[1] : glm::dvec4(0.0)) +
-                           (k & 4 ? step[2] : glm::dvec4(0.0));
-      const double d = vp.depth_of(c);
-      d_lo = std::min(d_lo, d), d_hi = std::max(d_hi, d);
-      if (!(c.w > 0)) continue;
-      const double sx = (c.x / c.w * 0.5 + 0.5) * w, sy = (0.5 - c.y / c.w * 0.5) * h;
-      sx0 = std::min(sx0, sx), sx1 = std::max(sx1, sx);
-      sy0 = std::min(sy0, sy), sy1 = std::max(sy1, sy);
-    }
-    if (!(d_hi >= vp.near) || !(d_lo <= vp.far)) return {BoxView::kOutside};
-    if (!(d_lo > vp.near)) return {BoxView::kAcrossNear};
-    // Pixel x's centre x + 0.5 within [sx0, sx1], a pixel wider each way.
-    BoxView b{BoxView::kOnScreen};
-    b.near = d_lo;
-    b.x0 = int(std::max(-1.0, std::floor(sx0 - 0.5))) - 1;
-    b.x1 = int(std::min(double(w), std::ceil(sx1 - 0.5))) + 1;
-    b.y0 = int(std::max(-1.0, std::floor(sy0 - 0.5))) - 1;
-    b.y1 = int(std::min(double(h), std::ceil(sy1 - 0.5))) + 1;
-    if (b.x1 < 0 || b.y1 < 0 || b.x0 >= w || b.y0 >= h) return {BoxView::kOutside};
-    const float key = float(vp.depth_key(d_lo));
-    b.key = std::nextafter(key, std::numeric_limits<float>::infinity());
-    return b;
   }
 
   RasterScene scene_;

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 
+#include "core/float_step.hpp"
 #include "raster/setup_simd.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -119,7 +120,8 @@ void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& 
       zc = hn::Add(zc, hn::Mul(hn::ConvertTo(dd, at_anchor), z));
     }
     HWY_ALIGN int64_t bounds[4][kLanes], keep[kLanes];
-    HWY_ALIGN double plane[3][kLanes];
+    HWY_ALIGN double plane[3][kLanes], z_min[kLanes];
+    hn::Store(hn::Min(hn::Min(Z[0], Z[1]), Z[2]), dd, z_min);
     hn::Store(xmin, dl, bounds[0]), hn::Store(xmax, dl, bounds[1]);
     hn::Store(ymin, dl, bounds[2]), hn::Store(ymax, dl, bounds[3]);
     hn::Store(za, dd, plane[0]), hn::Store(zb, dd, plane[1]), hn::Store(zc, dd, plane[2]);
@@ -140,6 +142,7 @@ void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& 
       t.ymin = int32_t(bounds[2][l]), t.ymax = int32_t(bounds[3][l]);
       t.z = {plane[0][l], plane[1][l], plane[2][l]};
       t.prim = batch.prim[first + l];
+      t.z_min = float_down(z_min[l]);
       kept += size_t(keep[l] & 1);
     }
   }

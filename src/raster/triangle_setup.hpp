@@ -46,6 +46,10 @@ struct RasterTriangle {
   int32_t xmin, xmax, ymin, ymax;
   PixelPlane z;   // the depth key: window z, or 1 - window z (Viewport::reversed)
   uint32_t prim;  // the primitive it belongs to (raster/rasterizer's input)
+  // The smallest of its corners' keys, rounded down: no pixel's is smaller (a bound the masked
+  // depth of the occlusion culler clamps its cells' farthest keys to, where the plane runs on
+  // past the triangle).
+  float z_min;
 
   // Window z at the centre of pixel (x, y).
   double z_at(int x, int y) const { return z.c + z.a * (x - xmin) + z.b * (y - ymin); }

@@ -11,3 +11,7 @@ find_package(benchmark REQUIRED)
 add_executable(vsd_bench_triangulate triangulate_bench.cpp)
 target_include_directories(vsd_bench_triangulate PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(vsd_bench_triangulate PRIVATE vsd_internal vsd_warnings benchmark::benchmark)
+
+# The occlusion-query API's throughput (triangles/s, queries/s) in its two modes.
+add_executable(vsd_bench_occlusion occlusion_bench.cpp)
+target_link_libraries(vsd_bench_occlusion PRIVATE vsd_internal vsd_warnings nlohmann_json::nlohmann_json)

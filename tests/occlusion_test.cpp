@@ -4,6 +4,7 @@
 // nearer than the exact one; bad input is a vsd::Error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,6 +14,7 @@
 
 #include "explain/legend.hpp"
 #include "png_util.hpp"
+#include "simd_targets.hpp"
 #include "test_util.hpp"
 #include "vsd/occlusion.hpp"
 
@@ -313,6 +315,30 @@ TEST(Occlusion, TheExactBufferIsTheZBuffersDepthAndTheFastOneNeverNearer) {
     EXPECT_GT(covered, e.size() / 4);
     EXPECT_GT(tight, covered / 4);  // and it bounds a good part of the picture
   }
+}
+
+TEST(Occlusion, TheFastBufferIsTheSameOnEverySimdTarget) {
+  std::mt19937 rng(17);
+  const View view = random_view(rng, 203, 117);      // edges of part cells and part tiles
+  Occluders occ = random_occluders(rng, 300, 0.2f);  // small triangles: the edge-function path
+  const Occluders large = random_occluders(rng, 40, 1.5f);  // and the span walker's
+  for (const uint32_t i : large.indices) occ.indices.push_back(uint32_t(occ.positions.size() + i));
+  occ.positions.insert(occ.positions.end(), large.positions.begin(), large.positions.end());
+  std::vector<float> first;
+  for (const auto& [name, target] : test::simd_targets()) {
+    SCOPED_TRACE(name);
+    hwy::SetSupportedTargetsForTest(target);
+    OcclusionCuller fast(view, OcclusionMode::kFast, 1);
+    fast.render_occluders(occ.positions, occ.indices);
+    const std::vector<float> d = fast.depth();
+    if (first.empty()) {
+      first = d;
+      EXPECT_GT(std::count_if(d.begin(), d.end(), [](float z) { return std::isfinite(z); }),
+                long(d.size() / 8));
+    }
+    EXPECT_EQ(d, first);
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(Occlusion, WindingPicksTheOccludersAndTheQueries) {

@@ -29,69 +29,50 @@ class MaskedDepth {
  public:
   static constexpr int kCellWidthLog = 3, kCellHeightLog = 2;
   static constexpr int kCellWidth = 1 << kCellWidthLog, kCellHeight = 1 << kCellHeightLog;
+  // A row of cells is stored padded to a whole number of these (a 64-pixel tile's), so that a
+  // tile's row of cells is always eight in memory, its own, drawn as vectors (cells past the
+  // picture's right edge are never covered).
+  static constexpr int kTileCells = 8;
 
   // Cells for a width x height picture, nothing drawn.
   void reset(int width, int height);
   int cells_x() const { return cells_x_; }
   int cells_y() const { return cells_y_; }
-  // The reference layer, row-major, cells_x() a row: what a z-pyramid over it reads as level 0.
+  int stride() const { return stride_; }  // cells_x() padded
+  // The reference layer, row-major, stride() a row: what a z-pyramid over it reads as level 0.
   const float* reference() const { return reference_.data(); }
   float reference(int cx, int cy) const { return reference_[cell(cx, cy)]; }
-  size_t cell(int cx, int cy) const { return size_t(cy) * size_t(cells_x_) + size_t(cx); }
+  size_t cell(int cx, int cy) const { return size_t(cy) * size_t(stride_) + size_t(cx); }
 
   struct Counts {
     uint64_t updates = 0;  // cells a triangle covered pixels of
     uint64_t skipped = 0;  // triangles that changed no cell (behind each reference, or none)
   };
-  // Draws the triangles of raster's tile t (pixels r, its corners on cell boundaries, at most
-  // 64 x 64) in drawing order into the cells under it, in SIMD (raster/masked_depth_simd.cpp).
-  // raster's last setup was reversed-Z.
+  // Draws the triangles of raster's tile t (pixels r, 64 x 64 but at the picture's edges, its
+  // corners on cell boundaries) in drawing order into the cells under it, in SIMD
+  // (raster/masked_depth_simd.cpp). raster's last setup was reversed-Z.
   void draw_tile(const Rasterizer& raster, int t, const TileRect& r, Counts& counts);
 
-  // The mask of cell (cx, cy)'s pixels inside the picture.
+  // The mask of cell (cx, cy)'s pixels inside the picture (0 past its right edge).
   uint32_t full_mask(int cx, int cy) const {
     if (cx < width_ / kCellWidth && cy < height_ / kCellHeight) return ~0u;  // most
     const int columns = std::min(kCellWidth, width_ - cx * kCellWidth);
     const int rows = std::min(kCellHeight, height_ - cy * kCellHeight);
+    if (columns <= 0) return 0;
     const uint32_t row = (1u << columns) - 1;
     return rows == kCellHeight ? row * 0x01010101u : row * (0x01010101u >> (8 * (4 - rows)));
   }
-  // Merges a triangle's coverage `mask` (within full_mask) of cell i at farthest key `key`, if
-  // that is nearer than the cell's reference; returns whether it was. Without branches: which
-  // case a cell is in follows no pattern (a fifth of the time went to mispredicted branches).
-  bool merge(size_t i, uint32_t mask, float key, uint32_t full) {
-    const float reference = reference_[i];
-    const Working w = working_[i];
-    const bool nearer = key > reference;
-    // Alone over the whole cell: a reference of its own (the paper merges it into the working
-    // layer, whose farther depth it then takes; this keeps the nearer bound), and the working
-    // layer kept only if it is nearer still.
-    const bool alone = mask == full;
-    const bool stale = w.depth <= key;
-    // Otherwise the paper's heuristic: much nearer than the working layer, it starts a new one;
-    // merged, the working layer becomes the reference when it fills the cell.
-    const bool discard = w.mask != 0 && key - w.depth > w.depth - reference;
-    const float depth = std::min(discard ? kEmpty : w.depth, key);
-    const uint32_t covered = (discard ? 0u : w.mask) | mask;
-    const bool filled = covered == full;
-    Working merged = filled ? Working{kEmpty, 0} : Working{depth, covered};
-    float raised = filled ? std::max(reference, depth) : reference;
-    if (alone) raised = key, merged = stale ? Working{kEmpty, 0} : w;
-    reference_[i] = nearer ? raised : reference;
-    working_[i] = nearer ? merged : w;
-    return nearer;
-  }
+
+  // The layers, for the drawing (structure of arrays: a row of cells is a vector of each).
+  float* reference_data() { return reference_.data(); }
+  float* working_depth() { return working_depth_.data(); }   // farthest key of the working layer
+  uint32_t* working_mask() { return working_mask_.data(); }  // bit 8 * row + column drawn
+  static constexpr float kEmpty = std::numeric_limits<float>::infinity();  // no working layer
 
  private:
-  static constexpr float kEmpty = std::numeric_limits<float>::infinity();
-  struct Working {
-    float depth;    // the farthest key drawn over `mask` since the reference (+inf: none)
-    uint32_t mask;  // bit 8 * row + column of the cell's pixels drawn
-  };
-
-  std::vector<float> reference_;
-  std::vector<Working> working_;
-  int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
+  std::vector<float> reference_, working_depth_;
+  std::vector<uint32_t> working_mask_;
+  int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0, stride_ = 0;
 };
 
 }  // namespace vsd

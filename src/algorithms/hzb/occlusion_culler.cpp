@@ -14,6 +14,7 @@
 // its faces' samples; triangles by their samples, each compared with its cell of level 0.
 #include "vsd/occlusion.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -113,7 +114,8 @@ struct OcclusionCuller::Impl {
       pyramid.reset(depth.data(), view.width, view.height);
     } else {
       masked.reset(view.width, view.height);
-      pyramid.reset(masked.reference(), masked.cells_x(), masked.cells_y());
+      // The pyramid's level 0 is the padded rows; the cells past the picture stay clear.
+      pyramid.reset(masked.reference(), masked.stride(), masked.cells_y());
     }
     drawn = {};
     for (auto* c : {&queries, &visible, &occluded, &view_culled, &rasterized, &samples})
@@ -152,7 +154,11 @@ struct OcclusionCuller::Impl {
     if (indices.size() % 3 != 0) {
       throw Error(where + std::to_string(indices.size()) + " indices, not a multiple of 3");
     }
-    for (size_t i = 0; i < indices.size(); ++i) {
+    // The largest index first, in a loop without exits (the compiler's vectors), then the
+    // first bad one if there is one.
+    uint32_t largest = 0;
+    for (const uint32_t i : indices) largest = std::max(largest, i);
+    for (size_t i = 0; largest >= positions.size() && i < indices.size(); ++i) {
       if (indices[i] >= positions.size()) {
         throw Error(where + "index " + std::to_string(i) + " (triangle " + std::to_string(i / 3) +
                     ") is " + std::to_string(indices[i]) + ", past the " +
@@ -160,20 +166,27 @@ struct OcclusionCuller::Impl {
       }
     }
     if (!is_finite(model)) throw Error(where + "the model matrix is not finite");
-    const bool identity = model == glm::dmat4(1.0);
-    if (!identity) out.resize(positions.size());
-    for (size_t i = 0; i < positions.size(); ++i) {
-      const glm::vec3& p = positions[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    const auto finite = [](const glm::vec3& p) {
+      constexpr float kMax = std::numeric_limits<float>::max();
+      return std::abs(p.x) <= kMax && std::abs(p.y) <= kMax && std::abs(p.z) <= kMax;
+    };
+    bool all_finite = true;  // likewise
+    for (const glm::vec3& p : positions) all_finite &= finite(p);
+    for (size_t i = 0; !all_finite && i < positions.size(); ++i) {
+      if (!finite(positions[i])) {
         throw Error(where + "position " + std::to_string(i) + " is not finite");
       }
-      if (identity) continue;
-      out[i] = glm::vec3(model * glm::dvec4(p, 1.0));
-      if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y) || !std::isfinite(out[i].z)) {
+    }
+    const bool identity = model == glm::dmat4(1.0);
+    if (identity) return positions;
+    out.resize(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i) {
+      out[i] = glm::vec3(model * glm::dvec4(positions[i], 1.0));
+      if (!finite(out[i])) {
         throw Error(where + "position " + std::to_string(i) + " times the model is not finite");
       }
     }
-    return identity ? positions : std::span<const glm::vec3>(out);
+    return out;
   }
 
   // Whether triangle t of `indices` counts under `cull`.
@@ -191,13 +204,17 @@ struct OcclusionCuller::Impl {
     const std::span<const glm::vec3> pos =
         world_positions("render_occluders", positions, indices, model, world);
     const size_t triangles = indices.size() / 3;
+    // Without culling, every triangle in index order (an empty order).
     order.clear();
-    for (size_t t = 0; t < triangles; ++t) {
-      if (kept(pos, indices, t, cull)) order.push_back(uint32_t(t));
+    if (cull != CullMode::kNone) {
+      for (size_t t = 0; t < triangles; ++t) {
+        if (kept(pos, indices, t, cull)) order.push_back(uint32_t(t));
+      }
     }
+    const size_t kept_triangles = cull == CullMode::kNone ? triangles : order.size();
     drawn.occluder_triangles += triangles;
-    drawn.occluder_triangles_culled += triangles - order.size();
-    if (order.empty()) return;
+    drawn.occluder_triangles_culled += triangles - kept_triangles;
+    if (kept_triangles == 0) return;
     RasterInput input;
     input.positions = pos;
     input.corners = indices;

@@ -1,7 +1,9 @@
 // The occlusion-query API's throughput in the units game engines quote: occluder triangles
 // rasterised per second and box queries answered per second, in kExact and kFast, on the
 // small-triangle test's random triangles (bench_common's random_triangles, 50 pixels by default,
-// as Masked Occlusion Culling's figures are quoted) at 1920 x 1080. The peer is that figure:
+// as Masked Occlusion Culling's figures are quoted) at 1920 x 1080, or with --city N the
+// generated city (bench/city.hpp) from the street and boxes on its ground (with --png PREFIX,
+// each mode's buffer as a picture). The peer is that figure:
 // MOC rasterises 14-23 M 50-pixel triangles a second on one thread of this machine (measured for
 // issue 14); kFast's target is within 2x of it (ratio >= 0.5 against 14 M). Also kFast's false-
 // visible rate: the share of the boxes kExact calls occluded that kFast calls visible.
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "city.hpp"
 #include "vsd/occlusion.hpp"
 
 namespace {
@@ -19,19 +22,14 @@ using vsd::Occlusion;
 using vsd::OcclusionMode;
 
 struct Args : vsd::bench::Args {
-  int occluders = 500000, area = 50, queries = 1000000;
+  int occluders = 500000, area = 50, queries = 1000000, city = 0;
   bool front_to_back = false;
 };
 
 constexpr double kMocTrianglesPerSecond = 14e6;  // the low end of MOC's 14-23 M/s here
 
-int run(const Args& args) {
-  vsd::View view;
-  const vsd::Scene scene = vsd::bench::random_triangles(args.occluders, args.area, args.width,
-                                                        args.height, args.front_to_back, view);
-  const vsd::Mesh& mesh = scene.meshes[0];
-  const std::vector<uint32_t>& indices = mesh.indices;  // triangles all
-  // Boxes of 4 to 64 pixels across and 0.5 to 20 deep, anywhere in the view volume.
+// Boxes of 4 to 64 pixels across and 0.5 to 20 deep, anywhere in the random triangles' view.
+std::vector<vsd::Bounds> random_boxes(const Args& args) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<vsd::Bounds> boxes(size_t(args.queries));
@@ -40,11 +38,58 @@ int run(const Args& args) {
     const glm::dvec3 half(2 + 30 * u(rng), 2 + 30 * u(rng), 0.25 + 10 * u(rng));
     b = {c - half, c + half};
   }
-  std::printf(
-      "occlusion queries: %d occluder triangles of %d pixels (%s), %d boxes, %dx%d, "
-      "%d thread%s\n",
-      args.occluders, args.area, args.front_to_back ? "front to back" : "back to front",
-      args.queries, args.width, args.height, args.threads, args.threads == 1 ? "" : "s");
+  return boxes;
+}
+
+// What a street holds: boxes 0.5 to 5 metres across and up to 4 high, anywhere on the ground.
+std::vector<vsd::Bounds> city_boxes(const Args& args, const vsd::Bounds& city) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<vsd::Bounds> boxes(size_t(args.queries));
+  for (vsd::Bounds& b : boxes) {
+    const glm::dvec3 size(0.5 + 4.5 * u(rng), 0.5 + 3.5 * u(rng), 0.5 + 4.5 * u(rng));
+    const glm::dvec3 at(city.min.x + u(rng) * (city.max.x - city.min.x), 0.0,
+                        city.min.z + u(rng) * (city.max.z - city.min.z));
+    b = {at, at + size};
+  }
+  return boxes;
+}
+
+int run(const Args& args) {
+  vsd::View view;
+  vsd::Scene scene;
+  if (args.city > 0) {
+    vsd::bench::CityLayout layout;
+    layout.blocks = args.city;
+    scene = vsd::bench::city(layout);
+    view = vsd::bench::city_street_view(layout, args.width, args.height);
+  } else {
+    scene = vsd::bench::random_triangles(args.occluders, args.area, args.width, args.height,
+                                         args.front_to_back, view);
+  }
+  const vsd::Mesh& mesh = scene.meshes[0];
+  std::vector<uint32_t> indices;  // the faces (convex all) fanned from their first corner
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* c = mesh.indices.data() + mesh.face_offsets[f];
+    for (size_t k = 1; k + 1 < mesh.face_size(f); ++k)
+      indices.insert(indices.end(), {c[0], c[k], c[k + 1]});
+  }
+  const size_t triangles = indices.size() / 3;
+  const std::vector<vsd::Bounds> boxes =
+      args.city > 0 ? city_boxes(args, scene.bounds()) : random_boxes(args);
+  if (args.city > 0) {
+    std::printf(
+        "occlusion queries: the city of %dx%d blocks from the street, %zu occluder "
+        "triangles, %d boxes on its ground, %dx%d, %d thread%s\n",
+        args.city, args.city, triangles, args.queries, args.width, args.height, args.threads,
+        args.threads == 1 ? "" : "s");
+  } else {
+    std::printf(
+        "occlusion queries: %zu occluder triangles of %d pixels (%s), %d boxes, %dx%d, "
+        "%d thread%s\n",
+        triangles, args.area, args.front_to_back ? "front to back" : "back to front", args.queries,
+        args.width, args.height, args.threads, args.threads == 1 ? "" : "s");
+  }
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   std::vector<Occlusion> exact_answers;
   for (const OcclusionMode mode : {OcclusionMode::kExact, OcclusionMode::kFast}) {
@@ -65,14 +110,15 @@ int run(const Args& args) {
     const vsd::OcclusionStats s = culler.stats();  // of the last frame
     const vsd::bench::Timing draw = vsd::bench::summarise(draw_ms),
                              query = vsd::bench::summarise(query_ms);
-    const double tris_per_s = args.occluders / (draw.median * 1e-3);
+    const double tris_per_s = double(triangles) / (draw.median * 1e-3);
     const double queries_per_s = args.queries / (query.median * 1e-3);
     std::printf("  %-5s occluders %8.2f ms = %6.2f M triangles/s", name, draw.median,
                 tris_per_s * 1e-6);
-    if (mode == OcclusionMode::kFast) {
+    if (mode == OcclusionMode::kFast && args.city == 0) {
       std::printf(" = %.2fx MOC's 14 M/s (target >= 0.5 on 1 thread)",
                   tris_per_s / kMocTrianglesPerSecond);
     }
+    if (!args.png.empty()) culler.write_depth_png(args.png + "_" + name + ".png");
     std::printf(
         "\n        queries   %8.2f ms = %6.2f M boxes/s: %llu visible, %llu occluded, "
         "%llu view-culled, %llu rasterised\n",
@@ -112,7 +158,8 @@ int run(const Args& args) {
   }
   if (!args.json.empty()) {
     nlohmann::ordered_json j;
-    j["occluders"] = args.occluders;
+    j["occluders"] = triangles;
+    j["city"] = args.city;
     j["triangle_area"] = args.area;
     j["queries"] = args.queries;
     j["threads"] = args.threads;
@@ -127,15 +174,17 @@ int run(const Args& args) {
 int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_occlusion",
-      "[--occluders 500000] [--triangle-area 50] [--front-to-back] [--queries 1000000] "
-      "[--width 1920] [--height 1080] [--frames 10] [--threads N] [--json OUT]",
+      "[--occluders 500000] [--triangle-area 50] [--front-to-back] [--city N] "
+      "[--queries 1000000] [--width 1920] [--height 1080] [--frames 10] [--threads N] "
+      "[--json OUT] [--png PREFIX]",
       [&](Args& args) {
         args.mesh_optional = true;
         vsd::bench::parse_args(argc, argv, args,
                                {{{"--front-to-back", &args.front_to_back}},
                                 {{"--occluders", &args.occluders, 1},
                                  {"--triangle-area", &args.area, 1},
-                                 {"--queries", &args.queries, 1}}});
+                                 {"--queries", &args.queries, 1},
+                                 {"--city", &args.city, 1}}});
         if (!args.mesh.empty()) throw vsd::Error("takes no MESH (its occluders are generated)");
       },
       run);

@@ -50,8 +50,9 @@ using DL = hn::Rebind<int32_t, DF>;
 //    layer is nearer than the reference) starts a new working layer; the triangle is merged into
 //    it (its farthest key, its pixels), and a working layer that fills the cell becomes the
 //    reference.
-HWY_INLINE void merge_row(MaskedDepth& md, const RasterTriangle& t, int cx0, int cy,
-                          const uint32_t (&mask)[MaskedDepth::kTileCells],
+// Only the vectors holding cells [first, last] (of the eight) are looked at.
+HWY_INLINE void merge_row(MaskedDepth& md, const RasterTriangle& t, int cx0, int cy, int first,
+                          int last, const uint32_t (&mask)[MaskedDepth::kTileCells],
                           const uint32_t (&full)[MaskedDepth::kTileCells],
                           MaskedDepth::Counts& counts, bool& used) {
   constexpr int kW = MaskedDepth::kCellWidth, kH = MaskedDepth::kCellHeight;
@@ -63,7 +64,7 @@ HWY_INLINE void merge_row(MaskedDepth& md, const RasterTriangle& t, int cx0, int
   const double row_z = t.z.b * double((t.z.b > 0 ? py0 : py1) - t.ymin);
   const auto empty = hn::Set(df, MaskedDepth::kEmpty);
   const auto none = hn::Zero(du);
-  for (int g = 0; g < MaskedDepth::kTileCells; g += n) {
+  for (int g = first / n * n; g <= last; g += n) {
     const auto m = hn::And(hn::LoadU(du, mask + g), hn::LoadU(du, full + g));
     // No skipping a group without cells covered: whether one has any is a coin toss to the
     // branch predictor.
@@ -215,8 +216,24 @@ HWY_INLINE void draw_small(MaskedDepth& md, const RasterTriangle& t, const TileR
     hn::Store(hn::BitCast(d32, hn::InterleaveUpper(d16, pairs01, pairs23)), d32, mask + 4);
 #endif
     full_masks(md, tile_cx, cy, full);
-    merge_row(md, t, tile_cx, cy, mask, full, counts, used);
+    merge_row(md, t, tile_cx, cy, (x0 - r.x0) / kW, (x1 - r.x0) / kW, mask, full, counts, used);
   }
+}
+
+// A triangle that can cover one pixel centre only (its bounds are one pixel), as most are in a
+// mesh seen whole: that centre tested alone.
+HWY_INLINE void draw_pixel(MaskedDepth& md, const RasterTriangle& t, const TileRect& r,
+                           MaskedDepth::Counts& counts, bool& used) {
+  const int x = t.xmin, y = t.ymin;
+  if (x < r.x0 || x >= r.x1 || y < r.y0 || y >= r.y1) return;
+  if (t.edge_at(0, x, y) < 0 || t.edge_at(1, x, y) < 0 || t.edge_at(2, x, y) < 0) return;
+  const int column = (x - r.x0) >> MaskedDepth::kCellWidthLog;
+  uint32_t mask[MaskedDepth::kTileCells] = {}, full[MaskedDepth::kTileCells];
+  mask[column] = 1u << (MaskedDepth::kCellWidth * (y & (MaskedDepth::kCellHeight - 1)) +
+                        (x & (MaskedDepth::kCellWidth - 1)));
+  const int cx0 = r.x0 >> MaskedDepth::kCellWidthLog, cy = y >> MaskedDepth::kCellHeightLog;
+  full_masks(md, cx0, cy, full);
+  merge_row(md, t, cx0, cy, column, column, mask, full, counts, used);
 }
 
 // A larger triangle: the span walker's rows, gathered into the tile's cells.
@@ -239,7 +256,7 @@ HWY_INLINE void draw_spans(MaskedDepth& md, const RasterTriangle& t, const TileR
   for (int row = first_row; row <= last_row; ++row) {
     uint32_t full[kAcross];
     full_masks(md, cx0, cy0 + row, full);
-    merge_row(md, t, cx0, cy0 + row, mask[row], full, counts, used);
+    merge_row(md, t, cx0, cy0 + row, 0, kAcross - 1, mask[row], full, counts, used);
   }
 }
 
@@ -252,7 +269,9 @@ void MaskedDrawTile(MaskedDepth& md, const Rasterizer& raster, int tile, const T
                std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
     }
     bool used = false;
-    if (small) {
+    if (t.xmin == t.xmax && t.ymin == t.ymax) {
+      draw_pixel(md, t, r, counts, used);
+    } else if (small) {
       draw_small(md, t, r, counts, used);
     } else {
       draw_spans(md, t, r, counts, used);

@@ -68,12 +68,7 @@ int run(const Args& args) {
                                          args.front_to_back, view);
   }
   const vsd::Mesh& mesh = scene.meshes[0];
-  std::vector<uint32_t> indices;  // the faces (convex all) fanned from their first corner
-  for (size_t f = 0; f < mesh.face_count(); ++f) {
-    const uint32_t* c = mesh.indices.data() + mesh.face_offsets[f];
-    for (size_t k = 1; k + 1 < mesh.face_size(f); ++k)
-      indices.insert(indices.end(), {c[0], c[k], c[k + 1]});
-  }
+  const std::vector<uint32_t> indices = mesh.triangle_indices();
   const size_t triangles = indices.size() / 3;
   const std::vector<vsd::Bounds> boxes =
       args.city > 0 ? city_boxes(args, scene.bounds()) : random_boxes(args);

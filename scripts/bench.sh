@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `make bench`: vsd's z-buffer against Mesa's llvmpipe on the same meshes and views, in one run, at
-# 1920x1080, and on the small-triangle fill test; then `vsd bench` on the same mesh; then vsd's
+# 1920x1080, and on the small-triangle fill test; then the occlusion queries' throughput; then
+# `vsd bench` on the same mesh; then vsd's
 # ray caster against Embree on armadillo, on a 9x9 grid of bunnies (6.1 million triangles) and on
 # a generated city at street level (3.2 million triangles, bench/city.hpp), and its query batches
 # against Embree's ray streams;
@@ -38,6 +39,17 @@ for threads in 1 2; do
   # with the hierarchical z-buffer against the z-buffer too.
   "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 --hzb \
     --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_city_t$threads.json"
+done
+# The occlusion-query API: occluder triangles/s and boxes/s of both modes, against MOC's 14-23 M
+# 50-pixel triangles/s on one thread (docs/algorithms/occlusion.md); random triangles in both
+# orders, then the city from the street.
+for threads in 1 2; do
+  for order in "" --front-to-back; do
+    "$build/bin/vsd_bench_occlusion" --threads "$threads" $order \
+      --json "bench-results/occlusion_random${order:+_f2b}_t$threads.json"
+  done
+  "$build/bin/vsd_bench_occlusion" --city 8 --threads "$threads" --frames 5 \
+    --json "bench-results/occlusion_city_t$threads.json"
 done
 "$build/bin/vsd" bench "$meshes/armadillo.off" --algo zbuffer --frames 30 --width 1920 --height 1080 \
   --json bench-results/vsd_bench_armadillo.json

@@ -8,7 +8,7 @@ if(VSD_TSAN)
                  query_test.cpp bvh_test.cpp trace_test.cpp flat_scene_test.cpp raster_test.cpp
                  visible_regions_test.cpp csg_test.cpp bsp_test.cpp
                  painter_test.cpp scanline_test.cpp warnock_test.cpp abuffer_test.cpp
-                 huge_pages_test.cpp hzb_test.cpp)
+                 huge_pages_test.cpp hzb_test.cpp occlusion_test.cpp)
   target_link_libraries(vsd_tsan_tests PRIVATE vsd_internal vsd_warnings GTest::gtest_main)
   target_compile_definitions(vsd_tsan_tests PRIVATE VSD_MESH_DIR="${VSD_MESH_DIR}"
                              VSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

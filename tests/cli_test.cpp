@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "png_util.hpp"
 #include "test_util.hpp"
 #include "vsd/algorithm.hpp"
@@ -119,6 +121,50 @@ TEST(Cli, DegenerateFacesAreKeptAndReported) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("1 degenerate face"), std::string::npos) << r.err;
   EXPECT_NE(slurp(scratch() / "d.json").find("\"faces_degenerate\": 1"), std::string::npos);
+}
+
+// `vsd occlusion`: a wall hides the cube behind it, not the one beside it; each object's answer
+// in the table and the JSON, both modes, and its buffer as a picture.
+TEST(Cli, OcclusionNamesTheHiddenObjects) {
+  const fs::path scene = write("occlusion.json", R"({
+    "meshes": {
+      "box": {"positions": [[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
+                            [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]],
+              "faces": [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [3, 7, 6, 2], [0, 4, 7, 3],
+                        [1, 2, 6, 5]]},
+      "wall": {"positions": [[-3, -3, 0], [3, -3, 0], [3, 3, 0], [-3, 3, 0]],
+               "faces": [[0, 1, 2, 3]]}
+    },
+    "objects": [
+      {"mesh": "wall"},
+      {"mesh": "box", "transform": {"translate": [0, 0, -4]}},
+      {"mesh": "box", "transform": {"translate": [9, 0, -4]}},
+      {"mesh": "box", "transform": {"translate": [0, 0, -90]}}
+    ],
+    "camera": {"eye": [0, 0, 10], "target": [0, 0, 0], "up": [0, 1, 0], "fovy": 60,
+               "near": 0.5, "far": 50}
+  })");
+  for (const std::string mode : {"exact", "fast"}) {
+    SCOPED_TRACE(mode);
+    const CliRun r = vsd("occlusion '" + scene.string() + "' --mode " + mode +
+                         " --width 200 --height 150 --json occ.json --depth-png occ.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(scratch() / "occ.json"));
+    ASSERT_EQ(j["objects"].size(), 4u);
+    EXPECT_EQ(j["objects"][0]["box"], "visible");      // the wall
+    EXPECT_EQ(j["objects"][1]["box"], "occluded");     // behind it
+    EXPECT_EQ(j["objects"][2]["box"], "visible");      // beside it
+    EXPECT_EQ(j["objects"][3]["box"], "view-culled");  // beyond the far plane
+    if (mode == "exact") {
+      EXPECT_EQ(j["objects"][0]["faces_answer"], "visible");
+      EXPECT_EQ(j["objects"][1]["faces_answer"], "occluded");
+    }
+    EXPECT_EQ(j["stats"]["occluder_triangles"], 2 + 3 * 12);
+    EXPECT_NE(r.out.find("occluded"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(scratch() / "occ.png"));
+  }
+  expect_error("occlusion --mode quick", {"--mode", "exact or fast", "quick"});
+  expect_error("occlusion --depth-png x.jpg", {"--depth-png", "x.jpg"});
 }
 
 TEST(Cli, BenchWritesTheContractJson) {

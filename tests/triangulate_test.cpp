@@ -514,5 +514,33 @@ TEST(Limits, AFaceHasAtMost2To24Corners) {
   EXPECT_NO_THROW(validate(scene));
 }
 
+// Mesh::triangle_indices, what the occlusion culler is fed: a concave face becomes n - 2
+// triangles of its own corners covering exactly its area (a fan from the wrong corner would reach
+// outside it), a triangle stays itself, and an index past the positions is an error naming it.
+TEST(Triangulate, MeshTriangleIndicesKeepEachFaceWhole) {
+  Mesh m;
+  m.name = "l.off";
+  // An L: concave at corner 3; a fan from corner 0 would cover the notch.
+  for (const glm::vec3 p : {glm::vec3(2, 0, 0), glm::vec3(2, 2, 0), glm::vec3(1, 2, 0),
+                            glm::vec3(1, 1, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 0)})
+    m.positions.push_back(p);
+  m.add_face({0, 1, 2, 3, 4, 5});
+  m.add_face({0, 1, 5});
+  const std::vector<uint32_t> t = m.triangle_indices();
+  ASSERT_EQ(t.size(), 3u * (4 + 1));
+  double area = 0;
+  for (size_t i = 0; i < 12; i += 3) {
+    const glm::dvec3 a = m.positions[t[i]], b = m.positions[t[i + 1]], c = m.positions[t[i + 2]];
+    const double z = glm::cross(b - a, c - a).z;
+    EXPECT_GE(z, 0) << "wound like the face";
+    area += 0.5 * z;
+  }
+  EXPECT_DOUBLE_EQ(area, 3.0);
+  EXPECT_EQ(std::vector<uint32_t>(t.end() - 3, t.end()), (std::vector<uint32_t>{0, 1, 5}));
+  m.add_face({0, 1, 9});
+  test::expect_contains(test::error_of([&] { (void)m.triangle_indices(); }),
+                        "l.off: face 2: index 9 past the 6 positions");
+}
+
 }  // namespace
 }  // namespace vsd

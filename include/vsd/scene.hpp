@@ -50,6 +50,10 @@ struct VSD_API Mesh {
   size_t face_size(size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }
   // Appends one polygon; returns its index within the mesh.
   uint32_t add_face(std::initializer_list<uint32_t> corners, uint32_t material = 0);
+  // Every face triangulated as the algorithms triangulate it (a fan when convex, else a sweep that
+  // keeps the polygon whole): three indices into `positions` per triangle, n - 2 for a face of n
+  // corners, faces in order. What OcclusionCuller::render_occluders takes.
+  std::vector<uint32_t> triangle_indices() const;
 };
 
 struct Sphere {

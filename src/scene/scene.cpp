@@ -1,8 +1,12 @@
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "vsd/scene.hpp"
+
+#include "core/polygon.hpp"
+#include "vsd/error.hpp"
 
 namespace vsd {
 
@@ -11,6 +15,33 @@ uint32_t Mesh::add_face(std::initializer_list<uint32_t> corners, uint32_t materi
   face_offsets.push_back(static_cast<uint32_t>(indices.size()));
   face_material.push_back(material);
   return static_cast<uint32_t>(face_count() - 1);
+}
+
+std::vector<uint32_t> Mesh::triangle_indices() const {
+  std::vector<uint32_t> out;
+  std::vector<glm::dvec3> corners;
+  std::vector<glm::uvec3> local;
+  for (size_t f = 0; f < face_count(); ++f) {
+    const uint32_t* c = indices.data() + face_offsets[f];
+    const size_t n = face_size(f);
+    for (size_t k = 0; k < n; ++k) {
+      if (c[k] >= positions.size()) {
+        throw Error(name + ": face " + std::to_string(f) + ": index " + std::to_string(c[k]) +
+                    " past the " + std::to_string(positions.size()) + " positions");
+      }
+    }
+    if (n == 3) {
+      out.insert(out.end(), {c[0], c[1], c[2]});
+      continue;
+    }
+    if (n < 3) continue;  // no area (vsd::validate refuses such a face)
+    corners.clear();
+    for (size_t k = 0; k < n; ++k) corners.emplace_back(positions[c[k]]);
+    local.clear();
+    triangulate_polygon(corners, local);
+    for (const glm::uvec3& t : local) out.insert(out.end(), {c[t.x], c[t.y], c[t.z]});
+  }
+  return out;
 }
 
 std::vector<CsgLeaf> CsgTree::leaves(const std::vector<Mesh>& meshes) const {

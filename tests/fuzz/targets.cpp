@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "scene/io/loaders.hpp"
 #include "vsd/algorithm.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
+#include "vsd/occlusion.hpp"
 
 namespace vsd::fuzz {
 
@@ -103,6 +105,18 @@ void render(std::string_view bytes) {
       options.cull = cull;
       algorithm->render(view, options);
     }
+  }
+  // The occlusion queries on the same triangles: drawn as occluders, then asked of themselves,
+  // of their bounds and of a rectangle.
+  const Mesh& m = scene.meshes[0];
+  const std::vector<uint32_t> triangles = m.triangle_indices();
+  for (const OcclusionMode mode : {OcclusionMode::kExact, OcclusionMode::kFast}) {
+    OcclusionCuller culler(view, mode, 1);
+    culler.render_occluders(m.positions, triangles, CullMode::kBack);
+    culler.test_triangles(m.positions, triangles);
+    culler.test_box(scene.bounds());
+    culler.test_rect(-1, -1, 8, 8, view.camera.near * 2);
+    culler.depth();
   }
 }
 

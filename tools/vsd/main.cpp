@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vsd::cli::add_render(app);
   vsd::cli::add_bench(app);
   vsd::cli::add_algos(app);
+  vsd::cli::add_occlusion(app);
   // Every failure is one bounded line (vsd::cli::print_message), whatever the exception carries.
   try {
     app.parse(argc, argv);

@@ -27,6 +27,17 @@ struct CityLayout {
   double storey = 3.5;   // window rows
   double recess = 0.3;   // how deep the windows sit
   double pitch() const { return lots * lot + street; }
+
+  // Denser: narrower lots and streets, one window column a facade and taller window rows (so
+  // taller buildings), so a street-level ray crosses many more facades. Depth complexity from
+  // city_street_view (z-buffer fragments per pixel of the whole picture): the default layout's 8
+  // blocks 7.5; dense(20), 7.13 million triangles, 23.7 (the issue's "depth complexity 20 from
+  // street level").
+  static CityLayout dense(int blocks) {
+    CityLayout c;
+    c.blocks = blocks, c.lots = 4, c.lot = 16.0, c.street = 8.0, c.bay = 16.0, c.storey = 8.0;
+    return c;
+  }
 };
 
 namespace city_detail {

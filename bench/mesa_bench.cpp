@@ -8,7 +8,8 @@
 // The mesh is framed by its bounds (vsd's default camera), or with --fill seen from closer, so
 // that it fills the picture's height. --random-triangles N draws N random triangles of A pixels
 // (default 10) instead of a mesh, back to front (or front to back): the small-triangle fill test.
-// --city N generates a city of N x N blocks (city.hpp) seen from street level.
+// --city N generates a city of N x N blocks (city.hpp) seen from street level; with --dense, the
+// dense layout (CityLayout::dense: depth complexity 23.7 at 20 blocks).
 // --depth-only races depth alone: vsd's z-buffer with output=depth, llvmpipe with its colour
 // writes masked off, each read back as depth only; agreement is then on depth.
 // --hzb times vsd's hierarchical z-buffer too, in turn with the z-buffer, checks that its frame is
@@ -47,7 +48,7 @@ namespace {
 
 struct Args : vsd::bench::Args {
   int random = 0, area = 10, city = 0;
-  bool front_to_back = false, fill = false, depth_only = false, hzb = false;
+  bool front_to_back = false, fill = false, depth_only = false, hzb = false, dense = false;
 };
 using vsd::bench::Clock;
 using vsd::bench::ms_since;
@@ -65,7 +66,8 @@ int run(const Args& args) {
     scene = vsd::bench::random_triangles(args.random, args.area, args.width, args.height,
                                          args.front_to_back, view);
   } else if (args.city > 0) {
-    const vsd::bench::CityLayout layout{.blocks = args.city};
+    const vsd::bench::CityLayout layout = args.dense ? vsd::bench::CityLayout::dense(args.city)
+                                                     : vsd::bench::CityLayout{.blocks = args.city};
     scene = vsd::bench::city(layout);
     view = vsd::bench::city_street_view(layout, args.width, args.height);
   } else {
@@ -173,14 +175,19 @@ int run(const Args& args) {
           ? std::to_string(args.random) + " random triangles of " + std::to_string(args.area) +
                 " pixels, " + (args.front_to_back ? "front to back" : "back to front")
       : args.city > 0 ? "city of " + std::to_string(args.city) + "x" + std::to_string(args.city) +
-                            " blocks (street level)"
+                            " blocks (street level" + (args.dense ? ", dense)" : ")")
                       : args.mesh + (args.fill ? " (filling the picture)" : " (framed)");
   std::printf("%s: %zu faces, %zu triangles, %dx%d, %d frames, %d threads, %s\n", what.c_str(),
               scene.face_count(), ts.triangles.size(), args.width, args.height, args.frames,
               args.threads, mesa.gl_renderer().c_str());
+  // Depth complexity: the fragments the z-buffer tested per pixel of the picture.
+  const double complexity =
+      ours.stats.get("fragments_tested") / (double(args.width) * double(args.height));
   std::printf(
-      "agreement: %.4f%% of %zu covered pixels %s\n", agreement.fraction * 100.0, agreement.covered,
-      args.depth_only ? "covered on both sides, depths within 1e-3 relative" : "the same face");
+      "agreement: %.4f%% of %zu covered pixels %s; depth complexity %.1f\n",
+      agreement.fraction * 100.0, agreement.covered,
+      args.depth_only ? "covered on both sides, depths within 1e-3 relative" : "the same face",
+      complexity);
   std::printf(
       "vsd zbuffer median %.3f ms (min %.3f) | llvmpipe draw+finish+read-back median %.3f ms "
       "(min %.3f), draw+finish alone %.3f ms | ratio llvmpipe/vsd = %.2f (draw alone: %.2f; "
@@ -209,6 +216,7 @@ int run(const Args& args) {
     j["ratio_llvmpipe_over_vsd"] = ratio;
     j["ratio_llvmpipe_draw_over_vsd"] = draw_ratio;
     j["agreement"] = agreement.fraction;
+    j["depth_complexity"] = complexity;
     if (hzb) {
       j["results"].push_back(result_json(args, "hzb", faces, hz, hzb_build_ms));
       j["ratio_zbuffer_over_hzb"] = v.median / hz.median;
@@ -227,7 +235,8 @@ int main(int argc, char** argv) {
   return vsd::bench::bench_main<Args>(
       "vsd_bench_mesa",
       "MESH [--width 1920] [--height 1080] [--frames 20] [--threads N] [--json OUT] [--fill] "
-      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N] [--depth-only] "
+      "[--random-triangles N [--triangle-area A] [--front-to-back]] [--city N [--dense]] "
+      "[--depth-only] "
       "[--hzb] [--png OUT] [--profile-frames N]",
       [&](Args& args) {
         args.frames = 20;
@@ -236,7 +245,8 @@ int main(int argc, char** argv) {
                                {{{"--front-to-back", &args.front_to_back},
                                  {"--fill", &args.fill},
                                  {"--depth-only", &args.depth_only},
-                                 {"--hzb", &args.hzb}},
+                                 {"--hzb", &args.hzb},
+                                 {"--dense", &args.dense}},
                                 {{"--random-triangles", &args.random, 1},
                                  {"--triangle-area", &args.area, 1},
                                  {"--city", &args.city, 1}}});

@@ -39,6 +39,10 @@ for threads in 1 2; do
   # with the hierarchical z-buffer against the z-buffer too.
   "$build/bin/vsd_bench_mesa" --city 8 --width 1920 --height 1080 --frames 5 --hzb \
     --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_city_t$threads.json"
+  # The dense city (CityLayout::dense(20): 7.1 million triangles, depth complexity 23.7 from the
+  # street), the hierarchical z-buffer's target: 5x the z-buffer.
+  "$build/bin/vsd_bench_mesa" --city 20 --dense --width 1920 --height 1080 --frames 5 --hzb \
+    --threads "$threads" --json "bench-results/zbuffer_vs_llvmpipe_dense_city_t$threads.json"
 done
 # The occlusion-query API: occluder triangles/s and boxes/s of both modes, against MOC's 14-23 M
 # 50-pixel triangles/s on one thread (docs/algorithms/occlusion.md); random triangles in both

@@ -10,9 +10,9 @@
 // Depth is the reversed-Z key (1 - window z, nearer is larger, nothing drawn -inf), every value a
 // lower bound on what it stands for: a triangle's depth over a cell is its plane's smallest key
 // over the cell's pixels within the triangle's bounds (at a corner), no smaller than its farthest
-// corner's, rounded down. So the
-// reference is never nearer than what is drawn at any pixel of the cell: a test against it is
-// conservative. Coverage is exact: the rasteriser's spans (the top-left rule), as a mask.
+// corner's, less a bound on its rounding. So the reference is never nearer than what is drawn at
+// any pixel of the cell: a test against it is conservative. Coverage is exact: the rasteriser's
+// fill rule, as a mask.
 #pragma once
 
 #include <algorithm>

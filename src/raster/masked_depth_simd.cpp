@@ -13,10 +13,9 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
-#include <cstring>
 
-#include "core/float_step.hpp"
 #include "raster/depth_test_simd.hpp"
 #include "raster/masked_depth.hpp"
 #include "raster/scan.hpp"

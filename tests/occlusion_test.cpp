@@ -421,6 +421,44 @@ TEST_F(OcclusionFiles, TheDepthPictureShowsTheBuffer) {
   }
 }
 
+// A box reaching to infinity, or beyond what a float holds, cannot be projected: it is visible
+// (never culled), behind a wall or not.
+TEST(Occlusion, BoxesBeyondFloatRangeAreVisible) {
+  const View view = test::pixel_view(64, 64);
+  const std::vector<glm::vec3> wall = {{0, 0, 1}, {64, 0, 1}, {64, -64, 1}, {0, -64, 1}};
+  const std::vector<uint32_t> quad = {0, 2, 1, 0, 3, 2};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const OcclusionMode mode : {OcclusionMode::kExact, OcclusionMode::kFast}) {
+    OcclusionCuller c(view, mode, 1);
+    c.render_occluders(wall, quad);
+    ASSERT_EQ(c.test_box({{10, -40, -5}, {30, -20, -3}}), Occlusion::kOccluded);
+    EXPECT_EQ(c.test_box({{-kInf, -kInf, -kInf}, {kInf, kInf, kInf}}), Occlusion::kVisible);
+    EXPECT_EQ(c.test_box({{10, -40, -kInf}, {30, -20, -3}}), Occlusion::kVisible);
+    EXPECT_EQ(c.test_box({{10, -40, -1e39}, {30, -20, -3}}), Occlusion::kVisible);
+  }
+}
+
+// Pictures of one pixel, one row, one column: cells and tiles past the picture's edges.
+TEST(Occlusion, TinyAndThinPicturesKeepTheFastBufferFarther) {
+  std::mt19937 rng(23);
+  const Occluders occ = random_occluders(rng, 300, 1.5f);
+  for (const auto [w, h] :
+       {std::pair{1, 1}, std::pair{1, 300}, std::pair{300, 1}, std::pair{9, 5}}) {
+    View view = random_view(rng, w, h);
+    view.camera.projection = Projection::kPerspective;
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    OcclusionCuller exact(view, OcclusionMode::kExact, 2), fast(view, OcclusionMode::kFast, 2);
+    exact.render_occluders(occ.positions, occ.indices);
+    fast.render_occluders(occ.positions, occ.indices);
+    const std::vector<float> e = exact.depth(), f = fast.depth();
+    ASSERT_EQ(e.size(), size_t(w) * size_t(h));
+    for (size_t p = 0; p < e.size(); ++p) EXPECT_GE(f[p], e[p]) << p;
+    const Bounds all{{-2, -2, -2}, {2, 2, 2}};
+    EXPECT_NE(exact.test_box(all), Occlusion::kOccluded);  // it holds the occluders
+    EXPECT_NE(fast.test_box(all), Occlusion::kOccluded);
+  }
+}
+
 TEST(Occlusion, BadInputIsAnErrorNamingTheElement) {
   View view;
   view.width = 32, view.height = 32;

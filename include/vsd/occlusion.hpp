@@ -14,8 +14,9 @@
 //    inclusive) and stands for something at view-axis depth `nearest` or farther.
 //  - kOccluded: every sample the query covers is strictly behind what the occluders drew there.
 //    kViewCulled: the query covers no sample (outside the view volume or the picture, or too thin
-//    to cover a pixel centre). kVisible otherwise — also for a box crossing the near plane or a
-//    rectangle at or before it, and for a query exactly as near as an occluder at a sample.
+//    to cover a pixel centre). kVisible otherwise — also for a box crossing the near plane or
+//    reaching past float range (infinite), a rectangle at or before the near plane, and a query
+//    exactly as near as an occluder at a sample.
 //    Triangles are clipped to the view volume as occluders are.
 //  - Conservative, in both modes: never kOccluded for a query with a sample in front of every
 //    occluder there. With kExact the answer is exact for the samples: test_triangles (and

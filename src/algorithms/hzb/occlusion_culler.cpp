@@ -328,8 +328,12 @@ struct OcclusionCuller::Impl {
     if (box.min.x > box.max.x || box.min.y > box.max.y || box.min.z > box.max.z) {
       return counts.answer(Occlusion::kViewCulled);
     }
-    // The box the rasteriser would draw: its corners rounded to float as every position is.
+    // The box the rasteriser would draw: its corners rounded to float as every position is. One
+    // reaching past what a float holds cannot be projected, so it cannot be culled.
     const glm::vec3 lo(box.min), hi(box.max);
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(lo[k]) || !std::isfinite(hi[k])) return counts.answer(Occlusion::kVisible);
+    }
     bool decided = false;
     const Occlusion o = box_rect(lo, hi, true, decided);
     if (decided || mode == OcclusionMode::kFast) return counts.answer(o);

@@ -274,6 +274,17 @@ TEST(Rasterizer, SimdSetupEqualsSetupProjectedTriangleOnEveryTarget) {
           ASSERT_EQ(g.ymin, e.ymin) << i;
           ASSERT_EQ(g.ymax, e.ymax) << i;
           ASSERT_EQ(std::memcmp(&g.z, &e.z, sizeof(PixelPlane)), 0) << i;
+          ASSERT_EQ(std::memcmp(&g.z_min, &e.z_min, sizeof(float)), 0) << i;
+          // No covered pixel's key is below it (checked at the corners of the bounds it covers).
+          for (const int64_t x : {e.xmin, e.xmax}) {
+            for (const int64_t y : {e.ymin, e.ymax}) {
+              bool inside = true;
+              for (int k = 0; k < 3; ++k) inside &= e.edge_at(k, int(x), int(y)) >= 0;
+              if (inside) {
+                ASSERT_LE(double(e.z_min), e.z_at(int(x), int(y))) << i;
+              }
+            }
+          }
           ASSERT_EQ(g.prim, e.prim) << i;
         }
       }

@@ -20,11 +20,7 @@ inline float next_up(float x) {
 // std::nextafter(x, -infinity).
 inline float next_down(float x) { return -next_up(-x); }
 
-// The largest float not above x, and the smallest not below (a bound kept a bound in float).
-inline float float_down(double x) {
-  const float f = float(x);
-  return double(f) > x ? next_down(f) : f;
-}
+// The smallest float not below x (a bound kept a bound in float).
 inline float float_up(double x) {
   const float f = float(x);
   return double(f) < x ? next_up(f) : f;

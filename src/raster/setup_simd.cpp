@@ -11,7 +11,6 @@
 
 #include <cstddef>
 
-#include "core/float_step.hpp"
 #include "raster/setup_simd.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -21,6 +20,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DL = hn::ScalableTag<int64_t>;
 using DD = hn::Rebind<double, DL>;
 using DI = hn::Rebind<int32_t, DL>;  // a 32-bit lane per triangle
+using DF = hn::Rebind<float, DL>;
 using VL = hn::Vec<DL>;
 using VD = hn::Vec<DD>;
 constexpr size_t kLanes = HWY_MAX_BYTES / sizeof(int64_t);  // the most any target has
@@ -120,8 +120,12 @@ void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& 
       zc = hn::Add(zc, hn::Mul(hn::ConvertTo(dd, at_anchor), z));
     }
     HWY_ALIGN int64_t bounds[4][kLanes], keep[kLanes];
-    HWY_ALIGN double plane[3][kLanes], z_min[kLanes];
-    hn::Store(hn::Min(hn::Min(Z[0], Z[1]), Z[2]), dd, z_min);
+    HWY_ALIGN double plane[3][kLanes];
+    HWY_ALIGN float z_min[kLanes];  // as corner_key_floor computes it, a lane per triangle
+    const VD lowest = hn::Min(hn::Min(Z[0], Z[1]), Z[2]);
+    const VD margin = hn::Add(hn::Mul(hn::Abs(lowest), hn::Set(dd, kKeyFloorRelative)),
+                              hn::Set(dd, kKeyFloorAbsolute));
+    hn::Store(hn::DemoteTo(DF(), hn::Sub(lowest, margin)), DF(), z_min);
     hn::Store(xmin, dl, bounds[0]), hn::Store(xmax, dl, bounds[1]);
     hn::Store(ymin, dl, bounds[2]), hn::Store(ymax, dl, bounds[3]);
     hn::Store(za, dd, plane[0]), hn::Store(zb, dd, plane[1]), hn::Store(zc, dd, plane[2]);
@@ -142,7 +146,7 @@ void SetupTriangles(const Viewport& vp, const ScreenVertex* screen, SetupBatch& 
       t.ymin = int32_t(bounds[2][l]), t.ymax = int32_t(bounds[3][l]);
       t.z = {plane[0][l], plane[1][l], plane[2][l]};
       t.prim = batch.prim[first + l];
-      t.z_min = float_down(z_min[l]);
+      t.z_min = z_min[l];
       kept += size_t(keep[l] & 1);
     }
   }

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/float_step.hpp"
-
 namespace vsd {
 
 Viewport::Viewport(const View& view, bool reversed_z, bool area)
@@ -123,7 +121,7 @@ void setup_screen_triangle(const Viewport& vp, ScreenVertex (&s)[3], uint32_t pr
     t.z.c += double(t.ea[i] * anchor_x + t.eb[i] * anchor_y + ec) * z;
   }
   t.prim = prim;
-  t.z_min = float_down(std::min({s[0].z, s[1].z, s[2].z}));
+  t.z_min = corner_key_floor(std::min({s[0].z, s[1].z, s[2].z}));
   ++counts.rasterized;
 }
 

@@ -8,6 +8,7 @@
 // and two triangles sharing an edge never both cover, nor both miss, a pixel centre on it.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -46,7 +47,7 @@ struct RasterTriangle {
   int32_t xmin, xmax, ymin, ymax;
   PixelPlane z;   // the depth key: window z, or 1 - window z (Viewport::reversed)
   uint32_t prim;  // the primitive it belongs to (raster/rasterizer's input)
-  // The smallest of its corners' keys, rounded down: no pixel's is smaller (a bound the masked
+  // corner_key_floor of its corners' smallest key: no pixel's is smaller (a bound the masked
   // depth of the occlusion culler clamps its cells' farthest keys to, where the plane runs on
   // past the triangle).
   float z_min;
@@ -60,6 +61,14 @@ struct RasterTriangle {
   }
 };
 static_assert(sizeof(RasterTriangle) == 96);
+
+// A float no larger than the key z: z less more than half a float step, rounded to nearest. No
+// branch: rounding z down exactly took one per triangle, a coin toss to the branch predictor
+// (the small-triangle test's frame 34 -> 37 ms); the SIMD set-up computes the same bits.
+inline constexpr double kKeyFloorRelative = 0x1p-23, kKeyFloorAbsolute = 0x1p-140;
+inline float corner_key_floor(double z) {
+  return float(z - (std::abs(z) * kKeyFloorRelative + kKeyFloorAbsolute));
+}
 
 // Set-up triangles, whose emplace_back() leaves the record unwritten for the set-up to fill (a
 // plain std::vector zeroes it first). Not a HugeVector: the rasteriser keeps one per chunk of

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/finite.hpp"
 #include "core/ray_generator.hpp"
 #include "vsd/camera.hpp"
 #include "vsd/error.hpp"
@@ -58,10 +59,6 @@ PixelRay RayGenerator::at(double px, double py) const {
 }
 
 namespace {
-
-bool finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 // A number as the user wrote it, not std::to_string's six fixed decimals (1e-07, not 0.000000).
 std::string num(double x) {

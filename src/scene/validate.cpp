@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/finite.hpp"
 #include "scene/io/loaders.hpp"
 #include "vsd/error.hpp"
 #include "vsd/io.hpp"
@@ -13,10 +14,6 @@
 namespace vsd {
 
 namespace {
-
-bool finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 std::string range(size_t count) {
   return count == 0 ? "(there are none)" : "(0.." + std::to_string(count - 1) + ")";
@@ -31,13 +28,6 @@ std::string vec_str(const glm::vec3& v) {
   s += ", ";
   s += std::to_string(v.z);
   return s + ")";
-}
-
-bool finite(const glm::mat4& m) {
-  for (int c = 0; c < 4; ++c) {
-    if (!finite(glm::vec3(m[c])) || !std::isfinite(m[c][3])) return false;
-  }
-  return true;
 }
 
 const char* op_name(CsgNode::Op op) {

@@ -24,6 +24,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/backface.hpp"
+#include "core/finite.hpp"
 #include "core/float_step.hpp"
 #include "core/threads.hpp"
 #include "explain/pictures.hpp"
@@ -55,15 +56,6 @@ struct QueryCounts {
     return o;
   }
 };
-
-bool is_finite(const glm::dmat4& m) {
-  for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      if (!std::isfinite(m[c][r])) return false;
-    }
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -165,11 +157,7 @@ struct OcclusionCuller::Impl {
                     std::to_string(positions.size()) + " positions");
       }
     }
-    if (!is_finite(model)) throw Error(where + "the model matrix is not finite");
-    const auto finite = [](const glm::vec3& p) {
-      constexpr float kMax = std::numeric_limits<float>::max();
-      return std::abs(p.x) <= kMax && std::abs(p.y) <= kMax && std::abs(p.z) <= kMax;
-    };
+    if (!finite(model)) throw Error(where + "the model matrix is not finite");
     bool all_finite = true;  // likewise
     for (const glm::vec3& p : positions) all_finite &= finite(p);
     for (size_t i = 0; !all_finite && i < positions.size(); ++i) {

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "algorithms/raycast/traverse.hpp"
+#include "core/finite.hpp"
 #include "core/flat_scene.hpp"
 #include "core/triangle_scene.hpp"
 
@@ -18,19 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Op = CsgNode::Op;
-
-bool finite(const glm::dmat4& m) {
-  for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      if (!std::isfinite(m[c][r])) return false;
-    }
-  }
-  return true;
-}
-
-bool finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 // The world box of the leaf-space box [lo, hi] under m.
 bvh::Box world_box(const glm::dmat4& m, const glm::dvec3& lo, const glm::dvec3& hi) {

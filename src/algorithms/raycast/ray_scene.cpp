@@ -8,19 +8,14 @@
 #include <tbb/parallel_reduce.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/finite.hpp"
 #include "core/flat_scene.hpp"
 #include "core/polygon.hpp"
 #include "vsd/error.hpp"
 
 namespace vsd::raycast {
 
-namespace {
-
-bool finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<PolygonPrim> polygon_plane(std::span<const glm::vec3> corners) {
   const size_t n = corners.size();

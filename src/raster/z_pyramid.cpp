@@ -53,16 +53,25 @@ bool ZPyramid::all_above(int level, int cx0, int cy0, int cx1, int cy1, float ke
   return true;
 }
 
-bool ZPyramid::occluded(int x0, int y0, int x1, int y1, float key) const {
+bool ZPyramid::clamp(int& x0, int& y0, int& x1, int& y1) const {
   x0 = std::max(x0, 0), y0 = std::max(y0, 0);
   x1 = std::min(x1, width(0) - 1), y1 = std::min(y1, height(0) - 1);
-  if (x0 > x1 || y0 > y1 || dims_.empty()) return false;
-  // The coarsest useful level: where the rectangle spans at most two cells each way.
+  return x0 <= x1 && y0 <= y1 && !dims_.empty();
+}
+
+int ZPyramid::coarsest_level(int x0, int y0, int x1, int y1) const {
   int level = 0;
   while (level < levels() &&
          ((x1 >> level) - (x0 >> level) > 1 || (y1 >> level) - (y0 >> level) > 1))
     ++level;
-  // That level, then up to two finer ones (more cells, each nearer the rectangle's own pixels).
+  return level;
+}
+
+bool ZPyramid::occluded(int x0, int y0, int x1, int y1, float key) const {
+  if (!clamp(x0, y0, x1, y1)) return false;
+  // The coarsest useful level, then up to two finer ones (more cells, each nearer the
+  // rectangle's own pixels).
+  const int level = coarsest_level(x0, y0, x1, y1);
   for (int l = level; l >= std::max(0, level - 2); --l) {
     if (all_above(l, x0 >> l, y0 >> l, x1 >> l, y1 >> l, key)) return true;
   }
@@ -70,13 +79,8 @@ bool ZPyramid::occluded(int x0, int y0, int x1, int y1, float key) const {
 }
 
 bool ZPyramid::hidden(int x0, int y0, int x1, int y1, float key) const {
-  x0 = std::max(x0, 0), y0 = std::max(y0, 0);
-  x1 = std::min(x1, width(0) - 1), y1 = std::min(y1, height(0) - 1);
-  if (x0 > x1 || y0 > y1 || dims_.empty()) return true;
-  int level = 0;
-  while (level < levels() &&
-         ((x1 >> level) - (x0 >> level) > 1 || (y1 >> level) - (y0 >> level) > 1))
-    ++level;
+  if (!clamp(x0, y0, x1, y1)) return true;
+  const int level = coarsest_level(x0, y0, x1, y1);
   return hidden_below(level, x0 >> level, y0 >> level, x1 >> level, y1 >> level, x0, y0, x1, y1,
                       key);
 }

@@ -58,6 +58,10 @@ class ZPyramid {
   float* row(int level, int y) {
     return cells_.data() + offset(level) + size_t(y) * size_t(width(level));
   }
+  // Clamps level 0's rectangle [x0, x1] x [y0, y1] to the picture; false if nothing is left.
+  bool clamp(int& x0, int& y0, int& x1, int& y1) const;
+  // The coarsest level where the rectangle spans at most two cells each way.
+  int coarsest_level(int x0, int y0, int x1, int y1) const;
   // All cells of `level` over [cx0, cx1] x [cy0, cy1] (clamped) strictly above `key`.
   bool all_above(int level, int cx0, int cy0, int cx1, int cy1, float key) const;
   // hidden() below level `level`'s cells [cx0, cx1] x [cy0, cy1], within level 0's [x0, x1] x

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/float_step.hpp"
 #include "raster/triangle_setup.hpp"
 
 namespace vsd {
@@ -56,8 +57,7 @@ inline ScreenBox screen_box(const glm::dvec3& lo, const glm::dvec3& hi, const Vi
   b.y0 = int(std::max(-1.0, std::floor(sy0 - 0.5))) - 1;
   b.y1 = int(std::min(double(h), std::ceil(sy1 - 0.5))) + 1;
   if (b.x1 < 0 || b.y1 < 0 || b.x0 >= w || b.y0 >= h) return {ScreenBox::kOutside};
-  const float key = float(vp.depth_key(d_lo));
-  b.key = std::nextafter(key, std::numeric_limits<float>::infinity());
+  b.key = next_up(float(vp.depth_key(d_lo)));
   return b;
 }
 

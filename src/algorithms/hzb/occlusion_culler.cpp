@@ -260,6 +260,11 @@ struct OcclusionCuller::Impl {
   // whether any is as near as what is stored there or nearer.
   struct Samples {
     bool covered = false, visible = false;
+    Occlusion answer() const {
+      return visible   ? Occlusion::kVisible
+             : covered ? Occlusion::kOccluded
+                       : Occlusion::kViewCulled;
+    }
   };
   void triangle_samples(const glm::vec3 (&corner)[3], Samples& out, QueryCounts& counts) const {
     glm::dvec4 clip[3];
@@ -328,34 +333,26 @@ struct OcclusionCuller::Impl {
     // Its faces that face the eye (the others lie behind them), two triangles each.
     ++counts.rasterized;
     Samples s;
-    const glm::dvec3 to_box = view.camera.projection == Projection::kPerspective
-                                  ? glm::dvec3(0.0)
-                                  : camera_basis(view.camera).forward;
     const glm::vec3 c[2] = {lo, hi};
     for (int axis = 0; axis < 3 && !s.visible; ++axis) {
       for (int side = 0; side < 2 && !s.visible; ++side) {
-        // Face `side` of `axis` (its outward normal along -axis or +axis) faces the eye when the
-        // eye is outside its plane (or, orthographically, the view runs against the normal).
-        const double plane = c[side][axis], sign = side ? 1.0 : -1.0;
-        const bool faces = view.camera.projection == Projection::kPerspective
-                               ? sign * (view.camera.eye[axis] - plane) > 0
-                               : sign * to_box[axis] < 0;
-        if (!faces) continue;
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
         glm::vec3 q[4];
         for (int k = 0; k < 4; ++k) {
-          q[k][axis] = float(plane);
+          q[k][axis] = c[side][axis];
           q[k][u] = c[k == 1 || k == 2][u];
           q[k][v] = c[k >= 2][v];
         }
+        // Face `side` of `axis`: its outward normal along -axis or +axis.
+        glm::dvec3 normal(0.0);
+        normal[axis] = side ? 1.0 : -1.0;
+        if (facing(normal, q[0], view.camera) != Facing::kFront) continue;
         const glm::vec3 t0[3] = {q[0], q[1], q[2]}, t1[3] = {q[0], q[2], q[3]};
         triangle_samples(t0, s, counts);
         if (!s.visible) triangle_samples(t1, s, counts);
       }
     }
-    return counts.answer(s.visible   ? Occlusion::kVisible
-                         : s.covered ? Occlusion::kOccluded
-                                     : Occlusion::kViewCulled);
+    return counts.answer(s.answer());
   }
 
   Occlusion triangles(std::span<const glm::vec3> positions, std::span<const uint32_t> indices,
@@ -379,9 +376,7 @@ struct OcclusionCuller::Impl {
                                    pos[indices[3 * t + 2]]};
       triangle_samples(corner, s, counts);
     }
-    return counts.answer(s.visible   ? Occlusion::kVisible
-                         : s.covered ? Occlusion::kOccluded
-                                     : Occlusion::kViewCulled);
+    return counts.answer(s.answer());
   }
 };
 

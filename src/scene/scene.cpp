@@ -19,27 +19,19 @@ uint32_t Mesh::add_face(std::initializer_list<uint32_t> corners, uint32_t materi
 
 std::vector<uint32_t> Mesh::triangle_indices() const {
   std::vector<uint32_t> out;
-  std::vector<glm::dvec3> corners;
-  std::vector<glm::uvec3> local;
+  TriangulateScratch scratch;
   for (size_t f = 0; f < face_count(); ++f) {
-    const uint32_t* c = indices.data() + face_offsets[f];
-    const size_t n = face_size(f);
-    for (size_t k = 0; k < n; ++k) {
-      if (c[k] >= positions.size()) {
-        throw Error(name + ": face " + std::to_string(f) + ": index " + std::to_string(c[k]) +
+    const std::span<const uint32_t> c(indices.data() + face_offsets[f], face_size(f));
+    for (const uint32_t v : c) {
+      if (v >= positions.size()) {
+        throw Error(name + ": face " + std::to_string(f) + ": index " + std::to_string(v) +
                     " past the " + std::to_string(positions.size()) + " positions");
       }
     }
-    if (n == 3) {
-      out.insert(out.end(), {c[0], c[1], c[2]});
-      continue;
-    }
-    if (n < 3) continue;  // no area (vsd::validate refuses such a face)
-    corners.clear();
-    for (size_t k = 0; k < n; ++k) corners.emplace_back(positions[c[k]]);
-    local.clear();
-    triangulate_polygon(corners, local);
-    for (const glm::uvec3& t : local) out.insert(out.end(), {c[t.x], c[t.y], c[t.z]});
+    if (c.size() < 3) continue;  // no area (vsd::validate refuses such a face)
+    triangulate_indexed(positions, c, scratch, [&](uint32_t a, uint32_t b, uint32_t d) {
+      out.insert(out.end(), {a, b, d});
+    });
   }
   return out;
 }

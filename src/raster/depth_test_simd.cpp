@@ -193,18 +193,10 @@ void depth_test(const Rasterizer& raster, int tile, const TileRect& r, const Dep
     const int32_t id = kIds == Ids::kNone                    ? 0
                        : kIds == Ids::kFirstDrawn && winners ? winners->next()
                                                              : int32_t(t.prim);
-    const auto small = [&] {
-      for (int i = 0; i < 3; ++i) {
-        if (std::abs(t.ea[i]) > kSmallExtent * kSubpixel ||
-            std::abs(t.eb[i]) > kSmallExtent * kSubpixel)
-          return false;
-      }
-      return true;
-    };
     if (t.xmin == t.xmax && t.ymin == t.ymax) {
       if (t.xmin >= r.x0 && t.xmin < r.x1 && t.ymin >= r.y0 && t.ymin < r.y1)
         test_pixel<kReversed, kIds>(t, id, b, counts);
-    } else if (small()) {
+    } else if (is_small(t)) {
       test_small<kReversed, kIds>(t, id, r, b, counts);
     } else {
       Rasterizer::for_each_span(t, r, [&](int y, int x0, int x1) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <span>
 
 #include "raster/depth_test.hpp"
@@ -17,6 +18,15 @@ namespace vsd {
 // Triangles whose edges are all shorter than this many pixels in x and in y are "small": their
 // edge functions relative to a pixel inside their bounds stay below 2^30, in 32-bit lanes.
 inline constexpr int64_t kSmallExtent = 64;
+// Whether triangle t is small (the 32-bit path of the z-buffer's and the masked depth's SIMD tests).
+inline bool is_small(const RasterTriangle& t) {
+  bool small = true;  // no early exit: the edges are three, and which fails is a coin toss
+  for (int i = 0; i < 3; ++i) {
+    small &= std::abs(t.ea[i]) <= kSmallExtent * kSubpixel &&
+             std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
+  }
+  return small;
+}
 
 // depth_test_tile<DepthTraits<kReversedFloat32>> (reversed) or <kFloat32> (not) of tile `t`.
 // With `winners` (reset for the tile's triangles) the winner buffer holds each primitive's slot

@@ -262,15 +262,10 @@ HWY_INLINE void draw_spans(MaskedDepth& md, const RasterTriangle& t, const TileR
 void MaskedDrawTile(MaskedDepth& md, const Rasterizer& raster, int tile, const TileRect& r,
                     MaskedDepth::Counts& counts) {
   const auto draw = [&](const RasterTriangle& t) {
-    bool small = true;
-    for (int i = 0; i < 3; ++i) {
-      small &= std::abs(t.ea[i]) <= kSmallExtent * kSubpixel &&
-               std::abs(t.eb[i]) <= kSmallExtent * kSubpixel;
-    }
     bool used = false;
     if (t.xmin == t.xmax && t.ymin == t.ymax) {
       draw_pixel(md, t, r, counts, used);
-    } else if (small) {
+    } else if (is_small(t)) {
       draw_small(md, t, r, counts, used);
     } else {
       draw_spans(md, t, r, counts, used);

@@ -145,6 +145,9 @@ struct VSD_API Scene {
   // World-space bounds of every object but the planes (an infinite box would be no use for framing
   // a camera); empty (min > max) for an empty scene.
   Bounds bounds() const;
+  // The same of one object: its transformed corners (a CSG object's leaves' boxes, a sphere's
+  // box); empty for a plane.
+  Bounds bounds(const Object& object) const;
   bool has(Object::Kind kind) const;
 };
 

@@ -97,44 +97,51 @@ std::vector<int32_t> Scene::first_face_ids() const {
 Bounds Scene::bounds() const {
   Bounds b;
   for (const Object& o : objects) {
-    if (o.kind == Object::Kind::kPlane) continue;
-    const glm::dmat4 m(o.transform);
-    if (o.kind == Object::Kind::kSphere) {
-      const glm::dvec3 c = glm::dvec3(m * glm::dvec4(glm::dvec3(o.sphere.center), 1.0));
-      const double s = std::max({glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])),
-                                 glm::length(glm::dvec3(m[2]))});
-      b.add(c - glm::dvec3(o.sphere.radius * s));
-      b.add(c + glm::dvec3(o.sphere.radius * s));
-      continue;
-    }
-    if (o.kind == Object::Kind::kCsg) {
-      // Every leaf's box (a loose bound of the result, which lies inside their union).
-      for (const CsgLeaf& leaf : o.csg.leaves(meshes)) {
-        const CsgNode& n = o.csg.nodes[leaf.node];
-        const glm::dmat4 to_world = m * leaf.to_object;
-        if (n.op == CsgNode::Op::kMesh) {
-          if (n.mesh >= meshes.size()) continue;
-          for (const glm::vec3& p : meshes[n.mesh].positions) {
-            b.add(glm::dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
-          }
-          continue;
+    const Bounds ob = bounds(o);
+    if (!ob.empty()) b.add(ob.min), b.add(ob.max);
+  }
+  return b;
+}
+
+Bounds Scene::bounds(const Object& o) const {
+  Bounds b;
+  if (o.kind == Object::Kind::kPlane) return b;
+  const glm::dmat4 m(o.transform);
+  if (o.kind == Object::Kind::kSphere) {
+    const glm::dvec3 c = glm::dvec3(m * glm::dvec4(glm::dvec3(o.sphere.center), 1.0));
+    const double s = std::max({glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])),
+                               glm::length(glm::dvec3(m[2]))});
+    b.add(c - glm::dvec3(o.sphere.radius * s));
+    b.add(c + glm::dvec3(o.sphere.radius * s));
+    return b;
+  }
+  if (o.kind == Object::Kind::kCsg) {
+    // Every leaf's box (a loose bound of the result, which lies inside their union).
+    for (const CsgLeaf& leaf : o.csg.leaves(meshes)) {
+      const CsgNode& n = o.csg.nodes[leaf.node];
+      const glm::dmat4 to_world = m * leaf.to_object;
+      if (n.op == CsgNode::Op::kMesh) {
+        if (n.mesh >= meshes.size()) continue;
+        for (const glm::vec3& p : meshes[n.mesh].positions) {
+          b.add(glm::dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
         }
-        const glm::dvec3 lo = n.op == CsgNode::Op::kBox
-                                  ? glm::dvec3(n.min)
-                                  : glm::dvec3(n.sphere.center) - double(n.sphere.radius);
-        const glm::dvec3 hi = n.op == CsgNode::Op::kBox
-                                  ? glm::dvec3(n.max)
-                                  : glm::dvec3(n.sphere.center) + double(n.sphere.radius);
-        for (int k = 0; k < 8; ++k) {
-          const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
-          b.add(glm::dvec3(to_world * glm::dvec4(corner, 1.0)));
-        }
+        continue;
       }
-      continue;
+      const glm::dvec3 lo = n.op == CsgNode::Op::kBox
+                                ? glm::dvec3(n.min)
+                                : glm::dvec3(n.sphere.center) - double(n.sphere.radius);
+      const glm::dvec3 hi = n.op == CsgNode::Op::kBox
+                                ? glm::dvec3(n.max)
+                                : glm::dvec3(n.sphere.center) + double(n.sphere.radius);
+      for (int k = 0; k < 8; ++k) {
+        const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+        b.add(glm::dvec3(to_world * glm::dvec4(corner, 1.0)));
+      }
     }
-    for (const glm::vec3& p : meshes[o.mesh].positions) {
-      b.add(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
-    }
+    return b;
+  }
+  for (const glm::vec3& p : meshes[o.mesh].positions) {
+    b.add(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
   }
   return b;
 }

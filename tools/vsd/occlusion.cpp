@@ -24,13 +24,6 @@ struct OcclusionFlags {
   ViewFlags view;
 };
 
-// The object's world bounding box (its corners times its transform).
-Bounds world_bounds(const Mesh& m, const glm::dmat4& to_world) {
-  Bounds b;
-  for (const glm::vec3& p : m.positions) b.add(glm::dvec3(to_world * glm::dvec4(p, 1.0)));
-  return b;
-}
-
 void run_occlusion(const OcclusionFlags& f, Progress& progress) {
   check_outputs({{"--json", f.json, ".json", "JSON"}, {"--depth-png", f.depth_png, ".png", "PNG"}});
   if (f.mode != "exact" && f.mode != "fast") {
@@ -67,7 +60,7 @@ void run_occlusion(const OcclusionFlags& f, Progress& progress) {
     }
     const Mesh& m = scene.meshes[o.mesh];
     const glm::dmat4 to_world(o.transform);
-    const Occlusion box = culler.test_box(world_bounds(m, to_world));
+    const Occlusion box = culler.test_box(scene.bounds(o));
     j["name"] = m.name;
     j["faces"] = m.face_count();
     j["box"] = to_string(box);

@@ -442,7 +442,7 @@ TEST(Occlusion, BoxesBeyondFloatRangeAreVisible) {
 TEST(Occlusion, TinyAndThinPicturesKeepTheFastBufferFarther) {
   std::mt19937 rng(23);
   const Occluders occ = random_occluders(rng, 300, 1.5f);
-  for (const auto [w, h] :
+  for (const auto& [w, h] :
        {std::pair{1, 1}, std::pair{1, 300}, std::pair{300, 1}, std::pair{9, 5}}) {
     View view = random_view(rng, w, h);
     view.camera.projection = Projection::kPerspective;

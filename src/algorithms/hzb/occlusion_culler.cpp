@@ -31,6 +31,7 @@
 #include "raster/depth_test_simd.hpp"
 #include "raster/masked_depth.hpp"
 #include "raster/rasterizer.hpp"
+#include "raster/resolve_simd.hpp"
 #include "raster/scan.hpp"
 #include "raster/screen_box.hpp"
 #include "raster/triangle_setup.hpp"
@@ -443,15 +444,18 @@ void OcclusionCuller::test_boxes(std::span<const Bounds> boxes, std::span<Occlus
 std::vector<float> OcclusionCuller::depth() const {
   const Impl& impl = *impl_;
   const int w = impl.view.width, h = impl.view.height;
-  std::vector<float> out(size_t(w) * size_t(h));
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const float key = impl.stored(x, y);
-      out[size_t(y) * size_t(w) + size_t(x)] = key == kClear
-                                                   ? std::numeric_limits<float>::infinity()
-                                                   : float(impl.vp.depth_of_key(double(key)));
+  const size_t n = size_t(w) * size_t(h);
+  // The key over each pixel: kExact's buffer itself, kFast's cells spread over their pixels.
+  std::vector<float> keys;
+  if (impl.mode == OcclusionMode::kFast) {
+    keys.resize(n);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) keys[size_t(y) * size_t(w) + size_t(x)] = impl.stored(x, y);
     }
   }
+  std::vector<float> out(n);
+  depth_of_keys_simd(impl.vp, keys.empty() ? impl.depth.data() : keys.data(), kClear, n,
+                     out.data());
   return out;
 }
 

@@ -2,12 +2,13 @@
 
 namespace vsd {
 
+FacingTest::FacingTest(const Camera& camera)
+    : perspective_(camera.projection == Projection::kPerspective),
+      eye_(camera.eye),
+      forward_(camera_basis(camera).forward) {}
+
 Facing facing(const glm::dvec3& normal, const glm::dvec3& point, const Camera& camera) {
-  const glm::dvec3 to_face = camera.projection == Projection::kPerspective
-                                 ? point - camera.eye
-                                 : camera_basis(camera).forward;
-  const double d = glm::dot(normal, to_face);
-  return d < 0 ? Facing::kFront : (d > 0 ? Facing::kBack : Facing::kEdgeOn);
+  return FacingTest(camera)(normal, point);
 }
 
 std::vector<uint8_t> cull_faces(const FaceTable& faces, const Camera& camera, CullMode mode,
@@ -17,8 +18,9 @@ std::vector<uint8_t> cull_faces(const FaceTable& faces, const Camera& camera, Cu
   culled = 0;
   if (mode == CullMode::kNone) return drawn;
   const Facing cull = mode == CullMode::kBack ? Facing::kBack : Facing::kFront;
+  const FacingTest facing(camera);
   for (size_t f = 0; f < n; ++f) {
-    if (facing(faces.normal[f], faces.point[f], camera) == cull) {
+    if (facing(faces.normal[f], faces.point[f]) == cull) {
       drawn[f] = 0;
       ++culled;
     }

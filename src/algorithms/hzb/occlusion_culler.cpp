@@ -78,6 +78,7 @@ struct OcclusionCuller::Impl {
   int threads;
   Viewport vp;
   glm::dmat4 mvp;
+  FacingTest faces;                    // winding, and which of a box's faces face the eye
   int cell_w_log = 0, cell_h_log = 0;  // level 0's cells, in pixels (log 2)
   std::vector<float> depth;            // kExact: a key per pixel
   MaskedDepth masked;                  // kFast
@@ -93,7 +94,12 @@ struct OcclusionCuller::Impl {
   std::vector<MaskedDepth::Counts> masked_counts;
 
   Impl(const View& v, OcclusionMode m, int t)
-      : view((validate(v), v)), mode(m), threads(t), vp(v, true), mvp(view_projection(v)) {
+      : view((validate(v), v)),
+        mode(m),
+        threads(t),
+        vp(v, true),
+        mvp(view_projection(v)),
+        faces(v.camera) {
     if (t < 0) throw Error("occlusion culler: thread count " + std::to_string(t) + " < 0");
     if (mode == OcclusionMode::kFast) {
       cell_w_log = MaskedDepth::kCellWidthLog, cell_h_log = MaskedDepth::kCellHeightLog;
@@ -184,7 +190,7 @@ struct OcclusionCuller::Impl {
     if (cull == CullMode::kNone) return true;
     const glm::dvec3 a = pos[indices[3 * t]], b = pos[indices[3 * t + 1]],
                      c = pos[indices[3 * t + 2]];
-    const Facing f = facing(glm::cross(b - a, c - a), a, view.camera);
+    const Facing f = faces(glm::cross(b - a, c - a), a);
     return f != (cull == CullMode::kBack ? Facing::kBack : Facing::kFront);
   }
 
@@ -347,7 +353,7 @@ struct OcclusionCuller::Impl {
         // Face `side` of `axis`: its outward normal along -axis or +axis.
         glm::dvec3 normal(0.0);
         normal[axis] = side ? 1.0 : -1.0;
-        if (facing(normal, q[0], view.camera) != Facing::kFront) continue;
+        if (faces(normal, q[0]) != Facing::kFront) continue;
         const glm::vec3 t0[3] = {q[0], q[1], q[2]}, t1[3] = {q[0], q[2], q[3]};
         triangle_samples(t0, s, counts);
         if (!s.visible) triangle_samples(t1, s, counts);
